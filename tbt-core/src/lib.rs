@@ -1,0 +1,69 @@
+//! # tbt-core: the semantics of Temporal Behavior Trees
+//!
+//! A Temporal Behavior Tree (TBT) is a behavior tree whose leaves are bounded
+//! MITL formulas. This crate fixes what a TBT means and computes it online,
+//! exactly as `SEMANTICS.md` says, with ternary verdicts
+//! (`Success` / `Running` / `Failure`).
+//!
+//! ## Layers
+//!
+//! Each layer can be used without the ones above it:
+//!
+//! * [`ternary`]: the three-valued logic (Table 1 of the paper).
+//! * [`time`]: exact comparisons of time differences (no rounding errors at
+//!   window edges).
+//! * [`formula`]: bounded MITL formulas; intervals are checked on construction.
+//! * [`tree`]: the tree as written ([`Node`]) and validated ([`Tree`], nodes
+//!   numbered in pre-order by [`NodeId`]).
+//! * [`props`]: how propositions are computed from the user's state.
+//! * [`monitor`]: the tree monitor ([`Monitor`]) and the signal monitor of one
+//!   formula ([`SignalMonitor`]).
+//! * [`trace`]: observations and the errors of bad input.
+//!
+//! ## Example
+//!
+//! ```
+//! use tbt_core::{Formula, Monitor, Node, NodeStatus, Props, Ternary, Tree};
+//!
+//! struct Robot { at_a: bool, at_b: bool }
+//! let ev = |p: &str| Formula::eventually(0.0, 10.0, Formula::prop(p)).unwrap();
+//! let tree = Tree::new(Node::sequence([
+//!     Node::action(ev("at_a")).label("reach_a"),
+//!     Node::action(ev("at_b")).label("reach_b"),
+//! ])).unwrap();
+//! let props = Props::new()
+//!     .with("at_a", |r: &Robot| r.at_a)
+//!     .with("at_b", |r: &Robot| r.at_b);
+//! let mut m = Monitor::new(tree, props).unwrap();
+//! m.step(0.0, &Robot { at_a: false, at_b: false }).unwrap();
+//! m.step(1.0, &Robot { at_a: true, at_b: false }).unwrap();
+//! let reach_b = m.tree().find("reach_b").unwrap();
+//! assert_eq!(m.status(reach_b), NodeStatus::Running { since: 1 });
+//! let v = m.step(2.0, &Robot { at_a: false, at_b: true }).unwrap();
+//! assert_eq!((v.value, v.at), (Ternary::Success, Some(2)));
+//! ```
+//!
+//! ## Time
+//!
+//! Time stamps are `f64` in the spec's time unit and must strictly increase.
+//! Window tests are decided on the exact values of the doubles, so decimal
+//! time stamps such as `0.1` (not exactly representable) can land just
+//! outside a window edge: `1.1 - 0.1` is slightly more than `1`. Users who
+//! need exact window edges use integer ticks of a time unit.
+
+#![warn(missing_docs)]
+
+pub mod formula;
+pub mod monitor;
+pub mod props;
+pub mod ternary;
+pub mod time;
+pub mod trace;
+pub mod tree;
+
+pub use formula::{Formula, Interval, IntervalError};
+pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};
+pub use props::{MissingProp, Props};
+pub use ternary::Ternary;
+pub use trace::{Observation, ObservationError};
+pub use tree::{Node, NodeId, NodeKind, Tree, TreeError, TreeErrorKind, TreeNode};

@@ -1,0 +1,311 @@
+//! The greedy tree executor (SEMANTICS.md Section 4) over valuations.
+
+use std::sync::Arc;
+
+use super::engine::Engine;
+use super::{NodeStatus, Verdict};
+use crate::ternary::Ternary::{self, Failure, Running, Success};
+use crate::time::{diff_gt, diff_le};
+use crate::trace::{ObservationError, check_time};
+use crate::tree::{NodeId, NodeKind, Tree};
+
+/// Per-node execution state.
+#[derive(Clone, Debug)]
+struct NodeState {
+    status: NodeStatus,
+    /// Sequence/Selector: index of the current child. Retry/Repeat: attempts
+    /// finished.
+    counter: u64,
+    /// Parallel: successes and failures counted.
+    succ: usize,
+    fail: usize,
+    /// Time stamp of the start position (Timeout).
+    start_time: f64,
+}
+
+/// How a running node is advanced at position `k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Mode {
+    /// Process observation `k`.
+    Process,
+    /// `finish()`: decide with `open` false everywhere.
+    Close,
+}
+
+/// Executes a tree over a trace of valuations (one `bool` per proposition of
+/// [`Tree::props`]).
+#[derive(Clone, Debug)]
+pub(crate) struct Executor {
+    tree: Arc<Tree>,
+    nodes: Vec<NodeState>,
+    /// Leaf engines (Action and Condition nodes), compiled once and reset on
+    /// every start.
+    engines: Vec<Option<Engine>>,
+    next: usize,
+    last_time: Option<f64>,
+    valuation: Vec<bool>,
+    verdict: Verdict,
+    finished: bool,
+}
+
+impl Executor {
+    pub(crate) fn new(tree: Arc<Tree>) -> Executor {
+        let index = |p: &str| tree.prop_index(p).expect("a tree lists all its propositions");
+        let engines = tree
+            .iter()
+            .map(|(_, n)| match n.kind() {
+                NodeKind::Action(f) | NodeKind::Condition(f) => Some(Engine::new(f, &index, true)),
+                _ => None,
+            })
+            .collect();
+        let idle = NodeState { status: NodeStatus::Idle, counter: 0, succ: 0, fail: 0, start_time: 0.0 };
+        Executor {
+            nodes: vec![idle; tree.len()],
+            engines,
+            next: 0,
+            last_time: None,
+            valuation: vec![false; tree.props().len()],
+            verdict: Verdict::RUNNING,
+            finished: false,
+            tree,
+        }
+    }
+
+    pub(crate) fn tree(&self) -> &Arc<Tree> {
+        &self.tree
+    }
+
+    pub(crate) fn verdict(&self) -> Verdict {
+        self.verdict
+    }
+
+    pub(crate) fn status(&self, id: NodeId) -> NodeStatus {
+        self.nodes[id.index()].status
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.next
+    }
+
+    pub(crate) fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    pub(crate) fn last_time(&self) -> Option<f64> {
+        self.last_time
+    }
+
+    /// Checks an observation's time stamp without changing anything.
+    pub(crate) fn check(&self, t: f64) -> Result<(), ObservationError> {
+        if self.finished {
+            return Err(ObservationError::Finished { position: self.next });
+        }
+        check_time(self.next, t, self.last_time)
+    }
+
+    /// Observation at time `t` with the given valuation (already checked).
+    pub(crate) fn step_checked(&mut self, t: f64, valuation: &[bool]) -> Verdict {
+        debug_assert!(self.check(t).is_ok());
+        let k = self.next;
+        self.next += 1;
+        self.last_time = Some(t);
+        self.valuation.clear();
+        self.valuation.extend_from_slice(valuation);
+        let root = NodeId::ROOT;
+        let r = match self.nodes[0].status {
+            NodeStatus::Idle => self.fresh(root, k, false),
+            NodeStatus::Running { .. } => self.run(root, k, Mode::Process),
+            _ => None,
+        };
+        if let Some(v) = r {
+            self.verdict = Verdict { value: v, at: Some(k) };
+        }
+        self.verdict
+    }
+
+    /// `finish()` (SEMANTICS.md 4.2).
+    pub(crate) fn finish(&mut self) -> Verdict {
+        if self.finished {
+            return self.verdict;
+        }
+        self.finished = true;
+        if self.next == 0 {
+            return self.verdict;
+        }
+        let n = self.next - 1;
+        if let NodeStatus::Running { .. } = self.nodes[0].status {
+            let v = self.run(NodeId::ROOT, n, Mode::Close).expect("closing decides every node");
+            self.verdict = Verdict { value: v, at: Some(n) };
+        }
+        self.verdict
+    }
+
+    fn time(&self) -> f64 {
+        self.last_time.expect("a position was observed")
+    }
+
+    /// Starts `id` at `k`, lets it process observation `k`, and closes it if
+    /// `closing`.
+    fn fresh(&mut self, id: NodeId, k: usize, closing: bool) -> Option<Ternary> {
+        self.start(id, k);
+        let r = self.run(id, k, Mode::Process);
+        if r.is_none() && closing { self.run(id, k, Mode::Close) } else { r }
+    }
+
+    fn start(&mut self, id: NodeId, k: usize) {
+        let t = self.time();
+        let st = &mut self.nodes[id.index()];
+        st.status = NodeStatus::Running { since: k };
+        st.counter = 0;
+        st.succ = 0;
+        st.fail = 0;
+        st.start_time = t;
+        let tree = Arc::clone(&self.tree);
+        let node = tree.node(id);
+        match node.kind() {
+            NodeKind::Action(_) | NodeKind::Condition(_) => {
+                self.engines[id.index()].as_mut().expect("leaves have engines").reset(k)
+            }
+            NodeKind::Sequence | NodeKind::Selector => self.start(node.children()[0], k),
+            NodeKind::Parallel { .. } => {
+                for &c in node.children() {
+                    self.start(c, k);
+                }
+            }
+            NodeKind::Not | NodeKind::Timeout(_) | NodeKind::Retry(_) | NodeKind::Repeat(_) => {
+                self.start(node.children()[0], k)
+            }
+        }
+    }
+
+    /// Decides `id` with `v` at `k` and halts its running descendants.
+    fn decide(&mut self, id: NodeId, v: Ternary, k: usize) -> Option<Ternary> {
+        let end = self.tree.node(id).subtree_end().index();
+        let st = &mut self.nodes[id.index()];
+        let NodeStatus::Running { since } = st.status else { unreachable!("only running nodes decide") };
+        st.status = NodeStatus::Done { value: v, start: since, at: k };
+        for d in &mut self.nodes[id.index() + 1..end] {
+            if let NodeStatus::Running { since } = d.status {
+                d.status = NodeStatus::Halted { start: since, at: k };
+            }
+        }
+        Some(v)
+    }
+
+    /// Resets the subtree of `id` to idle (before a fresh attempt).
+    fn reset(&mut self, id: NodeId) {
+        let end = self.tree.node(id).subtree_end().index();
+        for d in &mut self.nodes[id.index()..end] {
+            d.status = NodeStatus::Idle;
+        }
+    }
+
+    /// Advances the running node `id` at position `k`.
+    fn run(&mut self, id: NodeId, k: usize, mode: Mode) -> Option<Ternary> {
+        let closing = mode == Mode::Close;
+        let tree = Arc::clone(&self.tree);
+        let node = tree.node(id);
+        match *node.kind() {
+            NodeKind::Action(_) | NodeKind::Condition(_) => {
+                let engine = self.engines[id.index()].as_mut().expect("leaves have engines");
+                match mode {
+                    Mode::Process => engine.step(self.last_time.expect("observed"), &self.valuation),
+                    Mode::Close => engine.close(),
+                }
+                match engine.root_value() {
+                    Running => None,
+                    v => self.decide(id, v, k),
+                }
+            }
+            NodeKind::Sequence | NodeKind::Selector => {
+                let cont = if matches!(node.kind(), NodeKind::Sequence) { Success } else { Failure };
+                let children = node.children();
+                let mut cur = self.nodes[id.index()].counter as usize;
+                let mut r = self.run(children[cur], k, mode);
+                loop {
+                    match r {
+                        None => return None,
+                        Some(v) if v == cont && cur + 1 < children.len() => {
+                            cur += 1;
+                            self.nodes[id.index()].counter = cur as u64;
+                            r = self.fresh(children[cur], k, closing);
+                        }
+                        Some(v) => return self.decide(id, v, k),
+                    }
+                }
+            }
+            NodeKind::Parallel { success, failure } => {
+                let mut decision = None;
+                for &c in node.children() {
+                    if !matches!(self.nodes[c.index()].status, NodeStatus::Running { .. }) {
+                        continue;
+                    }
+                    let r = self.run(c, k, mode);
+                    if decision.is_some() {
+                        continue;
+                    }
+                    let st = &mut self.nodes[id.index()];
+                    match r {
+                        Some(Success) => {
+                            st.succ += 1;
+                            if st.succ >= success {
+                                decision = Some(Success);
+                            }
+                        }
+                        Some(Failure) => {
+                            st.fail += 1;
+                            if st.fail >= failure {
+                                decision = Some(Failure);
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                debug_assert!(!closing || decision.is_some(), "a closed parallel decides");
+                match decision {
+                    Some(v) => self.decide(id, v, k),
+                    None => None,
+                }
+            }
+            NodeKind::Not => {
+                let r = self.run(node.children()[0], k, mode)?;
+                self.decide(id, !r, k)
+            }
+            NodeKind::Timeout(b) => {
+                let r = self.run(node.children()[0], k, mode);
+                let (t, ts) = (self.time(), self.nodes[id.index()].start_time);
+                match r {
+                    Some(v) if diff_le(t, ts, b) => self.decide(id, v, k),
+                    _ if diff_gt(t, ts, b) => self.decide(id, Failure, k),
+                    _ => None,
+                }
+            }
+            NodeKind::Retry(n) | NodeKind::Repeat(n) => {
+                let again = if matches!(node.kind(), NodeKind::Retry(_)) { Failure } else { Success };
+                let child = node.children()[0];
+                let mut r = self.run(child, k, mode);
+                loop {
+                    match r {
+                        None => return None,
+                        Some(v) if v == again => {
+                            let attempt_started_here =
+                                matches!(self.nodes[child.index()].status, NodeStatus::Done { start, .. } if start == k);
+                            let st = &mut self.nodes[id.index()];
+                            st.counter += 1;
+                            // A fresh attempt started at `k` sees exactly what
+                            // the last one saw, so it decides the same way at
+                            // `k`: the remaining attempts need not be run.
+                            if st.counter >= n || attempt_started_here {
+                                st.counter = n;
+                                return self.decide(id, v, k);
+                            }
+                            self.reset(child);
+                            r = self.fresh(child, k, closing);
+                        }
+                        Some(v) => return self.decide(id, v, k),
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,314 @@
+//! Online monitors: the tree monitor ([`Monitor`]) and the signal monitor of
+//! one formula ([`SignalMonitor`]).
+//!
+//! Both see a trace one observation at a time, refuse bad time stamps without
+//! changing anything, and keep only the observations inside the horizon.
+//! [`engine`] evaluates formulas incrementally; [`executor`] runs the tree.
+
+mod engine;
+mod executor;
+
+use std::fmt;
+use std::sync::Arc;
+
+use crate::formula::Formula;
+use crate::props::{BoundProps, MissingProp, Props};
+use crate::ternary::Ternary;
+use crate::trace::{ObservationError, check_time};
+use crate::tree::{NodeId, Tree};
+
+pub(crate) use engine::Engine;
+use executor::Executor;
+
+/// The root's verdict: its value, and the position where it was decided.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Verdict {
+    /// `Running` until the root decides, then its decision.
+    pub value: Ternary,
+    /// The decision position; `None` while running.
+    pub at: Option<usize>,
+}
+
+impl Verdict {
+    /// Not decided.
+    pub const RUNNING: Verdict = Verdict { value: Ternary::Running, at: None };
+
+    /// `true` once decided.
+    pub fn is_decided(&self) -> bool {
+        self.at.is_some()
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.at {
+            Some(d) => write!(f, "{} at {d}", self.value),
+            None => write!(f, "{}", self.value),
+        }
+    }
+}
+
+/// The status of one node (SEMANTICS.md 4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NodeStatus {
+    /// Not started.
+    Idle,
+    /// Started at `since`, not decided yet.
+    Running {
+        /// The start position.
+        since: usize,
+    },
+    /// Decided `value` (`Success` or `Failure`) at `at`, started at `start`.
+    Done {
+        /// The decision.
+        value: Ternary,
+        /// The start position.
+        start: usize,
+        /// The decision position.
+        at: usize,
+    },
+    /// Halted at `at` by an ancestor's decision, started at `start`.
+    Halted {
+        /// The start position.
+        start: usize,
+        /// The position of the ancestor's decision.
+        at: usize,
+    },
+}
+
+impl fmt::Display for NodeStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            NodeStatus::Idle => f.write_str("idle"),
+            NodeStatus::Running { since } => write!(f, "running since {since}"),
+            NodeStatus::Done { value, start, at } => write!(f, "{value} (started {start}, decided {at})"),
+            NodeStatus::Halted { start, at } => write!(f, "halted at {at} (started {start})"),
+        }
+    }
+}
+
+/// An error building a monitor.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum BuildError {
+    /// A proposition has no function.
+    #[error(transparent)]
+    MissingProp(#[from] MissingProp),
+}
+
+/// The online monitor of a tree over states of type `S`.
+///
+/// ```
+/// use tbt_core::{Formula, Monitor, Node, Props, Ternary, Tree};
+/// struct Robot { x: f64 }
+/// let reach = Formula::eventually(0.0, 3.0, Formula::prop("there")).unwrap();
+/// let tree = Tree::new(Node::action(reach).label("reach")).unwrap();
+/// let props = Props::new().with("there", |r: &Robot| r.x >= 1.0);
+/// let mut m = Monitor::new(tree, props).unwrap();
+/// assert_eq!(m.step(0.0, &Robot { x: 0.0 }).unwrap().value, Ternary::Running);
+/// let v = m.step(1.0, &Robot { x: 1.0 }).unwrap();
+/// assert_eq!((v.value, v.at), (Ternary::Success, Some(1)));
+/// // Bad time stamps are refused and change nothing.
+/// assert!(m.step(0.5, &Robot { x: 0.0 }).is_err());
+/// assert_eq!(m.len(), 2);
+/// ```
+pub struct Monitor<S: ?Sized> {
+    exec: Executor,
+    props: BoundProps<S>,
+    scratch: Vec<bool>,
+}
+
+impl<S: ?Sized> Clone for Monitor<S> {
+    fn clone(&self) -> Self {
+        Monitor { exec: self.exec.clone(), props: self.props.clone(), scratch: self.scratch.clone() }
+    }
+}
+
+impl<S: ?Sized> fmt::Debug for Monitor<S> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Monitor").field("observed", &self.len()).field("verdict", &self.verdict()).finish()
+    }
+}
+
+impl<S: ?Sized> Monitor<S> {
+    /// A monitor of `tree`, its propositions taken from `props` by name.
+    pub fn new(tree: impl Into<Arc<Tree>>, props: Props<S>) -> Result<Monitor<S>, BuildError> {
+        let tree = tree.into();
+        let props = props.bind(tree.props())?;
+        Ok(Monitor { scratch: vec![false; props.len()], exec: Executor::new(tree), props })
+    }
+
+    /// Observes `state` at time `t` and returns the root's verdict.
+    ///
+    /// A time stamp that is NaN, infinite, or not greater than the previous
+    /// one, or any observation after [`Monitor::finish`], is refused; the
+    /// monitor is then exactly as it was.
+    pub fn step(&mut self, t: f64, state: &S) -> Result<Verdict, ObservationError> {
+        self.exec.check(t)?;
+        self.props.eval(state, &mut self.scratch);
+        Ok(self.exec.step_checked(t, &self.scratch))
+    }
+
+    /// Declares that no observation follows (SEMANTICS.md 4.2): every running
+    /// node is decided at the last position. Idempotent; on an empty trace it
+    /// changes nothing.
+    pub fn finish(&mut self) -> Verdict {
+        self.exec.finish()
+    }
+
+    /// The root's verdict now.
+    pub fn verdict(&self) -> Verdict {
+        self.exec.verdict()
+    }
+
+    /// The status of `node`.
+    ///
+    /// # Panics
+    /// If `node` is not a node of the tree.
+    pub fn status(&self, node: NodeId) -> NodeStatus {
+        self.exec.status(node)
+    }
+
+    /// Every node's status, in pre-order.
+    pub fn statuses(&self) -> Vec<NodeStatus> {
+        self.exec.tree().ids().map(|id| self.exec.status(id)).collect()
+    }
+
+    /// The tree.
+    pub fn tree(&self) -> &Tree {
+        self.exec.tree()
+    }
+
+    /// Number of observations accepted.
+    pub fn len(&self) -> usize {
+        self.exec.len()
+    }
+
+    /// `true` before the first observation.
+    pub fn is_empty(&self) -> bool {
+        self.exec.len() == 0
+    }
+
+    /// `true` after [`Monitor::finish`].
+    pub fn is_finished(&self) -> bool {
+        self.exec.is_finished()
+    }
+
+    /// The time stamp of the last accepted observation.
+    pub fn last_time(&self) -> Option<f64> {
+        self.exec.last_time()
+    }
+}
+
+/// Values decided by one [`SignalMonitor`] call: `V(phi, i)` for the
+/// positions `first .. first + values.len()`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Decided<'a> {
+    /// Position of the first value.
+    pub first: usize,
+    /// The values, in position order (never `Running`).
+    pub values: &'a [Ternary],
+}
+
+impl Decided<'_> {
+    /// `(position, value)` pairs.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, Ternary)> + '_ {
+        self.values.iter().enumerate().map(|(j, &v)| (self.first + j, v))
+    }
+}
+
+/// The signal monitor of one formula: `V(phi, i)` for every position `i`,
+/// each handed out, in position order, as soon as it and all before it are
+/// decided (what STL monitors such as rtamt compute).
+///
+/// ```
+/// use tbt_core::{Formula, Props, SignalMonitor, Ternary::*};
+/// let f = Formula::eventually(0.0, 2.0, Formula::prop("p")).unwrap();
+/// let mut m = SignalMonitor::new(&f, Props::new().with("p", |x: &bool| *x)).unwrap();
+/// assert!(m.step(0.0, &false).unwrap().values.is_empty());
+/// assert!(m.step(1.0, &false).unwrap().values.is_empty());
+/// let d = m.step(2.0, &true).unwrap();
+/// assert_eq!((d.first, d.values), (0, &[Success, Success, Success][..]));
+/// ```
+pub struct SignalMonitor<S: ?Sized> {
+    engine: Engine,
+    props: BoundProps<S>,
+    names: Vec<String>,
+    scratch: Vec<bool>,
+    out: Vec<Ternary>,
+    next: usize,
+    last_time: Option<f64>,
+    finished: bool,
+}
+
+impl<S: ?Sized> fmt::Debug for SignalMonitor<S> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SignalMonitor").field("observed", &self.next).finish()
+    }
+}
+
+impl<S: ?Sized> SignalMonitor<S> {
+    /// A signal monitor of `formula`, its propositions taken from `props`.
+    pub fn new(formula: &Formula, props: Props<S>) -> Result<SignalMonitor<S>, BuildError> {
+        let names: Vec<String> = formula.props().into_iter().map(str::to_string).collect();
+        let props = props.bind(&names)?;
+        let index = |p: &str| names.iter().position(|n| n == p).expect("listed");
+        let engine = Engine::new(formula, &index, false);
+        Ok(SignalMonitor {
+            engine,
+            scratch: vec![false; names.len()],
+            names,
+            props,
+            out: Vec::new(),
+            next: 0,
+            last_time: None,
+            finished: false,
+        })
+    }
+
+    /// The propositions, in the order the monitor evaluates them.
+    pub fn props(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Observes `state` at `t`; returns the values decided by it. Bad time
+    /// stamps are refused and change nothing.
+    pub fn step(&mut self, t: f64, state: &S) -> Result<Decided<'_>, ObservationError> {
+        if self.finished {
+            return Err(ObservationError::Finished { position: self.next });
+        }
+        check_time(self.next, t, self.last_time)?;
+        self.props.eval(state, &mut self.scratch);
+        self.next += 1;
+        self.last_time = Some(t);
+        self.engine.step(t, &self.scratch);
+        self.out.clear();
+        let first = self.engine.drain_in_order(&mut self.out);
+        Ok(Decided { first, values: &self.out })
+    }
+
+    /// Declares the trace complete: every remaining value is decided.
+    pub fn finish(&mut self) -> Decided<'_> {
+        self.out.clear();
+        if !self.finished {
+            self.finished = true;
+            self.engine.close();
+        }
+        let first = self.engine.drain_in_order(&mut self.out);
+        Decided { first, values: &self.out }
+    }
+
+    /// Number of observations accepted.
+    pub fn len(&self) -> usize {
+        self.next
+    }
+
+    /// `true` before the first observation.
+    pub fn is_empty(&self) -> bool {
+        self.next == 0
+    }
+
+    /// Number of observations held in memory (bounded by the horizon).
+    pub fn retained(&self) -> usize {
+        self.engine.retained()
+    }
+}
