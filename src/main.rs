@@ -1,1 +1,33 @@
-fn main() {}
+//! The `tbt` command line.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+/// Temporal Behavior Trees: monitor, replay and export specs.
+#[derive(Parser)]
+#[command(name = "tbt", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Replay JSON-lines cases (tree + trace) and print the results as JSON lines.
+    Replay(cli::replay::Args),
+    /// Monitor a `.tbt` spec over a CSV trace.
+    Monitor(cli::monitor::Args),
+    /// Export a `.tbt` spec as UPPAAL XML, TChecker or Graphviz DOT.
+    Export(cli::export::Args),
+}
+
+fn main() -> ExitCode {
+    match Cli::parse().command {
+        Command::Replay(a) => cli::replay::run(a),
+        Command::Monitor(a) => cli::monitor::run(a),
+        Command::Export(a) => cli::export::run(a),
+    }
+}

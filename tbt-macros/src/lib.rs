@@ -1,0 +1,1 @@
+//! The `tbt!` proc macro (work in progress).

@@ -1,0 +1,1 @@
+//! Model-checker formats for tbt-core automata (work in progress).
