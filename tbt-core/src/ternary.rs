@@ -155,21 +155,9 @@ mod tests {
             assert_eq!(!a, b);
         }
         // rows: a, columns: b in the order F, R, S
-        let and = [
-            [Failure, Failure, Failure],
-            [Failure, Running, Running],
-            [Failure, Running, Success],
-        ];
-        let or = [
-            [Failure, Running, Success],
-            [Running, Running, Success],
-            [Success, Success, Success],
-        ];
-        let implies = [
-            [Success, Success, Success],
-            [Running, Running, Success],
-            [Failure, Running, Success],
-        ];
+        let and = [[Failure, Failure, Failure], [Failure, Running, Running], [Failure, Running, Success]];
+        let or = [[Failure, Running, Success], [Running, Running, Success], [Success, Success, Success]];
+        let implies = [[Success, Success, Success], [Running, Running, Success], [Failure, Running, Success]];
         for (i, a) in Ternary::ALL.into_iter().enumerate() {
             for (j, b) in Ternary::ALL.into_iter().enumerate() {
                 assert_eq!(a.and(b), and[i][j], "{a} and {b}");

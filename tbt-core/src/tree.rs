@@ -236,7 +236,9 @@ pub enum TreeErrorKind {
         n: usize,
     },
     /// `K` outside `1..=N-M+1`.
-    #[error("parallel failure threshold K = {k} is out of range: expected 1 <= K <= {max} (N - M + 1 with N = {n}, M = {m})")]
+    #[error(
+        "parallel failure threshold K = {k} is out of range: expected 1 <= K <= {max} (N - M + 1 with N = {n}, M = {m})"
+    )]
     FailureThreshold {
         /// `K`.
         k: usize,
@@ -254,7 +256,9 @@ pub enum TreeErrorKind {
     #[error("{0} count must be at least 1")]
     ZeroCount(&'static str),
     /// A temporal operator in a condition.
-    #[error("condition `{formula}` contains the temporal operator `{operator}`: conditions must be propositional (use an action instead)")]
+    #[error(
+        "condition `{formula}` contains the temporal operator `{operator}`: conditions must be propositional (use an action instead)"
+    )]
     TemporalCondition {
         /// The condition's formula.
         formula: String,

@@ -81,11 +81,7 @@ struct ENode {
 impl ENode {
     #[inline]
     fn value_at(&self, l: usize, base: usize, start: usize) -> Ternary {
-        if self.single {
-            if l == start { self.single_val } else { Running }
-        } else {
-            self.vals[l - base]
-        }
+        if self.single { if l == start { self.single_val } else { Running } } else { self.vals[l - base] }
     }
 
     #[inline]

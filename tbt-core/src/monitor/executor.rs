@@ -288,8 +288,7 @@ impl Executor {
                     match r {
                         None => return None,
                         Some(v) if v == again => {
-                            let attempt_started_here =
-                                matches!(self.nodes[child.index()].status, NodeStatus::Done { start, .. } if start == k);
+                            let attempt_started_here = matches!(self.nodes[child.index()].status, NodeStatus::Done { start, .. } if start == k);
                             let st = &mut self.nodes[id.index()];
                             st.counter += 1;
                             // A fresh attempt started at `k` sees exactly what
