@@ -17,12 +17,14 @@ use std::ops::Not;
 /// assert_eq!(Failure.implies(Failure), Success);
 /// assert!(Failure < Running && Running < Success);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+/// The default is `Running`: nothing decided yet.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[repr(i8)]
 pub enum Ternary {
     /// Decided false (`F`, `-1`).
     Failure = -1,
     /// Not decided yet (`R`, `0`).
+    #[default]
     Running = 0,
     /// Decided true (`S`, `+1`).
     Success = 1,

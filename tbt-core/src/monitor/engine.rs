@@ -1,31 +1,38 @@
 //! The formula engine: incremental three-valued evaluation of one bounded MITL
 //! formula (SEMANTICS.md 3.1) over a growing prefix.
 //!
-//! The formula is compiled into a post-order array of nodes. Every node holds
-//! the current value `V(node, i)` for the positions `i` it still needs, and
-//! after each observation reports the positions it *newly decided* (its
-//! events). Decisions are monotone, so each position of each node is decided
-//! exactly once.
+//! The formula is compiled into a post-order array of nodes. After each
+//! observation every node reports the positions it *newly decided* (its
+//! events). Values are monotone, so each position of each node is decided
+//! exactly once, and a node's work is driven by its children's events.
 //!
 //! Nodes are classified when compiled:
 //!
-//! * **immediate**: propositional subformulas; position `l` is decided at `l`.
+//! * **immediate**: a maximal propositional subformula, compiled into one
+//!   node that evaluates it on the observation ([`PropExpr`]); position `l` is
+//!   decided at `l`.
 //! * **ordered**: decisions come in position order (the decision positions
-//!   `D(l)` are non-decreasing in `l`). Immediate nodes are ordered, and so is
-//!   `eventually`/`always` over an ordered child, and `until` over immediate
+//!   `D(l)` are non-decreasing in `l`). Immediate nodes are ordered, and so are
+//!   `eventually`/`always` over an ordered child and `until` over immediate
 //!   operands: for those the engine uses sliding-window algorithms with
 //!   amortized O(1) work per observation (queues of witness positions, no
-//!   rescans of a window).
-//! * **general**: anything else (for example `eventually` over a conjunction of
-//!   temporal formulas, whose decisions may come out of order). These nodes
-//!   re-evaluate their undecided positions from the definition on every
-//!   observation — exact, but O(window) per position.
+//!   rescans of a window). That `D` is non-decreasing for them follows from
+//!   the windows `[t_i + a, t_i + b]` moving right as `i` grows.
+//! * **pointwise**: `!`, `&&`, `||`, `->` above temporal operators: O(1) per
+//!   child event (a count of agreeing children per position).
+//! * **general**: a temporal operator over operands whose decisions may come
+//!   out of order (for example `eventually` over a conjunction of temporal
+//!   formulas). These re-evaluate their undecided positions from the
+//!   definition after each observation — exact, but O(window) per position.
 //!
 //! A node in **single** mode evaluates only the start position (what an
-//! `Action` leaf needs: `V(phi, s)`); its temporal children run in full mode.
+//! `Action` leaf needs: `V(phi, s)`); temporal operators' operands run in full
+//! mode.
 //!
-//! Memory: a position is dropped once every node has decided it, so the engine
-//! keeps only the observations inside the formula's horizon.
+//! Memory: positions live in power-of-two rings indexed by absolute position;
+//! a position is forgotten once every node has decided it, so the engine keeps
+//! only the observations inside the formula's horizon (at most twice that,
+//! because the rings grow by doubling).
 
 use std::collections::VecDeque;
 
@@ -33,10 +40,48 @@ use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_ge, diff_gt, diff_le, diff_lt};
 
+/// A propositional formula compiled for evaluation on one valuation.
+#[derive(Clone, Debug)]
+enum PropExpr {
+    Const(bool),
+    Prop(usize),
+    Not(Box<PropExpr>),
+    And(Vec<PropExpr>),
+    Or(Vec<PropExpr>),
+    Implies(Box<PropExpr>, Box<PropExpr>),
+}
+
+impl PropExpr {
+    fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize) -> PropExpr {
+        let c = |g: &Formula| PropExpr::compile(g, prop_index);
+        match f {
+            Formula::True => PropExpr::Const(true),
+            Formula::False => PropExpr::Const(false),
+            Formula::Prop(p) => PropExpr::Prop(prop_index(p)),
+            Formula::Not(g) => PropExpr::Not(Box::new(c(g))),
+            Formula::And(gs) => PropExpr::And(gs.iter().map(c).collect()),
+            Formula::Or(gs) => PropExpr::Or(gs.iter().map(c).collect()),
+            Formula::Implies(a, b) => PropExpr::Implies(Box::new(c(a)), Box::new(c(b))),
+            _ => unreachable!("only propositional formulas are compiled to PropExpr"),
+        }
+    }
+
+    #[inline]
+    fn eval(&self, v: &[bool]) -> bool {
+        match self {
+            PropExpr::Prop(p) => v[*p],
+            PropExpr::Const(b) => *b,
+            PropExpr::Not(e) => !e.eval(v),
+            PropExpr::And(es) => es.iter().all(|e| e.eval(v)),
+            PropExpr::Or(es) => es.iter().any(|e| e.eval(v)),
+            PropExpr::Implies(a, b) => !a.eval(v) || b.eval(v),
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 enum Op {
-    Const(Ternary),
-    Prop(usize),
+    Immediate(PropExpr),
     Not(usize),
     And(Vec<usize>),
     Or(Vec<usize>),
@@ -44,11 +89,17 @@ enum Op {
     Eventually(Interval, usize),
     Always(Interval, usize),
     Until(Interval, usize, usize),
+    /// `eventually` over a propositional operand, evaluated in place.
+    EventuallyOf(Interval, PropExpr),
+    /// `always` over a propositional operand, evaluated in place.
+    AlwaysOf(Interval, PropExpr),
+    /// `until` over propositional operands, evaluated in place.
+    UntilOf(Interval, PropExpr, PropExpr),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Algo {
-    /// Per-position combination of the children's values.
+    Immediate,
     Pointwise,
     /// Sliding window over an ordered child (eventually/always) or immediate
     /// operands (until).
@@ -57,15 +108,47 @@ enum Algo {
     General,
 }
 
+/// A ring of per-position values indexed by absolute position: position `l`
+/// lives in slot `l & mask`. The engine keeps every live span shorter than
+/// the capacity.
+#[derive(Clone, Debug, Default)]
+struct Ring<T> {
+    buf: Vec<T>,
+}
+
+impl<T: Copy + Default> Ring<T> {
+    #[inline]
+    fn get(&self, l: usize) -> T {
+        self.buf[l & (self.buf.len() - 1)]
+    }
+    #[inline]
+    fn set(&mut self, l: usize, v: T) {
+        let m = self.buf.len() - 1;
+        self.buf[l & m] = v;
+    }
+    /// Re-places the live positions `[lo, hi)` into a ring of capacity `cap`.
+    fn resize(&mut self, cap: usize, lo: usize, hi: usize) {
+        let mut buf = vec![T::default(); cap];
+        if !self.buf.is_empty() {
+            for l in lo..hi {
+                buf[l & (cap - 1)] = self.get(l);
+            }
+        }
+        self.buf = buf;
+    }
+}
+
 #[derive(Clone, Debug)]
 struct ENode {
     op: Op,
     algo: Algo,
     ordered: bool,
     single: bool,
-    /// Values for positions `[base, next)` (full mode only).
-    vals: VecDeque<Ternary>,
-    /// The value at `start` (single mode only).
+    /// Whether `vals` is kept (someone reads this node's values by position).
+    keeps_vals: bool,
+    /// Values by position (full mode, when `keeps_vals`).
+    vals: Ring<Ternary>,
+    /// The value at `start` (single mode).
     single_val: Ternary,
     /// Positions decided during the current step, with their values.
     events: Vec<(usize, Ternary)>,
@@ -76,22 +159,38 @@ struct ENode {
     q1: VecDeque<usize>,
     /// Until: left-operand failures.
     q2: VecDeque<usize>,
+    /// Conjunction, disjunction, implication: children agreeing on the
+    /// non-absorbing value, by position (full mode) …
+    counts: Ring<u32>,
+    /// … and at `start` (single mode).
+    single_count: u32,
 }
 
 impl ENode {
     #[inline]
-    fn value_at(&self, l: usize, base: usize, start: usize) -> Ternary {
-        if self.single { if l == start { self.single_val } else { Running } } else { self.vals[l - base] }
+    fn value_at(&self, l: usize, start: usize) -> Ternary {
+        if self.single {
+            if l == start { self.single_val } else { Running }
+        } else {
+            self.vals.get(l)
+        }
     }
 
     #[inline]
-    fn set(&mut self, l: usize, v: Ternary, base: usize) {
+    fn set(&mut self, l: usize, v: Ternary) {
         if self.single {
             self.single_val = v;
-        } else {
-            self.vals[l - base] = v;
+        } else if self.keeps_vals {
+            self.vals.set(l, v);
         }
         self.events.push((l, v));
+    }
+
+    #[inline]
+    fn open_position(&mut self, k: usize) {
+        if self.keeps_vals && !self.single {
+            self.vals.set(k, Running);
+        }
     }
 }
 
@@ -99,8 +198,8 @@ impl ENode {
 #[derive(Clone, Debug)]
 pub(crate) struct Engine {
     nodes: Vec<ENode>,
-    times: VecDeque<f64>,
-    /// First retained position.
+    times: Ring<f64>,
+    /// First live position.
     base: usize,
     /// One past the last observed position.
     next: usize,
@@ -108,16 +207,18 @@ pub(crate) struct Engine {
     start: usize,
     /// Signal mode: next root position to emit.
     emit: usize,
-    /// Signal mode: the root's values are drained in order and must be kept
-    /// until then.
+    /// Signal mode: the root's values are handed out in order and must be
+    /// kept until then.
     signal: bool,
     closed: bool,
 }
 
+/// Initial ring capacity.
+const RING_MIN: usize = 16;
+
 /// Step context handed to the node procedures.
 struct Ctx<'a> {
-    times: &'a VecDeque<f64>,
-    base: usize,
+    times: &'a Ring<f64>,
     next: usize,
     start: usize,
     closing: bool,
@@ -127,7 +228,7 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     #[inline]
     fn t(&self, l: usize) -> f64 {
-        self.times[l - self.base]
+        self.times.get(l)
     }
     #[inline]
     fn last(&self) -> usize {
@@ -137,26 +238,68 @@ impl Ctx<'_> {
 
 impl Engine {
     /// Compiles `formula`, whose propositions are resolved by `prop_index`.
-    /// With `single`, only `V(formula, start)` is computed.
-    /// Otherwise every position's value is computed and
-    /// [`Engine::drain_in_order`] hands them out.
+    /// With `single`, only `V(formula, start)` is computed; otherwise every
+    /// position's value, handed out by [`Engine::drain_in_order`].
     pub(crate) fn new(formula: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool) -> Engine {
         let mut nodes = Vec::new();
         compile(formula, prop_index, single, &mut nodes);
-        Engine { nodes, times: VecDeque::new(), base: 0, next: 0, start: 0, emit: 0, signal: !single, closed: false }
+        // Who reads whose values by position: general operators read their
+        // operands'; pointwise operators with counts and general operators
+        // check their own; the signal root is drained from its values.
+        for i in 0..nodes.len() {
+            let reads: Vec<usize> = match &nodes[i].op {
+                Op::Eventually(_, c) | Op::Always(_, c) if nodes[i].algo == Algo::General => vec![*c],
+                Op::Until(_, a, b) if nodes[i].algo == Algo::General => vec![*a, *b],
+                _ => vec![],
+            };
+            for c in reads {
+                nodes[c].keeps_vals = true;
+            }
+            if matches!(nodes[i].algo, Algo::General) || matches!(nodes[i].op, Op::And(_) | Op::Or(_) | Op::Implies(..))
+            {
+                nodes[i].keeps_vals = true;
+            }
+        }
+        if !single {
+            nodes.last_mut().expect("a formula has a root").keeps_vals = true;
+        }
+        let mut e = Engine {
+            nodes,
+            times: Ring::default(),
+            base: 0,
+            next: 0,
+            start: 0,
+            emit: 0,
+            signal: !single,
+            closed: false,
+        };
+        e.resize(RING_MIN);
+        e
+    }
+
+    fn resize(&mut self, cap: usize) {
+        let (lo, hi) = (self.base, self.next);
+        self.times.resize(cap, lo, hi);
+        for n in &mut self.nodes {
+            if n.keeps_vals && !n.single {
+                n.vals.resize(cap, lo, hi);
+            }
+            if matches!(n.op, Op::And(_) | Op::Or(_) | Op::Implies(..)) && !n.single {
+                n.counts.resize(cap, lo, hi);
+            }
+        }
     }
 
     /// Forgets everything; the next observation is position `start`.
     pub(crate) fn reset(&mut self, start: usize) {
         for n in &mut self.nodes {
-            n.vals.clear();
             n.single_val = Running;
             n.events.clear();
             n.pending = start;
             n.q1.clear();
             n.q2.clear();
+            n.single_count = 0;
         }
-        self.times.clear();
         self.base = start;
         self.next = start;
         self.start = start;
@@ -168,22 +311,52 @@ impl Engine {
     #[inline]
     pub(crate) fn root_value(&self) -> Ternary {
         let root = self.nodes.last().expect("a formula has a root");
-        if self.next == self.start { Running } else { root.value_at(self.start, self.base, self.start) }
+        if self.next == self.start { Running } else { root.value_at(self.start, self.start) }
     }
 
-    /// Number of retained observations (for memory measurements).
+    /// Number of observations held (for memory measurements).
     pub(crate) fn retained(&self) -> usize {
-        self.times.len()
+        self.next - self.base
     }
 
     /// Processes observation `self.next` at time `t` with the propositions'
     /// values. The caller has checked the time stamp.
+    #[inline]
     pub(crate) fn step(&mut self, t: f64, valuation: &[bool]) {
         debug_assert!(!self.closed);
-        self.times.push_back(t);
+        if self.next - self.base >= self.times.buf.len() {
+            self.make_room();
+        }
+        self.times.set(self.next, t);
         self.next += 1;
         self.run(false, valuation);
-        self.prune();
+    }
+
+    /// Forgets the positions every node has decided; grows the rings if the
+    /// live span still fills more than half of them.
+    #[cold]
+    fn make_room(&mut self) {
+        let mut keep = if self.signal { self.emit } else { self.next };
+        for n in &self.nodes {
+            // Positions a node may still read: from its first undecided one
+            // (operators read times and their own values from there, and
+            // general operators their operands' values too).
+            if !n.single && (n.keeps_vals || n.algo == Algo::Fast) {
+                keep = keep.min(n.pending);
+            }
+        }
+        // A single root needs the start position until it decides.
+        let root = self.nodes.last().expect("a formula has a root");
+        if root.single && root.single_val == Running {
+            keep = keep.min(self.start);
+        }
+        // Keep the last observation: closing and new windows read it.
+        keep = keep.min(self.next.saturating_sub(1)).max(self.base);
+        self.base = keep;
+        let cap = self.times.buf.len();
+        if 2 * (self.next - self.base + 1) > cap {
+            self.resize(2 * cap);
+        }
     }
 
     /// Decides every position as if no observation followed (`open` false).
@@ -199,194 +372,212 @@ impl Engine {
 
     /// Signal mode: appends to `out` the root values decided, in position
     /// order, since the last call; returns the position of the first one.
+    #[inline]
     pub(crate) fn drain_in_order(&mut self, out: &mut Vec<Ternary>) -> usize {
         let first = self.emit;
         let root = self.nodes.last().expect("a formula has a root");
-        while self.emit < self.next {
-            let v = root.vals[self.emit - self.base];
-            if v == Running {
-                break;
+        if root.ordered {
+            // Ordered roots decide consecutive positions from `emit` on.
+            out.extend(root.events.iter().map(|&(_, v)| v));
+            self.emit += root.events.len();
+        } else {
+            while self.emit < self.next {
+                let v = root.vals.get(self.emit);
+                if v == Running {
+                    break;
+                }
+                out.push(v);
+                self.emit += 1;
             }
-            out.push(v);
-            self.emit += 1;
         }
         first
     }
 
     fn run(&mut self, closing: bool, valuation: &[bool]) {
-        let ctx = Ctx { times: &self.times, base: self.base, next: self.next, start: self.start, closing, valuation };
+        let ctx = Ctx { times: &self.times, next: self.next, start: self.start, closing, valuation };
         for i in 0..self.nodes.len() {
             let (done, rest) = self.nodes.split_at_mut(i);
             let node = &mut rest[0];
             node.events.clear();
             match node.algo {
+                Algo::Immediate => immediate(node, &ctx),
                 Algo::Pointwise => pointwise(node, done, &ctx),
                 Algo::Fast => match node.op {
-                    Op::Eventually(iv, c) => window_fast(node, &done[c], iv, Success, &ctx),
-                    Op::Always(iv, c) => window_fast(node, &done[c], iv, Failure, &ctx),
-                    Op::Until(iv, l, r) => until_fast(node, &done[l], &done[r], iv, &ctx),
+                    Op::Eventually(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Success, &ctx),
+                    Op::Always(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Failure, &ctx),
+                    Op::EventuallyOf(iv, ref e) | Op::AlwaysOf(iv, ref e) => {
+                        let hit = if matches!(node.op, Op::EventuallyOf(..)) { Success } else { Failure };
+                        let k = ctx.last();
+                        let now;
+                        let events: &[(usize, Ternary)] = if closing {
+                            &[]
+                        } else {
+                            now = [(k, Ternary::from_bool(e.eval(ctx.valuation)))];
+                            &now
+                        };
+                        window_fast(node, events, ctx.next, iv, hit, &ctx)
+                    }
+                    Op::UntilOf(iv, ref l, ref r) => {
+                        let now = (!closing).then(|| (l.eval(ctx.valuation), r.eval(ctx.valuation)));
+                        until_fast(node, now, iv, &ctx)
+                    }
                     _ => unreachable!("only temporal nodes are fast"),
                 },
                 Algo::General => general(node, done, &ctx),
             }
         }
     }
-
-    fn prune(&mut self) {
-        let mut keep = if self.signal { self.emit } else { self.next };
-        for n in &self.nodes {
-            if !n.single {
-                keep = keep.min(n.pending);
-            }
-        }
-        // A single root needs the start position until it decides.
-        let root = self.nodes.last().expect("a formula has a root");
-        if root.single && root.single_val == Running {
-            keep = keep.min(self.start);
-        }
-        // Keep the last observation: closing and new windows start from it.
-        keep = keep.min(self.next - 1);
-        if keep > self.base {
-            let drop = keep - self.base;
-            self.times.drain(..drop);
-            for n in &mut self.nodes {
-                if !n.single {
-                    n.vals.drain(..drop);
-                }
-            }
-            self.base = keep;
-        }
-    }
 }
 
 fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &mut Vec<ENode>) -> usize {
-    // Children of temporal operators run in full mode; children of pointwise
-    // operators inherit the mode.
-    let temporal = matches!(f, Formula::Eventually(..) | Formula::Always(..) | Formula::Until(..));
-    let child_single = single && !temporal;
-    let kids = |g: &Formula, out: &mut Vec<ENode>| compile(g, prop_index, child_single, out);
-    let op = match f {
-        Formula::True => Op::Const(Success),
-        Formula::False => Op::Const(Failure),
-        Formula::Prop(p) => Op::Prop(prop_index(p)),
-        Formula::Not(g) => Op::Not(kids(g, out)),
-        Formula::And(gs) => Op::And(gs.iter().map(|g| kids(g, out)).collect()),
-        Formula::Or(gs) => Op::Or(gs.iter().map(|g| kids(g, out)).collect()),
-        Formula::Implies(a, b) => {
-            let a = kids(a, out);
-            Op::Implies(a, kids(b, out))
-        }
-        Formula::Eventually(iv, g) => Op::Eventually(*iv, kids(g, out)),
-        Formula::Always(iv, g) => Op::Always(*iv, kids(g, out)),
-        Formula::Until(iv, a, b) => {
-            let a = kids(a, out);
-            Op::Until(*iv, a, kids(b, out))
-        }
-    };
-    let immediate = f.is_propositional();
-    let (algo, ordered) = match &op {
-        Op::Eventually(_, c) | Op::Always(_, c) if out[*c].ordered => (Algo::Fast, true),
-        Op::Until(_, a, b) if out[*a].algo == Algo::Pointwise && out[*b].algo == Algo::Pointwise => {
-            if f.children().iter().all(|g| g.is_propositional()) { (Algo::Fast, true) } else { (Algo::General, false) }
-        }
-        Op::Eventually(..) | Op::Always(..) | Op::Until(..) => (Algo::General, false),
-        Op::Not(c) => (Algo::Pointwise, out[*c].ordered),
-        _ => (Algo::Pointwise, immediate),
+    let (op, algo, ordered) = if f.is_propositional() {
+        (Op::Immediate(PropExpr::compile(f, prop_index)), Algo::Immediate, true)
+    } else {
+        // Operands of temporal operators run in full mode; operands of
+        // pointwise operators inherit the mode.
+        let temporal = matches!(f, Formula::Eventually(..) | Formula::Always(..) | Formula::Until(..));
+        let child_single = single && !temporal;
+        let kids = |g: &Formula, out: &mut Vec<ENode>| compile(g, prop_index, child_single, out);
+        let expr = |g: &Formula| PropExpr::compile(g, prop_index);
+        let op = match f {
+            Formula::Eventually(iv, g) if g.is_propositional() => Op::EventuallyOf(*iv, expr(g)),
+            Formula::Always(iv, g) if g.is_propositional() => Op::AlwaysOf(*iv, expr(g)),
+            Formula::Until(iv, a, b) if a.is_propositional() && b.is_propositional() => {
+                Op::UntilOf(*iv, expr(a), expr(b))
+            }
+            Formula::Not(g) => Op::Not(kids(g, out)),
+            Formula::And(gs) => Op::And(gs.iter().map(|g| kids(g, out)).collect()),
+            Formula::Or(gs) => Op::Or(gs.iter().map(|g| kids(g, out)).collect()),
+            Formula::Implies(a, b) => {
+                let a = kids(a, out);
+                Op::Implies(a, kids(b, out))
+            }
+            Formula::Eventually(iv, g) => Op::Eventually(*iv, kids(g, out)),
+            Formula::Always(iv, g) => Op::Always(*iv, kids(g, out)),
+            Formula::Until(iv, a, b) => {
+                let a = kids(a, out);
+                Op::Until(*iv, a, kids(b, out))
+            }
+            _ => unreachable!("atoms are propositional"),
+        };
+        let (algo, ordered) = match &op {
+            Op::EventuallyOf(..) | Op::AlwaysOf(..) | Op::UntilOf(..) => (Algo::Fast, true),
+            Op::Eventually(_, c) | Op::Always(_, c) if out[*c].ordered => (Algo::Fast, true),
+            Op::Eventually(..) | Op::Always(..) | Op::Until(..) => (Algo::General, false),
+            Op::Not(c) => (Algo::Pointwise, out[*c].ordered),
+            _ => (Algo::Pointwise, false),
+        };
+        (op, algo, ordered)
     };
     out.push(ENode {
         op,
         algo,
         ordered,
         single,
-        vals: VecDeque::new(),
+        keeps_vals: false,
+        vals: Ring::default(),
         single_val: Running,
         events: Vec::new(),
         pending: 0,
         q1: VecDeque::new(),
         q2: VecDeque::new(),
+        counts: Ring::default(),
+        single_count: 0,
     });
     out.len() - 1
 }
 
-/// The value of a pointwise operator at `l` from its children's values.
+/// A propositional subformula: decided at every new position.
 #[inline]
-fn combine(op: &Op, done: &[ENode], l: usize, ctx: &Ctx<'_>) -> Ternary {
-    let v = |c: usize| done[c].value_at(l, ctx.base, ctx.start);
-    match op {
-        Op::Const(c) => *c,
-        Op::Prop(p) => Ternary::from_bool(ctx.valuation[*p]),
-        Op::Not(c) => !v(*c),
-        Op::And(cs) => {
-            let mut acc = Success;
-            for &c in cs {
-                acc = acc.and(v(c));
-                if acc == Failure {
-                    break;
-                }
-            }
-            acc
-        }
-        Op::Or(cs) => {
-            let mut acc = Failure;
-            for &c in cs {
-                acc = acc.or(v(c));
-                if acc == Success {
-                    break;
-                }
-            }
-            acc
-        }
-        Op::Implies(a, b) => v(*a).implies(v(*b)),
-        _ => unreachable!("temporal operators are not pointwise"),
+fn immediate(node: &mut ENode, ctx: &Ctx<'_>) {
+    let k = ctx.last();
+    if ctx.closing || (node.single && k != ctx.start) {
+        return;
     }
+    let Op::Immediate(e) = &node.op else { unreachable!() };
+    let v = Ternary::from_bool(e.eval(ctx.valuation));
+    node.set(k, v);
+    node.pending = ctx.next;
 }
 
-fn children_of(op: &Op) -> &[usize] {
-    match op {
-        Op::Const(_) | Op::Prop(_) => &[],
-        Op::Not(c) | Op::Eventually(_, c) | Op::Always(_, c) => std::slice::from_ref(c),
-        Op::And(cs) | Op::Or(cs) => cs,
-        Op::Implies(..) | Op::Until(..) => unreachable!("handled by the caller"),
-    }
-}
-
+/// Pointwise operators, driven by their children's events: every child
+/// decides each position once, so a conjunction is `Failure` at the first
+/// failing child and `Success` when the count of succeeding children reaches
+/// their number (dually for disjunction and implication). O(1) per event.
 fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
     let k = ctx.last();
-    if !ctx.closing && (!node.single || k == ctx.start) {
-        // The new position: all children have processed it already.
-        if !node.single {
-            node.vals.push_back(Running);
-        }
-        let v = combine(&node.op, done, k, ctx);
-        if v != Running {
-            node.set(k, v, ctx.base);
+    let new = !ctx.closing && (!node.single || k == ctx.start);
+    if new {
+        node.open_position(k);
+        if node.single {
+            node.single_count = 0;
+        } else if matches!(node.op, Op::And(_) | Op::Or(_) | Op::Implies(..)) {
+            node.counts.set(k, 0);
         }
     }
-    // Earlier positions that a child decided just now.
-    let visit = |c: usize, node: &mut ENode| {
-        for &(l, _) in &done[c].events {
-            if (l == k && !ctx.closing) || node.value_at(l, ctx.base, ctx.start) != Running {
-                continue;
-            }
-            let v = combine(&node.op, done, l, ctx);
-            if v != Running {
-                node.set(l, v, ctx.base);
-            }
-        }
-    };
     match node.op {
-        Op::Implies(a, b) => {
-            visit(a, node);
-            visit(b, node);
-        }
-        _ => {
-            for i in 0..children_of(&node.op).len() {
-                let c = children_of(&node.op)[i];
-                visit(c, node);
+        Op::Not(c) => {
+            for &(l, v) in &done[c].events {
+                node.set(l, !v);
             }
         }
+        Op::And(ref cs) | Op::Or(ref cs) => {
+            let (absorbing, other) = if matches!(node.op, Op::And(_)) { (Failure, Success) } else { (Success, Failure) };
+            let n = cs.len() as u32;
+            if n == 0 {
+                if new {
+                    node.set(k, other);
+                }
+            } else {
+                for i in 0..cs.len() {
+                    let c = match &node.op {
+                        Op::And(cs) | Op::Or(cs) => cs[i],
+                        _ => unreachable!(),
+                    };
+                    for &(l, v) in &done[c].events {
+                        count_event(node, l, v == absorbing, absorbing, other, n);
+                    }
+                }
+            }
+        }
+        Op::Implies(a, b) => {
+            // a -> b is !a || b.
+            for &(l, v) in &done[a].events {
+                count_event(node, l, v == Failure, Success, Failure, 2);
+            }
+            for &(l, v) in &done[b].events {
+                count_event(node, l, v == Success, Success, Failure, 2);
+            }
+        }
+        _ => unreachable!("not a pointwise operator"),
     }
     advance_pending(node, ctx);
+}
+
+/// One child decided position `l`: `absorbs` if its value decides the
+/// operator (`absorbing`); otherwise it counts towards `other`, reached when
+/// all `n` children agree.
+#[inline]
+fn count_event(node: &mut ENode, l: usize, absorbs: bool, absorbing: Ternary, other: Ternary, n: u32) {
+    let decided = if node.single { node.single_val != Running } else { node.vals.get(l) != Running };
+    if decided {
+        return;
+    }
+    if absorbs {
+        node.set(l, absorbing);
+        return;
+    }
+    let c = if node.single {
+        node.single_count += 1;
+        node.single_count
+    } else {
+        let c = node.counts.get(l) + 1;
+        node.counts.set(l, c);
+        c
+    };
+    if c == n {
+        node.set(l, other);
+    }
 }
 
 fn advance_pending(node: &mut ENode, ctx: &Ctx<'_>) {
@@ -396,8 +587,12 @@ fn advance_pending(node: &mut ENode, ctx: &Ctx<'_>) {
         }
         return;
     }
-    while node.pending < ctx.next && node.vals[node.pending - ctx.base] != Running {
-        node.pending += 1;
+    if node.keeps_vals {
+        while node.pending < ctx.next && node.vals.get(node.pending) != Running {
+            node.pending += 1;
+        }
+    } else if node.ordered {
+        node.pending += node.events.len();
     }
 }
 
@@ -405,20 +600,26 @@ fn advance_pending(node: &mut ENode, ctx: &Ctx<'_>) {
 /// ordered child: position `i` takes the value `hit` at the first child `hit`
 /// in its window, and the other value once the window is closed and covered
 /// by the child's decided prefix.
-fn window_fast(node: &mut ENode, child: &ENode, iv: Interval, hit: Ternary, ctx: &Ctx<'_>) {
+#[inline]
+fn window_fast(
+    node: &mut ENode,
+    child_events: &[(usize, Ternary)],
+    frontier: usize,
+    iv: Interval,
+    hit: Ternary,
+    ctx: &Ctx<'_>,
+) {
     let (a, b) = (iv.lo(), iv.hi());
-    if !ctx.closing && !node.single {
-        node.vals.push_back(Running);
+    let k = ctx.last();
+    if !ctx.closing {
+        node.open_position(k);
     }
-    for &(l, v) in &child.events {
+    for &(l, v) in child_events {
         if v == hit {
             node.q1.push_back(l);
         }
     }
-    let k = ctx.last();
     let tk = ctx.t(k);
-    let frontier = child.pending;
-    let covered_beyond = |ti: f64| frontier >= ctx.next || diff_gt(ctx.t(frontier), ti, b);
     let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
     while node.pending < end {
         let i = node.pending;
@@ -430,35 +631,33 @@ fn window_fast(node: &mut ENode, child: &ENode, iv: Interval, hit: Ternary, ctx:
                 break;
             }
         }
-        if let Some(&l) = node.q1.front() {
-            if diff_le(ctx.t(l), ti, b) {
-                node.set(i, hit, ctx.base);
-                node.pending += 1;
-                continue;
+        let decided = match node.q1.front() {
+            Some(&l) if diff_le(ctx.t(l), ti, b) => hit,
+            // Closed, and every child position of the window is decided.
+            _ if (ctx.closing || diff_ge(tk, ti, b)) && (frontier >= ctx.next || diff_gt(ctx.t(frontier), ti, b)) => {
+                !hit
             }
-        }
-        if (ctx.closing || diff_ge(tk, ti, b)) && covered_beyond(ti) {
-            node.set(i, !hit, ctx.base);
-            node.pending += 1;
-            continue;
-        }
-        break;
+            _ => break,
+        };
+        node.set(i, decided);
+        node.pending += 1;
     }
 }
 
-/// `phi until[a, b] psi` with propositional operands.
-fn until_fast(node: &mut ENode, phi: &ENode, psi: &ENode, iv: Interval, ctx: &Ctx<'_>) {
+/// `phi until[a, b] psi` with propositional operands (`now`: their values at
+/// the new position, `None` when closing): position `i` succeeds at the first
+/// `psi` in its window not after the first failure of `phi` from `i` on, and
+/// fails at that failure or when the window closes.
+#[inline]
+fn until_fast(node: &mut ENode, now: Option<(bool, bool)>, iv: Interval, ctx: &Ctx<'_>) {
     let (a, b) = (iv.lo(), iv.hi());
     let k = ctx.last();
-    if !ctx.closing {
-        if !node.single {
-            node.vals.push_back(Running);
-        }
-        // Operands are immediate: their value at k is known now.
-        if psi.value_at(k, ctx.base, ctx.start) == Success {
+    if let Some((phi, psi)) = now {
+        node.open_position(k);
+        if psi {
             node.q1.push_back(k);
         }
-        if phi.value_at(k, ctx.base, ctx.start) == Failure {
+        if !phi {
             node.q2.push_back(k);
         }
     }
@@ -485,45 +684,45 @@ fn until_fast(node: &mut ENode, phi: &ENode, psi: &ENode, iv: Interval, ctx: &Ct
             _ if ctx.closing || diff_ge(tk, ti, b) => Failure,
             _ => break,
         };
-        node.set(i, decided, ctx.base);
+        node.set(i, decided);
         node.pending += 1;
     }
 }
 
 /// Any temporal operator over any operands, straight from the definition.
 fn general(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
-    if !ctx.closing && !node.single {
-        node.vals.push_back(Running);
+    if !ctx.closing {
+        node.open_position(ctx.last());
     }
     let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
     for i in node.pending..end {
-        if node.value_at(i, ctx.base, ctx.start) != Running {
+        if node.value_at(i, ctx.start) != Running {
             continue;
         }
         let v = evaluate_at(&node.op, done, i, ctx);
         if v != Running {
-            node.set(i, v, ctx.base);
+            node.set(i, v);
         }
     }
     advance_pending(node, ctx);
 }
 
-/// `V(op, i)` on the current prefix, from the children's current values.
+/// `V(op, i)` on the current prefix, from the operands' current values.
 fn evaluate_at(op: &Op, done: &[ENode], i: usize, ctx: &Ctx<'_>) -> Ternary {
     let ti = ctx.t(i);
     let k = ctx.last();
-    let v = |c: usize, l: usize| done[c].value_at(l, ctx.base, ctx.start);
-    let (iv, open) = match op {
-        Op::Eventually(iv, _) | Op::Always(iv, _) | Op::Until(iv, ..) => {
-            (*iv, !ctx.closing && diff_lt(ctx.t(k), ti, iv.hi()))
-        }
+    let v = |c: usize, l: usize| done[c].value_at(l, ctx.start);
+    let iv = match op {
+        Op::Eventually(iv, _) | Op::Always(iv, _) | Op::Until(iv, ..) => *iv,
         _ => unreachable!("only temporal operators are general"),
     };
     let (a, b) = (iv.lo(), iv.hi());
+    let open = !ctx.closing && diff_lt(ctx.t(k), ti, b);
     match *op {
         Op::Eventually(_, c) | Op::Always(_, c) => {
             let ev = matches!(op, Op::Eventually(..));
-            let mut acc = if ev { Failure } else { Success };
+            let (unit, absorbing) = if ev { (Failure, Success) } else { (Success, Failure) };
+            let mut acc = unit;
             for l in i..=k {
                 let tl = ctx.t(l);
                 if diff_gt(tl, ti, b) {
@@ -533,7 +732,7 @@ fn evaluate_at(op: &Op, done: &[ENode], i: usize, ctx: &Ctx<'_>) -> Ternary {
                     continue;
                 }
                 acc = if ev { acc.or(v(c, l)) } else { acc.and(v(c, l)) };
-                if acc == Success && ev || acc == Failure && !ev {
+                if acc == absorbing {
                     return acc;
                 }
             }
