@@ -18,6 +18,7 @@
 //! * [`props`]: how propositions are computed from the user's state.
 //! * [`monitor`]: the tree monitor ([`Monitor`]) and the signal monitor of one
 //!   formula ([`SignalMonitor`]).
+//! * [`offline`]: the same semantics computed over a whole trace at once.
 //! * [`trace`]: observations and the errors of bad input.
 //!
 //! ## Example
@@ -55,6 +56,7 @@
 
 pub mod formula;
 pub mod monitor;
+pub mod offline;
 pub mod props;
 pub mod ternary;
 pub mod time;

@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use super::engine::Engine;
+use crate::offline::Table;
 use super::{NodeStatus, Verdict};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_le};
@@ -32,15 +33,24 @@ enum Mode {
     Close,
 }
 
+/// How a leaf is evaluated.
+#[derive(Clone, Debug)]
+enum Leaf {
+    /// Online: an engine compiled once and reset on every start.
+    Online(Engine),
+    /// Offline: the formula's (value, decision position) at every position
+    /// of the whole trace, and the current start.
+    Table(Arc<Table>, usize),
+}
+
 /// Executes a tree over a trace of valuations (one `bool` per proposition of
 /// [`Tree::props`]).
 #[derive(Clone, Debug)]
 pub(crate) struct Executor {
     tree: Arc<Tree>,
     nodes: Vec<NodeState>,
-    /// Leaf engines (Action and Condition nodes), compiled once and reset on
-    /// every start.
-    engines: Vec<Option<Engine>>,
+    /// How leaves (Action and Condition nodes) are evaluated.
+    leaves: Vec<Option<Leaf>>,
     next: usize,
     last_time: Option<f64>,
     valuation: Vec<bool>,
@@ -51,17 +61,28 @@ pub(crate) struct Executor {
 impl Executor {
     pub(crate) fn new(tree: Arc<Tree>) -> Executor {
         let index = |p: &str| tree.prop_index(p).expect("a tree lists all its propositions");
-        let engines = tree
+        let leaves = tree
             .iter()
             .map(|(_, n)| match n.kind() {
-                NodeKind::Action(f) | NodeKind::Condition(f) => Some(Engine::new(f, &index, true)),
+                NodeKind::Action(f) | NodeKind::Condition(f) => Some(Leaf::Online(Engine::new(f, &index, true))),
                 _ => None,
             })
             .collect();
+        Executor::with_leaves(tree, leaves)
+    }
+
+    /// An executor whose leaves look their decisions up in tables computed
+    /// over the whole trace (one per leaf, `None` for inner nodes).
+    pub(crate) fn with_tables(tree: Arc<Tree>, tables: Vec<Option<Arc<Table>>>) -> Executor {
+        let leaves = tables.into_iter().map(|t| t.map(|t| Leaf::Table(t, 0))).collect();
+        Executor::with_leaves(tree, leaves)
+    }
+
+    fn with_leaves(tree: Arc<Tree>, leaves: Vec<Option<Leaf>>) -> Executor {
         let idle = NodeState { status: NodeStatus::Idle, counter: 0, succ: 0, fail: 0, start_time: 0.0 };
         Executor {
             nodes: vec![idle; tree.len()],
-            engines,
+            leaves,
             next: 0,
             last_time: None,
             valuation: vec![false; tree.props().len()],
@@ -163,9 +184,11 @@ impl Executor {
         let tree = Arc::clone(&self.tree);
         let node = tree.node(id);
         match node.kind() {
-            NodeKind::Action(_) | NodeKind::Condition(_) => {
-                self.engines[id.index()].as_mut().expect("leaves have engines").reset(k)
-            }
+            NodeKind::Action(_) | NodeKind::Condition(_) => match self.leaves[id.index()].as_mut() {
+                Some(Leaf::Online(engine)) => engine.reset(k),
+                Some(Leaf::Table(_, start)) => *start = k,
+                None => unreachable!("leaves have evaluators"),
+            },
             NodeKind::Sequence | NodeKind::Selector => self.start(node.children()[0], k),
             NodeKind::Parallel { .. } => {
                 for &c in node.children() {
@@ -207,12 +230,20 @@ impl Executor {
         let node = tree.node(id);
         match *node.kind() {
             NodeKind::Action(_) | NodeKind::Condition(_) => {
-                let engine = self.engines[id.index()].as_mut().expect("leaves have engines");
-                match mode {
-                    Mode::Process => engine.step(self.last_time.expect("observed"), &self.valuation),
-                    Mode::Close => engine.close(),
-                }
-                match engine.root_value() {
+                let value = match self.leaves[id.index()].as_mut().expect("leaves have evaluators") {
+                    Leaf::Online(engine) => {
+                        match mode {
+                            Mode::Process => engine.step(self.last_time.expect("observed"), &self.valuation),
+                            Mode::Close => engine.close(),
+                        }
+                        engine.root_value()
+                    }
+                    Leaf::Table(table, start) => {
+                        let (v, d) = table[*start];
+                        if d == k || mode == Mode::Close { v } else { Running }
+                    }
+                };
+                match value {
                     Running => None,
                     v => self.decide(id, v, k),
                 }

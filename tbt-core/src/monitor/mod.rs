@@ -18,7 +18,7 @@ use crate::trace::{ObservationError, check_time};
 use crate::tree::{NodeId, Tree};
 
 pub(crate) use engine::Engine;
-use executor::Executor;
+pub(crate) use executor::Executor;
 
 /// The root's verdict: its value, and the position where it was decided.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
