@@ -34,8 +34,6 @@
 //! only the observations inside the formula's horizon (at most twice that,
 //! because the rings grow by doubling).
 
-use std::collections::VecDeque;
-
 use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_ge, diff_gt, diff_le, diff_lt};
@@ -66,8 +64,15 @@ impl PropExpr {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn eval(&self, v: &[bool]) -> bool {
+        if let PropExpr::Prop(p) = self {
+            return v[*p];
+        }
+        self.eval_compound(v)
+    }
+
+    fn eval_compound(&self, v: &[bool]) -> bool {
         match self {
             PropExpr::Prop(p) => v[*p],
             PropExpr::Const(b) => *b,
@@ -138,6 +143,40 @@ impl<T: Copy + Default> Ring<T> {
     }
 }
 
+/// A FIFO of positions: a vector read from `head` on, emptied when drained
+/// (cheaper than a ring for the short queues of witnesses).
+#[derive(Clone, Debug, Default)]
+struct Queue {
+    items: Vec<usize>,
+    head: usize,
+}
+
+impl Queue {
+    #[inline]
+    fn push_back(&mut self, l: usize) {
+        self.items.push(l);
+    }
+    #[inline]
+    fn front(&self) -> Option<usize> {
+        self.items.get(self.head).copied()
+    }
+    #[inline]
+    fn pop_front(&mut self) {
+        self.head += 1;
+        if self.head == self.items.len() {
+            self.items.clear();
+            self.head = 0;
+        } else if self.head >= 1024 && 2 * self.head >= self.items.len() {
+            self.items.drain(..self.head);
+            self.head = 0;
+        }
+    }
+    fn clear(&mut self) {
+        self.items.clear();
+        self.head = 0;
+    }
+}
+
 #[derive(Clone, Debug)]
 struct ENode {
     op: Op,
@@ -156,9 +195,9 @@ struct ENode {
     pending: usize,
     /// Witness positions (eventually: child successes; always: child
     /// failures; until: right-operand successes).
-    q1: VecDeque<usize>,
+    q1: Queue,
     /// Until: left-operand failures.
-    q2: VecDeque<usize>,
+    q2: Queue,
     /// Conjunction, disjunction, implication: children agreeing on the
     /// non-absorbing value, by position (full mode) …
     counts: Ring<u32>,
@@ -169,14 +208,10 @@ struct ENode {
 impl ENode {
     #[inline]
     fn value_at(&self, l: usize, start: usize) -> Ternary {
-        if self.single {
-            if l == start { self.single_val } else { Running }
-        } else {
-            self.vals.get(l)
-        }
+        if self.single { if l == start { self.single_val } else { Running } } else { self.vals.get(l) }
     }
 
-    #[inline]
+    #[inline(always)]
     fn set(&mut self, l: usize, v: Ternary) {
         if self.single {
             self.single_val = v;
@@ -405,17 +440,17 @@ impl Engine {
                 Algo::Fast => match node.op {
                     Op::Eventually(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Success, &ctx),
                     Op::Always(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Failure, &ctx),
-                    Op::EventuallyOf(iv, ref e) | Op::AlwaysOf(iv, ref e) => {
-                        let hit = if matches!(node.op, Op::EventuallyOf(..)) { Success } else { Failure };
-                        let k = ctx.last();
-                        let now;
-                        let events: &[(usize, Ternary)] = if closing {
-                            &[]
-                        } else {
-                            now = [(k, Ternary::from_bool(e.eval(ctx.valuation)))];
-                            &now
-                        };
-                        window_fast(node, events, ctx.next, iv, hit, &ctx)
+                    Op::EventuallyOf(iv, ref e) => {
+                        if !closing && e.eval(ctx.valuation) {
+                            node.q1.push_back(ctx.last());
+                        }
+                        window_fast(node, &[], ctx.next, iv, Success, &ctx)
+                    }
+                    Op::AlwaysOf(iv, ref e) => {
+                        if !closing && !e.eval(ctx.valuation) {
+                            node.q1.push_back(ctx.last());
+                        }
+                        window_fast(node, &[], ctx.next, iv, Failure, &ctx)
                     }
                     Op::UntilOf(iv, ref l, ref r) => {
                         let now = (!closing).then(|| (l.eval(ctx.valuation), r.eval(ctx.valuation)));
@@ -479,8 +514,8 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
         single_val: Running,
         events: Vec::new(),
         pending: 0,
-        q1: VecDeque::new(),
-        q2: VecDeque::new(),
+        q1: Queue::default(),
+        q2: Queue::default(),
         counts: Ring::default(),
         single_count: 0,
     });
@@ -522,7 +557,8 @@ fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
             }
         }
         Op::And(ref cs) | Op::Or(ref cs) => {
-            let (absorbing, other) = if matches!(node.op, Op::And(_)) { (Failure, Success) } else { (Success, Failure) };
+            let (absorbing, other) =
+                if matches!(node.op, Op::And(_)) { (Failure, Success) } else { (Success, Failure) };
             let n = cs.len() as u32;
             if n == 0 {
                 if new {
@@ -599,8 +635,10 @@ fn advance_pending(node: &mut ENode, ctx: &Ctx<'_>) {
 /// `eventually` (`hit = Success`) or `always` (`hit = Failure`) over an
 /// ordered child: position `i` takes the value `hit` at the first child `hit`
 /// in its window, and the other value once the window is closed and covered
-/// by the child's decided prefix.
-#[inline]
+/// by the child's decided prefix (`frontier`: the child's first undecided
+/// position). A propositional operand has queued its witness already and
+/// passes no events.
+#[inline(always)]
 fn window_fast(
     node: &mut ENode,
     child_events: &[(usize, Ternary)],
@@ -624,15 +662,17 @@ fn window_fast(
     while node.pending < end {
         let i = node.pending;
         let ti = ctx.t(i);
-        while let Some(&l) = node.q1.front() {
-            if l < i || diff_lt(ctx.t(l), ti, a) {
+        // Drop witnesses before the window (they are before every later
+        // window too). With a = 0 the window starts at i itself.
+        while let Some(l) = node.q1.front() {
+            if l < i || (a > 0.0 && diff_lt(ctx.t(l), ti, a)) {
                 node.q1.pop_front();
             } else {
                 break;
             }
         }
         let decided = match node.q1.front() {
-            Some(&l) if diff_le(ctx.t(l), ti, b) => hit,
+            Some(l) if diff_le(ctx.t(l), ti, b) => hit,
             // Closed, and every child position of the window is decided.
             _ if (ctx.closing || diff_ge(tk, ti, b)) && (frontier >= ctx.next || diff_gt(ctx.t(frontier), ti, b)) => {
                 !hit
@@ -666,18 +706,18 @@ fn until_fast(node: &mut ENode, now: Option<(bool, bool)>, iv: Interval, ctx: &C
     while node.pending < end {
         let i = node.pending;
         let ti = ctx.t(i);
-        while node.q2.front().is_some_and(|&m| m < i) {
+        while node.q2.front().is_some_and(|m| m < i) {
             node.q2.pop_front();
         }
-        while let Some(&l) = node.q1.front() {
-            if l < i || diff_lt(ctx.t(l), ti, a) {
+        while let Some(l) = node.q1.front() {
+            if l < i || (a > 0.0 && diff_lt(ctx.t(l), ti, a)) {
                 node.q1.pop_front();
             } else {
                 break;
             }
         }
-        let fail = node.q2.front().copied();
-        let witness = node.q1.front().copied().filter(|&l| diff_le(ctx.t(l), ti, b));
+        let fail = node.q2.front();
+        let witness = node.q1.front().filter(|&l| diff_le(ctx.t(l), ti, b));
         let decided = match (witness, fail) {
             (Some(w), f) if f.is_none_or(|f| w <= f) => Success,
             (_, Some(_)) => Failure,

@@ -3,8 +3,8 @@
 use std::sync::Arc;
 
 use super::engine::Engine;
-use crate::offline::Table;
 use super::{NodeStatus, Verdict};
+use crate::offline::Table;
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_le};
 use crate::trace::{ObservationError, check_time};
@@ -48,6 +48,12 @@ enum Leaf {
 #[derive(Clone, Debug)]
 pub(crate) struct Executor {
     tree: Arc<Tree>,
+    state: State,
+}
+
+/// Everything that changes while running, apart from the tree it runs.
+#[derive(Clone, Debug)]
+struct State {
     nodes: Vec<NodeState>,
     /// How leaves (Action and Condition nodes) are evaluated.
     leaves: Vec<Option<Leaf>>,
@@ -80,7 +86,7 @@ impl Executor {
 
     fn with_leaves(tree: Arc<Tree>, leaves: Vec<Option<Leaf>>) -> Executor {
         let idle = NodeState { status: NodeStatus::Idle, counter: 0, succ: 0, fail: 0, start_time: 0.0 };
-        Executor {
+        let state = State {
             nodes: vec![idle; tree.len()],
             leaves,
             next: 0,
@@ -88,8 +94,8 @@ impl Executor {
             valuation: vec![false; tree.props().len()],
             verdict: Verdict::RUNNING,
             finished: false,
-            tree,
-        }
+        };
+        Executor { tree, state }
     }
 
     pub(crate) fn tree(&self) -> &Arc<Tree> {
@@ -97,36 +103,47 @@ impl Executor {
     }
 
     pub(crate) fn verdict(&self) -> Verdict {
-        self.verdict
+        self.state.verdict
     }
 
     pub(crate) fn status(&self, id: NodeId) -> NodeStatus {
-        self.nodes[id.index()].status
+        self.state.nodes[id.index()].status
     }
 
     pub(crate) fn len(&self) -> usize {
-        self.next
+        self.state.next
     }
 
     pub(crate) fn is_finished(&self) -> bool {
-        self.finished
+        self.state.finished
     }
 
     pub(crate) fn last_time(&self) -> Option<f64> {
-        self.last_time
+        self.state.last_time
     }
 
     /// Checks an observation's time stamp without changing anything.
     pub(crate) fn check(&self, t: f64) -> Result<(), ObservationError> {
-        if self.finished {
-            return Err(ObservationError::Finished { position: self.next });
+        if self.state.finished {
+            return Err(ObservationError::Finished { position: self.state.next });
         }
-        check_time(self.next, t, self.last_time)
+        check_time(self.state.next, t, self.state.last_time)
     }
 
     /// Observation at time `t` with the given valuation (already checked).
     pub(crate) fn step_checked(&mut self, t: f64, valuation: &[bool]) -> Verdict {
         debug_assert!(self.check(t).is_ok());
+        self.state.step(&self.tree, t, valuation)
+    }
+
+    /// `finish()` (SEMANTICS.md 4.2).
+    pub(crate) fn finish(&mut self) -> Verdict {
+        self.state.finish(&self.tree)
+    }
+}
+
+impl State {
+    fn step(&mut self, tree: &Tree, t: f64, valuation: &[bool]) -> Verdict {
         let k = self.next;
         self.next += 1;
         self.last_time = Some(t);
@@ -134,8 +151,8 @@ impl Executor {
         self.valuation.extend_from_slice(valuation);
         let root = NodeId::ROOT;
         let r = match self.nodes[0].status {
-            NodeStatus::Idle => self.fresh(root, k, false),
-            NodeStatus::Running { .. } => self.run(root, k, Mode::Process),
+            NodeStatus::Idle => self.fresh(tree, root, k, false),
+            NodeStatus::Running { .. } => self.run(tree, root, k, Mode::Process),
             _ => None,
         };
         if let Some(v) = r {
@@ -144,8 +161,7 @@ impl Executor {
         self.verdict
     }
 
-    /// `finish()` (SEMANTICS.md 4.2).
-    pub(crate) fn finish(&mut self) -> Verdict {
+    fn finish(&mut self, tree: &Tree) -> Verdict {
         if self.finished {
             return self.verdict;
         }
@@ -155,7 +171,7 @@ impl Executor {
         }
         let n = self.next - 1;
         if let NodeStatus::Running { .. } = self.nodes[0].status {
-            let v = self.run(NodeId::ROOT, n, Mode::Close).expect("closing decides every node");
+            let v = self.run(tree, NodeId::ROOT, n, Mode::Close).expect("closing decides every node");
             self.verdict = Verdict { value: v, at: Some(n) };
         }
         self.verdict
@@ -167,13 +183,13 @@ impl Executor {
 
     /// Starts `id` at `k`, lets it process observation `k`, and closes it if
     /// `closing`.
-    fn fresh(&mut self, id: NodeId, k: usize, closing: bool) -> Option<Ternary> {
-        self.start(id, k);
-        let r = self.run(id, k, Mode::Process);
-        if r.is_none() && closing { self.run(id, k, Mode::Close) } else { r }
+    fn fresh(&mut self, tree: &Tree, id: NodeId, k: usize, closing: bool) -> Option<Ternary> {
+        self.start(tree, id, k);
+        let r = self.run(tree, id, k, Mode::Process);
+        if r.is_none() && closing { self.run(tree, id, k, Mode::Close) } else { r }
     }
 
-    fn start(&mut self, id: NodeId, k: usize) {
+    fn start(&mut self, tree: &Tree, id: NodeId, k: usize) {
         let t = self.time();
         let st = &mut self.nodes[id.index()];
         st.status = NodeStatus::Running { since: k };
@@ -181,7 +197,6 @@ impl Executor {
         st.succ = 0;
         st.fail = 0;
         st.start_time = t;
-        let tree = Arc::clone(&self.tree);
         let node = tree.node(id);
         match node.kind() {
             NodeKind::Action(_) | NodeKind::Condition(_) => match self.leaves[id.index()].as_mut() {
@@ -189,21 +204,21 @@ impl Executor {
                 Some(Leaf::Table(_, start)) => *start = k,
                 None => unreachable!("leaves have evaluators"),
             },
-            NodeKind::Sequence | NodeKind::Selector => self.start(node.children()[0], k),
+            NodeKind::Sequence | NodeKind::Selector => self.start(tree, node.children()[0], k),
             NodeKind::Parallel { .. } => {
                 for &c in node.children() {
-                    self.start(c, k);
+                    self.start(tree, c, k);
                 }
             }
             NodeKind::Not | NodeKind::Timeout(_) | NodeKind::Retry(_) | NodeKind::Repeat(_) => {
-                self.start(node.children()[0], k)
+                self.start(tree, node.children()[0], k)
             }
         }
     }
 
     /// Decides `id` with `v` at `k` and halts its running descendants.
-    fn decide(&mut self, id: NodeId, v: Ternary, k: usize) -> Option<Ternary> {
-        let end = self.tree.node(id).subtree_end().index();
+    fn decide(&mut self, tree: &Tree, id: NodeId, v: Ternary, k: usize) -> Option<Ternary> {
+        let end = tree.node(id).subtree_end().index();
         let st = &mut self.nodes[id.index()];
         let NodeStatus::Running { since } = st.status else { unreachable!("only running nodes decide") };
         st.status = NodeStatus::Done { value: v, start: since, at: k };
@@ -216,17 +231,16 @@ impl Executor {
     }
 
     /// Resets the subtree of `id` to idle (before a fresh attempt).
-    fn reset(&mut self, id: NodeId) {
-        let end = self.tree.node(id).subtree_end().index();
+    fn reset(&mut self, tree: &Tree, id: NodeId) {
+        let end = tree.node(id).subtree_end().index();
         for d in &mut self.nodes[id.index()..end] {
             d.status = NodeStatus::Idle;
         }
     }
 
     /// Advances the running node `id` at position `k`.
-    fn run(&mut self, id: NodeId, k: usize, mode: Mode) -> Option<Ternary> {
+    fn run(&mut self, tree: &Tree, id: NodeId, k: usize, mode: Mode) -> Option<Ternary> {
         let closing = mode == Mode::Close;
-        let tree = Arc::clone(&self.tree);
         let node = tree.node(id);
         match *node.kind() {
             NodeKind::Action(_) | NodeKind::Condition(_) => {
@@ -245,23 +259,23 @@ impl Executor {
                 };
                 match value {
                     Running => None,
-                    v => self.decide(id, v, k),
+                    v => self.decide(tree, id, v, k),
                 }
             }
             NodeKind::Sequence | NodeKind::Selector => {
                 let cont = if matches!(node.kind(), NodeKind::Sequence) { Success } else { Failure };
                 let children = node.children();
                 let mut cur = self.nodes[id.index()].counter as usize;
-                let mut r = self.run(children[cur], k, mode);
+                let mut r = self.run(tree, children[cur], k, mode);
                 loop {
                     match r {
                         None => return None,
                         Some(v) if v == cont && cur + 1 < children.len() => {
                             cur += 1;
                             self.nodes[id.index()].counter = cur as u64;
-                            r = self.fresh(children[cur], k, closing);
+                            r = self.fresh(tree, children[cur], k, closing);
                         }
-                        Some(v) => return self.decide(id, v, k),
+                        Some(v) => return self.decide(tree, id, v, k),
                     }
                 }
             }
@@ -271,7 +285,7 @@ impl Executor {
                     if !matches!(self.nodes[c.index()].status, NodeStatus::Running { .. }) {
                         continue;
                     }
-                    let r = self.run(c, k, mode);
+                    let r = self.run(tree, c, k, mode);
                     if decision.is_some() {
                         continue;
                     }
@@ -294,27 +308,27 @@ impl Executor {
                 }
                 debug_assert!(!closing || decision.is_some(), "a closed parallel decides");
                 match decision {
-                    Some(v) => self.decide(id, v, k),
+                    Some(v) => self.decide(tree, id, v, k),
                     None => None,
                 }
             }
             NodeKind::Not => {
-                let r = self.run(node.children()[0], k, mode)?;
-                self.decide(id, !r, k)
+                let r = self.run(tree, node.children()[0], k, mode)?;
+                self.decide(tree, id, !r, k)
             }
             NodeKind::Timeout(b) => {
-                let r = self.run(node.children()[0], k, mode);
+                let r = self.run(tree, node.children()[0], k, mode);
                 let (t, ts) = (self.time(), self.nodes[id.index()].start_time);
                 match r {
-                    Some(v) if diff_le(t, ts, b) => self.decide(id, v, k),
-                    _ if diff_gt(t, ts, b) => self.decide(id, Failure, k),
+                    Some(v) if diff_le(t, ts, b) => self.decide(tree, id, v, k),
+                    _ if diff_gt(t, ts, b) => self.decide(tree, id, Failure, k),
                     _ => None,
                 }
             }
             NodeKind::Retry(n) | NodeKind::Repeat(n) => {
                 let again = if matches!(node.kind(), NodeKind::Retry(_)) { Failure } else { Success };
                 let child = node.children()[0];
-                let mut r = self.run(child, k, mode);
+                let mut r = self.run(tree, child, k, mode);
                 loop {
                     match r {
                         None => return None,
@@ -327,12 +341,12 @@ impl Executor {
                             // `k`: the remaining attempts need not be run.
                             if st.counter >= n || attempt_started_here {
                                 st.counter = n;
-                                return self.decide(id, v, k);
+                                return self.decide(tree, id, v, k);
                             }
-                            self.reset(child);
-                            r = self.fresh(child, k, closing);
+                            self.reset(tree, child);
+                            r = self.fresh(tree, child, k, closing);
                         }
-                        Some(v) => return self.decide(id, v, k),
+                        Some(v) => return self.decide(tree, id, v, k),
                     }
                 }
             }
