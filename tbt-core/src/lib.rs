@@ -20,6 +20,8 @@
 //!   formula ([`SignalMonitor`]).
 //! * [`offline`]: the same semantics computed over a whole trace at once.
 //! * [`trace`]: observations and the errors of bad input.
+//! * [`automata`]: networks of timed automata built from a tree, and their
+//!   simulation over a trace.
 //!
 //! ## Example
 //!
@@ -54,6 +56,7 @@
 
 #![warn(missing_docs)]
 
+pub mod automata;
 pub mod formula;
 pub mod monitor;
 pub mod offline;

@@ -105,10 +105,7 @@ pub fn signal<'a, S: ?Sized + 'a>(
     let (times, vals) = collect(&names, props, trace)?;
     let index = |p: &str| names.iter().position(|n| n == p).expect("listed");
     let table = table(formula, &index, &times, &vals);
-    Ok(table
-        .into_iter()
-        .map(|(value, d)| Value { value, decided_at: (d != NEVER).then_some(d) })
-        .collect())
+    Ok(table.into_iter().map(|(value, d)| Value { value, decided_at: (d != NEVER).then_some(d) }).collect())
 }
 
 /// Runs `tree` over a whole trace: the verdict after every prefix and the

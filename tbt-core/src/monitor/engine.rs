@@ -13,11 +13,14 @@
 //!   decided at `l`.
 //! * **ordered**: decisions come in position order (the decision positions
 //!   `D(l)` are non-decreasing in `l`). Immediate nodes are ordered, and so are
-//!   `eventually`/`always` over an ordered child and `until` over immediate
-//!   operands: for those the engine uses sliding-window algorithms with
-//!   amortized O(1) work per observation (queues of witness positions, no
-//!   rescans of a window). That `D` is non-decreasing for them follows from
-//!   the windows `[t_i + a, t_i + b]` moving right as `i` grows.
+//!   `eventually`/`always` over a propositional operand, or over an ordered
+//!   operand with `a = 0`, and `until` over propositional operands: for those
+//!   the engine uses sliding-window algorithms with amortized O(1) work per
+//!   observation (queues of witness positions, no rescans of a window). That
+//!   `D` is non-decreasing for them follows from the windows
+//!   `[t_i + a, t_i + b]` moving right as `i` grows; with `a > 0` over a
+//!   temporal operand an *empty* window can close before an earlier,
+//!   non-empty one is decided, so that case is general.
 //! * **pointwise**: `!`, `&&`, `||`, `->` above temporal operators: O(1) per
 //!   child event (a count of agreeing children per position).
 //! * **general**: a temporal operator over operands whose decisions may come
@@ -193,6 +196,9 @@ struct ENode {
     events: Vec<(usize, Ternary)>,
     /// Every position below this one is decided.
     pending: usize,
+    /// Eventually/always over an ordered operand: the first position of the
+    /// window of `pending` (not before it; advanced lazily).
+    lo: usize,
     /// Witness positions (eventually: child successes; always: child
     /// failures; until: right-operand successes).
     q1: Queue,
@@ -331,6 +337,7 @@ impl Engine {
             n.single_val = Running;
             n.events.clear();
             n.pending = start;
+            n.lo = start;
             n.q1.clear();
             n.q2.clear();
             n.single_count = 0;
@@ -497,7 +504,10 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
         };
         let (algo, ordered) = match &op {
             Op::EventuallyOf(..) | Op::AlwaysOf(..) | Op::UntilOf(..) => (Algo::Fast, true),
-            Op::Eventually(_, c) | Op::Always(_, c) if out[*c].ordered => (Algo::Fast, true),
+            // Over an ordered (non-propositional) operand, decisions stay in
+            // order only if no window is empty, i.e. with a = 0: an empty
+            // window closes without waiting for the operand.
+            Op::Eventually(iv, c) | Op::Always(iv, c) if out[*c].ordered && iv.lo() == 0.0 => (Algo::Fast, true),
             Op::Eventually(..) | Op::Always(..) | Op::Until(..) => (Algo::General, false),
             Op::Not(c) => (Algo::Pointwise, out[*c].ordered),
             _ => (Algo::Pointwise, false),
@@ -514,6 +524,7 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
         single_val: Running,
         events: Vec::new(),
         pending: 0,
+        lo: 0,
         q1: Queue::default(),
         q2: Queue::default(),
         counts: Ring::default(),
@@ -673,9 +684,24 @@ fn window_fast(
         }
         let decided = match node.q1.front() {
             Some(l) if diff_le(ctx.t(l), ti, b) => hit,
-            // Closed, and every child position of the window is decided.
-            _ if (ctx.closing || diff_ge(tk, ti, b)) && (frontier >= ctx.next || diff_gt(ctx.t(frontier), ti, b)) => {
-                !hit
+            _ if ctx.closing || diff_ge(tk, ti, b) => {
+                // Closed: decided once no child position of the window is
+                // undecided. The child's undecided positions are `frontier..`
+                // (it is ordered); the window starts at `lo`.
+                if a > 0.0 {
+                    node.lo = node.lo.max(i);
+                    while node.lo < ctx.next && diff_lt(ctx.t(node.lo), ti, a) {
+                        node.lo += 1;
+                    }
+                } else {
+                    node.lo = i;
+                }
+                let first_open = frontier.max(node.lo);
+                if first_open >= ctx.next || diff_gt(ctx.t(first_open), ti, b) {
+                    !hit
+                } else {
+                    break;
+                }
             }
             _ => break,
         };

@@ -287,12 +287,14 @@ impl<S: ?Sized> SignalMonitor<S> {
     }
 
     /// Declares the trace complete: every remaining value is decided.
+    /// Idempotent: a second call hands out nothing.
     pub fn finish(&mut self) -> Decided<'_> {
         self.out.clear();
-        if !self.finished {
-            self.finished = true;
-            self.engine.close();
+        if self.finished {
+            return Decided { first: self.next, values: &self.out };
         }
+        self.finished = true;
+        self.engine.close();
         let first = self.engine.drain_in_order(&mut self.out);
         Decided { first, values: &self.out }
     }

@@ -1,0 +1,302 @@
+//! Timed automata built from trees: sizes, names, errors, environments, and
+//! the worked examples of SEMANTICS.md 3.2 and 4.1 run through the simulation.
+
+use tbt_core::automata::*;
+use tbt_core::{Formula, Node, Ternary, Tree, Verdict};
+
+fn p(n: &str) -> Formula {
+    Formula::prop(n)
+}
+
+fn ev(a: f64, b: f64, f: Formula) -> Formula {
+    Formula::eventually(a, b, f).unwrap()
+}
+
+fn alw(a: f64, b: f64, f: Formula) -> Formula {
+    Formula::always(a, b, f).unwrap()
+}
+
+fn tree(n: Node) -> Tree {
+    Tree::new(n).unwrap()
+}
+
+/// Location and edge counts of every template.
+fn sizes(nta: &Nta) -> Vec<(usize, usize)> {
+    nta.templates.iter().map(|t| (t.locations.len(), t.edges.len())).collect()
+}
+
+/// Root verdicts as (letter, decision position) after every prefix.
+fn run(t: &Tree, times: &[f64], vals: &[&[bool]]) -> Vec<(Ternary, Option<usize>)> {
+    let vals: Vec<Vec<bool>> = vals.iter().map(|v| v.to_vec()).collect();
+    simulate(t, times, &vals).unwrap().into_iter().map(|v| (v.value, v.at)).collect()
+}
+
+use Ternary::{Failure as F, Running as R, Success as S};
+
+#[test]
+fn leaf_examples_of_semantics_3_2() {
+    let t = tree(Node::action(ev(0.0, 3.0, p("p"))));
+    let times = [0.0, 1.0, 2.0, 3.0];
+    // 1. S at t = 2.
+    assert_eq!(
+        run(&t, &times, &[&[false], &[false], &[true], &[false]]),
+        [(R, None), (R, None), (S, Some(2)), (S, Some(2))]
+    );
+    // 2. F at t = 3 (open is 3 - 0 < 3: false).
+    assert_eq!(run(&t, &times, &[&[false][..]; 4]), [(R, None), (R, None), (R, None), (F, Some(3))]);
+    // 3. always[1,3] p, p = F,T,T,T: S at t = 3.
+    let t3 = tree(Node::action(alw(1.0, 3.0, p("p"))));
+    assert_eq!(run(&t3, &times, &[&[false], &[true], &[true], &[true]]).last(), Some(&(S, Some(3))));
+    // 4. times 0, 2.5, 3.5: F decided at the observation outside the window.
+    assert_eq!(run(&t, &[0.0, 2.5, 3.5], &[&[false][..]; 3]), [(R, None), (R, None), (F, Some(2))]);
+    // 5., 6. p until[0,5] q.
+    let u = tree(Node::action(Formula::until(p("p"), 0.0, 5.0, p("q")).unwrap()));
+    assert_eq!(
+        run(&u, &times[..3], &[&[true, false], &[true, false], &[false, true]]),
+        [(R, None), (R, None), (S, Some(2))]
+    );
+    assert_eq!(run(&u, &times[..2], &[&[true, false], &[false, false]]), [(R, None), (F, Some(1))]);
+}
+
+#[test]
+fn nested_temporal_operators_are_refused_by_name() {
+    // Example 7 of SEMANTICS 3.2 is outside the fragment.
+    let t =
+        tree(Node::sequence([Node::action(ev(0.0, 1.0, p("a"))), Node::action(ev(0.0, 10.0, alw(0.0, 2.0, p("p"))))]));
+    let e = build(&t, 1.0).unwrap_err();
+    assert_eq!(
+        e,
+        AutomataError::Unsupported { node: tbt_core::NodeId(2), subformula: "eventually[0, 10] always[0, 2] p".into() }
+    );
+    assert!(e.to_string().contains("`eventually[0, 10] always[0, 2] p`"), "{e}");
+    let u = tree(Node::action(Formula::until(ev(0.0, 1.0, p("a")), 0.0, 2.0, p("b")).unwrap()));
+    assert!(matches!(simulate(&u, &[0.0], &[vec![true, true]]), Err(AutomataError::Unsupported { .. })));
+}
+
+#[test]
+fn tree_examples_of_semantics_4_1() {
+    let times: Vec<f64> = (0..8).map(f64::from).collect();
+    // 1. Sequence(eventually[0,10] a, always[0,2] b): a from t = 4, b at 4, 5, 6: (S, 6).
+    let t1 = tree(Node::sequence([Node::action(ev(0.0, 10.0, p("a"))), Node::action(alw(0.0, 2.0, p("b")))]));
+    let v1: Vec<Vec<bool>> = (0..8).map(|t| vec![t >= 4, (4..=6).contains(&t)]).collect();
+    let r1 = simulate(&t1, &times, &v1).unwrap();
+    assert_eq!(r1[5], Verdict::RUNNING);
+    assert_eq!(r1[6], Verdict { value: S, at: Some(6) });
+    // 2. Selector(Condition(c), eventually[0,5] g): the action starts at 0, succeeds at 3.
+    let t2 = tree(Node::selector([Node::condition(p("c")), Node::action(ev(0.0, 5.0, p("g")))]));
+    let v2: Vec<Vec<bool>> = (0..5).map(|t| vec![false, t == 3]).collect();
+    assert_eq!(simulate(&t2, &times[..5], &v2).unwrap()[3], Verdict { value: S, at: Some(3) });
+    // 3. Parallel[2,1]: second success at 2; with c false at 2, b is counted first.
+    let t3 = tree(Node::parallel(
+        2,
+        1,
+        [Node::action(ev(0.0, 5.0, p("a"))), Node::action(ev(0.0, 5.0, p("b"))), Node::action(alw(0.0, 5.0, p("c")))],
+    ));
+    let v3: Vec<Vec<bool>> = (0..4).map(|t| vec![t == 1, t == 2, true]).collect();
+    assert_eq!(simulate(&t3, &times[..4], &v3).unwrap()[2], Verdict { value: S, at: Some(2) });
+    let v3b: Vec<Vec<bool>> = (0..4).map(|t| vec![t == 1, t == 2, t != 2]).collect();
+    assert_eq!(simulate(&t3, &times[..4], &v3b).unwrap()[2], Verdict { value: S, at: Some(2) });
+    // The same children in another order: the failure of c is counted first.
+    let t3c = tree(Node::parallel(
+        2,
+        1,
+        [Node::action(ev(0.0, 5.0, p("a"))), Node::action(alw(0.0, 5.0, p("c"))), Node::action(ev(0.0, 5.0, p("b")))],
+    ));
+    let v3c: Vec<Vec<bool>> = (0..4).map(|t| vec![t == 1, t != 2, t == 2]).collect();
+    assert_eq!(simulate(&t3c, &times[..4], &v3c).unwrap()[2], Verdict { value: F, at: Some(2) });
+}
+
+#[test]
+fn hand_over_happens_at_the_same_observation() {
+    // Both conditions and the action see observation 0; the action decides at 0.
+    let t =
+        tree(Node::sequence([Node::condition(p("a")), Node::condition(p("b")), Node::action(ev(0.0, 1.0, p("c")))]));
+    assert_eq!(run(&t, &[0.0], &[&[true, true, true]]), [(S, Some(0))]);
+    // Retry restarts at the failing observation; Timeout fails at the first
+    // observation past its bound.
+    let r = tree(Node::retry(2, Node::action(ev(0.0, 1.0, p("a")))));
+    assert_eq!(run(&r, &[0.0, 1.5, 2.0], &[&[false], &[false], &[true]]), [(R, None), (R, None), (S, Some(2))]);
+    let to = tree(Node::timeout(1.0, Node::action(ev(0.0, 5.0, p("a")))));
+    assert_eq!(run(&to, &[0.0, 1.0, 1.25], &[&[false], &[false], &[true]]), [(R, None), (R, None), (F, Some(2))]);
+}
+
+#[test]
+fn sizes_are_pinned() {
+    // A Sequence of N conditions: N entries, success, failure (the N + 2 of
+    // Sec. 5.3) and the idle location before the first observation; two edges
+    // per condition and the start edge.
+    for n in 1..6 {
+        let names: Vec<String> = (0..n).map(|i| format!("c{i}")).collect();
+        let t = tree(Node::sequence(names.iter().map(|c| Node::condition(p(c)))));
+        let nta = build(&t, 1.0).unwrap();
+        assert_eq!(sizes(&nta), [(n + 3, 2 * n + 1)]);
+        // Nested Sequences and Selectors add no location (Sec. 5.3).
+        let half = n / 2;
+        if half > 0 {
+            let nested = tree(Node::sequence([
+                Node::selector(names[..half].iter().map(|c| Node::condition(p(c)))),
+                Node::sequence(names[half..].iter().map(|c| Node::condition(p(c)))),
+            ]));
+            assert_eq!(build(&nested, 1.0).unwrap().size().0, n + 3);
+        }
+    }
+    // One eventually leaf: idle, entry, wait, step, success, failure; edges:
+    // start, 2 from the entry, the trigger, 5 from the step (x < 3: p / !p;
+    // x == 3: p / !p; x > 3).
+    let leaf = build(&tree(Node::action(ev(0.0, 3.0, p("p")))), 1.0).unwrap();
+    assert_eq!(sizes(&leaf), [(6, 9)]);
+    assert_eq!(leaf.clocks.len(), 1);
+    // The mobile-robot mission (Fig. 2): three actions, one condition.
+    let mission = tree(Node::sequence([
+        Node::action(ev(0.0, 3.0, p("at_a"))),
+        Node::selector([Node::condition(p("charged")), Node::action(ev(0.0, 3.0, p("at_charger")))]),
+        Node::action(ev(0.0, 3.0, p("at_b"))),
+    ]));
+    let nta = build(&mission, 1.0).unwrap();
+    assert_eq!(sizes(&nta), [(13, 27)]);
+    assert_eq!(nta.clocks.len(), 3);
+    // Parallel[2,1] of three leaves: a root template with the counters and one
+    // template per child.
+    let par = tree(Node::parallel(
+        2,
+        1,
+        [Node::action(ev(0.0, 3.0, p("a"))), Node::action(ev(0.0, 3.0, p("b"))), Node::action(alw(0.0, 3.0, p("c")))],
+    ));
+    let nta = build(&par, 1.0).unwrap();
+    assert_eq!(sizes(&nta), [(11, 18), (6, 13), (6, 13), (6, 13)]);
+    let names: Vec<&str> = nta.vars.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["a", "b", "c", "m_n0", "k_n0"]);
+    assert_eq!(nta.channels.len(), 2 + 4 * 3);
+    assert_eq!(nta.channel(ChannelId(1)).kind, ChannelKind::Broadcast);
+    // A Parallel with one child is the child (Algorithm 2, line 1).
+    let one = tree(Node::parallel(1, 1, [Node::action(ev(0.0, 3.0, p("p")))]));
+    assert_eq!(sizes(&build(&one, 1.0).unwrap()), [(6, 9)]);
+    // Decorators: Not adds nothing, Timeout a clock, Retry a counter and a clock.
+    let not = build(&tree(Node::invert(Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
+    assert_eq!(sizes(&not), [(6, 9)]);
+    let to = build(&tree(Node::timeout(2.0, Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
+    assert_eq!((to.clocks.len(), to.size().0), (2, 6));
+    let re = build(&tree(Node::retry(3, Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
+    assert_eq!((re.clocks.len(), re.vars.len(), re.size().0), (2, 2, 6));
+    assert_eq!(re.vars[1].kind, VarKind::Int { min: 0, max: 2, init: 0 });
+}
+
+#[test]
+fn networks_are_deterministic_and_valid() {
+    let t = tree(Node::sequence([
+        Node::parallel(
+            1,
+            2,
+            [Node::action(ev(0.0, 3.0, p("a"))).label("reach a"), Node::retry(2, Node::condition(p("b")))],
+        ),
+        Node::timeout(4.0, Node::action(Formula::until(p("a"), 1.0, 2.0, p("b")).unwrap())),
+    ]));
+    let a = build(&t, 0.5).unwrap();
+    assert_eq!(a, build(&t, 0.5).unwrap());
+    assert_eq!(a.validate(), Ok(()));
+    // Labels become identifiers.
+    assert!(a.templates.iter().any(|t| t.name == "T_reach_a"));
+    assert!(a.clocks.iter().any(|c| c.name == "x_reach_a"));
+    // Constants are ticks of the unit: the until window [1, 2] in halves.
+    let bounds: Vec<i64> = a
+        .templates
+        .iter()
+        .flat_map(|t| &t.edges)
+        .flat_map(|e| &e.guard.0)
+        .filter_map(|c| match c {
+            Constraint::Clock(cc) => Some(cc.bound),
+            _ => None,
+        })
+        .collect();
+    assert!(bounds.contains(&8) && bounds.contains(&4) && bounds.contains(&2), "{bounds:?}");
+    assert!(bounds.iter().all(|&b| b >= 0));
+}
+
+#[test]
+fn time_units() {
+    let t = tree(Node::action(ev(0.0, 2.5, p("p"))));
+    assert!(build(&t, 0.5).is_ok());
+    assert!(build(&t, 0.1).is_ok());
+    let e = build(&t, 1.0).unwrap_err();
+    assert_eq!(e, AutomataError::TimeUnit { what: "node 0: interval bound".into(), bound: 2.5, unit: 1.0 });
+    assert!(matches!(build(&t, 0.0), Err(AutomataError::BadUnit(_))));
+    assert!(matches!(build(&t, f64::NAN), Err(AutomataError::BadUnit(_))));
+    let to = tree(Node::timeout(0.3, Node::condition(p("p"))));
+    assert!(matches!(build(&to, 0.25), Err(AutomataError::TimeUnit { .. })));
+    assert_eq!(to_ticks(0.3, 0.1, "b"), Ok(3));
+    assert_eq!(to_ticks(3.0000000001, 1.0, "b"), Ok(3));
+    assert!(to_ticks(3.001, 1.0, "b").is_err());
+    // The exact unit is a power of two that divides every bound.
+    assert_eq!(exact_time_unit(&t), Ok(0.5));
+    assert_eq!(exact_time_unit(&tree(Node::condition(p("p")))), Ok(1.0));
+    let u = exact_time_unit(&to).unwrap();
+    assert_eq!((0.3 / u).fract(), 0.0);
+}
+
+#[test]
+fn decimal_time_stamps_agree_with_exact_arithmetic() {
+    // 1.1 - 0.1 > 1 exactly: the window [0, 1] started at 0.1 misses 1.1.
+    let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
+    let r = run(&t, &[0.1, 1.1], &[&[false], &[true]]);
+    assert_eq!(r, [(R, None), (F, Some(1))]);
+}
+
+#[test]
+fn bad_traces_are_errors_with_positions() {
+    let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
+    let e = simulate(&t, &[0.0, 1.0, 1.0], &[vec![false], vec![false], vec![false]]).unwrap_err();
+    assert!(matches!(e, AutomataError::Trace { position: 2, .. }), "{e}");
+    assert!(e.to_string().contains("not greater than the previous time stamp 1"), "{e}");
+    assert!(matches!(simulate(&t, &[f64::NAN], &[vec![false]]), Err(AutomataError::Trace { position: 0, .. })));
+    assert!(matches!(simulate(&t, &[0.0], &[]), Err(AutomataError::Trace { .. })));
+    assert_eq!(simulate(&t, &[], &[]), Ok(vec![]));
+    // A refused observation leaves the simulator as it was.
+    let mut sim = Simulator::new(build(&t, 1.0).unwrap()).unwrap();
+    sim.step(0.0, &[false]).unwrap();
+    assert!(sim.step(-1.0, &[true]).is_err());
+    assert_eq!(sim.len(), 1);
+    assert_eq!(sim.step(0.5, &[true]).unwrap(), Verdict { value: S, at: Some(1) });
+}
+
+#[test]
+fn trace_environment_plays_the_observations() {
+    let t = tree(Node::action(ev(0.0, 3.0, p("p"))));
+    let mut nta = build(&t, 0.5).unwrap();
+    let env = add_trace_environment(&mut nta, &[1.0, 2.5, 4.0], &[vec![false], vec![true], vec![false]]).unwrap();
+    assert_eq!(nta.interface.environment, Some(env));
+    assert_eq!(nta.validate(), Ok(()));
+    let e = nta.template(env);
+    // before0..before3 and obs0..obs2; per observation: the timed edge that
+    // sets the propositions and the broadcast.
+    assert_eq!((e.locations.len(), e.edges.len()), (7, 6));
+    let obs_edges = e.edges.iter().filter(|x| x.sync == Some(Sync::send(nta.interface.observe))).count();
+    assert_eq!(obs_edges, 3);
+    // Time stamps in ticks of 0.5 since the first observation: 0, 3, 6.
+    let at: Vec<i64> = e.locations.iter().flat_map(|l| &l.invariant).map(|c| c.bound).collect();
+    assert_eq!(at, [0, 3, 6]);
+    assert!(matches!(
+        add_trace_environment(&mut nta, &[0.0, 0.3], &[vec![], vec![]]),
+        Err(AutomataError::TimeUnit { .. })
+    ));
+    // The simulator plays the environment itself and ignores the template.
+    let mut sim = Simulator::new(nta).unwrap();
+    assert_eq!(sim.step(1.0, &[false]).unwrap(), Verdict::RUNNING);
+    assert_eq!(sim.step(2.5, &[true]).unwrap(), Verdict { value: S, at: Some(1) });
+}
+
+#[test]
+fn free_environment_offers_every_valuation() {
+    let t = tree(Node::sequence([Node::condition(p("a")), Node::action(ev(0.0, 3.0, p("b")))]));
+    let mut nta = build(&t, 1.0).unwrap();
+    let env = add_free_environment(&mut nta);
+    assert_eq!(nta.validate(), Ok(()));
+    let e = nta.template(env);
+    // init, ready, one committed location per proposition, send.
+    assert_eq!(e.locations.len(), 2 + 2 + 1);
+    // two entries into the chain, true/false per proposition, the broadcast.
+    assert_eq!(e.edges.len(), 2 + 2 * 2 + 1);
+    // A second environment replaces the first.
+    let again = add_free_environment(&mut nta);
+    assert_eq!(again, env);
+    assert_eq!(nta.templates.len(), 2);
+}

@@ -1,0 +1,123 @@
+//! The automata network, simulated over random traces, agrees with the monitor
+//! on the root verdict and its decision position after every prefix
+//! (SEMANTICS.md 5), for random trees whose leaves are in the supported fragment.
+
+use proptest::prelude::*;
+use tbt_core::automata::simulate;
+use tbt_core::{Formula, Monitor, Node, Props, Tree};
+
+const PROPS: [&str; 3] = ["a", "b", "c"];
+
+fn propositional() -> impl Strategy<Value = Formula> {
+    let atom = prop_oneof![
+        6 => (0..PROPS.len()).prop_map(|i| Formula::prop(PROPS[i])),
+        1 => Just(Formula::True),
+        1 => Just(Formula::False),
+    ];
+    atom.prop_recursive(2, 6, 2, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| a.and(b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| a.or(b)),
+            (inner.clone(), inner).prop_map(|(a, b)| a.implies(b)),
+        ]
+    })
+}
+
+/// Interval bounds in halves, so that window edges are hit exactly by the
+/// trace's time stamps as well as missed.
+fn interval() -> impl Strategy<Value = (f64, f64)> {
+    (0u32..5, 1u32..7).prop_map(|(a, w)| (a as f64 / 2.0, (a + w) as f64 / 2.0))
+}
+
+fn temporal() -> impl Strategy<Value = Formula> {
+    prop_oneof![
+        (interval(), propositional()).prop_map(|((a, b), p)| Formula::eventually(a, b, p).unwrap()),
+        (interval(), propositional()).prop_map(|((a, b), p)| Formula::always(a, b, p).unwrap()),
+        (interval(), propositional(), propositional()).prop_map(|((a, b), p, q)| Formula::until(p, a, b, q).unwrap()),
+    ]
+}
+
+fn leaf_formula() -> impl Strategy<Value = Formula> {
+    let base = prop_oneof![3 => temporal(), 1 => propositional()];
+    base.prop_recursive(2, 4, 2, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| a.and(b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| a.or(b)),
+            (inner.clone(), inner).prop_map(|(a, b)| a.implies(b)),
+        ]
+    })
+}
+
+fn tree() -> impl Strategy<Value = Node> {
+    let leaf = prop_oneof![3 => leaf_formula().prop_map(Node::action), 1 => propositional().prop_map(Node::condition)];
+    leaf.prop_recursive(4, 16, 4, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 1..4).prop_map(Node::sequence),
+            prop::collection::vec(inner.clone(), 1..4).prop_map(Node::selector),
+            (prop::collection::vec(inner.clone(), 1..4), 0usize..4, 0usize..4).prop_map(|(cs, m, k)| {
+                let n = cs.len();
+                let m = 1 + m % n;
+                let k = 1 + k % (n - m + 1);
+                Node::parallel(m, k, cs)
+            }),
+            inner.clone().prop_map(Node::invert),
+            (1u32..8, inner.clone()).prop_map(|(b, c)| Node::timeout(b as f64 / 2.0, c)),
+            (1u64..4, inner.clone()).prop_map(|(n, c)| Node::retry(n, c)),
+            (1u64..4, inner).prop_map(|(n, c)| Node::repeat(n, c)),
+        ]
+    })
+}
+
+/// A trace of up to 14 observations: a start time and positive gaps in
+/// quarters (so that many time differences equal window bounds exactly).
+fn trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
+    (-4i32..4, prop::collection::vec((1u32..7, prop::collection::vec(any::<bool>(), 3)), 0..14)).prop_map(
+        |(start, obs)| {
+            let mut t = start as f64 / 4.0;
+            let mut times = Vec::new();
+            let mut vals = Vec::new();
+            for (gap, v) in obs {
+                times.push(t);
+                vals.push(v);
+                t += gap as f64 / 4.0;
+            }
+            (times, vals)
+        },
+    )
+}
+
+fn check(tree: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<(), TestCaseError> {
+    let sim = simulate(tree, times, vals).map_err(|e| TestCaseError::fail(format!("{e}\n{tree}")))?;
+    let mut m = Monitor::new(tree.clone(), Props::indexed(tree.props())).unwrap();
+    // Valuations are given for a, b, c; the tree reads its own props in its order.
+    for (k, (&t, v)) in times.iter().zip(vals).enumerate() {
+        let expected = m.step(t, &v[..]).unwrap();
+        prop_assert_eq!(sim[k], expected, "prefix {} of\n{}times {:?}\nvaluations {:?}", k, tree, times, vals);
+    }
+    Ok(())
+}
+
+/// The valuation of the tree's own propositions, from a valuation of a, b, c.
+fn project(tree: &Tree, v: &[bool]) -> Vec<bool> {
+    tree.props().iter().map(|p| v[PROPS.iter().position(|q| q == p).unwrap()]).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn simulation_agrees_with_monitor(node in tree(), (times, vals) in trace()) {
+        let tree = Tree::new(node).unwrap();
+        let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
+        check(&tree, &times, &vals)?;
+    }
+
+    #[test]
+    fn single_leaves_agree_with_monitor(f in leaf_formula(), (times, vals) in trace()) {
+        let tree = Tree::new(Node::action(f)).unwrap();
+        let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
+        check(&tree, &times, &vals)?;
+    }
+}
