@@ -215,10 +215,10 @@ impl Formula {
     }
 
     pub(crate) fn collect_props<'a>(&'a self, out: &mut Vec<&'a str>) {
-        if let Formula::Prop(p) = self {
-            if !out.contains(&p.as_str()) {
-                out.push(p);
-            }
+        if let Formula::Prop(p) = self
+            && !out.contains(&p.as_str())
+        {
+            out.push(p);
         }
         for c in self.children() {
             c.collect_props(out);

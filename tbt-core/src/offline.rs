@@ -232,7 +232,7 @@ fn until(phi: &Table, psi: &Table, iv: Interval, times: &[f64]) -> Table {
             let mut best = None::<usize>;
             let mut phi_ok_upto = i; // phi is S on [i, phi_ok_upto)
             let mut phi_dec = 0usize; // max decision of phi on [i, l)
-            for l in lo..hi {
+            for (l, &(psi_v, psi_d)) in psi.iter().enumerate().take(hi).skip(lo) {
                 while phi_ok_upto < l && phi[phi_ok_upto].0 == Success {
                     phi_dec = phi_dec.max(phi[phi_ok_upto].1);
                     phi_ok_upto += 1;
@@ -240,8 +240,8 @@ fn until(phi: &Table, psi: &Table, iv: Interval, times: &[f64]) -> Table {
                 if phi_ok_upto < l {
                     break;
                 }
-                if psi[l].0 == Success {
-                    let d = psi[l].1.max(phi_dec);
+                if psi_v == Success {
+                    let d = psi_d.max(phi_dec);
                     best = Some(best.map_or(d, |b| b.min(d)));
                 }
             }
@@ -255,14 +255,14 @@ fn until(phi: &Table, psi: &Table, iv: Interval, times: &[f64]) -> Table {
             let mut term_f = Vec::with_capacity(hi - lo);
             let mut first_phi_fail = NEVER; // min decision of a phi failure on [i, l)
             let mut m = i;
-            for l in lo..hi {
+            for (l, &(psi_v, psi_d)) in psi.iter().enumerate().take(hi).skip(lo) {
                 while m < l {
                     if phi[m].0 == Failure {
                         first_phi_fail = first_phi_fail.min(phi[m].1);
                     }
                     m += 1;
                 }
-                let psi_f = if psi[l].0 == Failure { psi[l].1 } else { NEVER };
+                let psi_f = if psi_v == Failure { psi_d } else { NEVER };
                 term_f.push((l, psi_f.min(first_phi_fail)));
             }
             let mut k = kb;

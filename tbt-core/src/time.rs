@@ -104,7 +104,7 @@ mod tests {
         if m == 0 {
             return 0;
         }
-        assert!(e >= -70 && e < 20, "value out of the test's range");
+        assert!((-70..20).contains(&e), "value out of the test's range");
         let v = m << (e + 70);
         if x < 0.0 { -v } else { v }
     }
