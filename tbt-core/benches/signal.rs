@@ -28,25 +28,30 @@ fn run(f: &Formula, props: &Props<Xy>, trace: &[Xy]) -> usize {
     successes
 }
 
-/// Peak `retained()` over `n` observations, generated on the fly.
-fn peak_retained(f: &Formula, props: &Props<Xy>, n: usize) -> usize {
+/// Peak `retained()` and `capacity()` over `n` observations, generated on the fly.
+fn peak_retained(f: &Formula, props: &Props<Xy>, n: usize) -> (usize, usize) {
     let mut m = SignalMonitor::new(f, props.clone()).expect("every proposition is defined");
-    let mut peak = 0;
+    let (mut peak, mut cap) = (0, 0);
     for i in 0..n {
         black_box(m.step(i as f64, &workload::observation(i)).expect("increasing time stamps").values.len());
         peak = peak.max(m.retained());
+        cap = cap.max(m.capacity());
     }
     black_box(m.finish().values.len());
-    peak.max(m.retained())
+    (peak.max(m.retained()), cap.max(m.capacity()))
 }
 
 fn memory_table() {
     let props = workload::props();
     let sizes = [10_000, 1_000_000, 10_000_000];
-    println!("peak SignalMonitor::retained() (observations held), period 1");
+    println!("peak SignalMonitor::retained() / capacity() (observations needed / room for), period 1");
     println!("{:<4} {:>8} {:>10} {:>10} {:>10}", "", "horizon", "N=10^4", "N=10^6", "N=10^7");
     for (name, f) in workload::formulas() {
-        let peaks: Vec<usize> = sizes.iter().map(|&n| peak_retained(&f, &props, n)).collect();
+        let peaks: Vec<String> = sizes
+            .iter()
+            .map(|&n| peak_retained(&f, &props, n))
+            .map(|(r, c)| format!("{r}/{c}"))
+            .collect();
         println!("{name:<4} {:>8} {:>10} {:>10} {:>10}", f.horizon(), peaks[0], peaks[1], peaks[2]);
     }
     println!();

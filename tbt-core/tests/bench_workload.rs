@@ -114,28 +114,30 @@ fn signal_values_match_the_definitions() {
     }
 }
 
-/// Peak `retained()` over a run of `n` observations at period 1.
-fn peak_retained(f: &Formula, n: usize) -> usize {
+/// Peak `retained()` and `capacity()` over a run of `n` observations at period 1.
+fn peak_retained(f: &Formula, n: usize) -> (usize, usize) {
     let mut m = SignalMonitor::new(f, workload::props()).expect("every proposition is defined");
-    let mut peak = 0;
+    let (mut peak, mut cap) = (0, 0);
     for i in 0..n {
         m.step(i as f64, &workload::observation(i)).expect("increasing time stamps");
         peak = peak.max(m.retained());
+        cap = cap.max(m.capacity());
     }
     m.finish();
-    peak.max(m.retained())
+    (peak.max(m.retained()), cap.max(m.capacity()))
 }
 
 #[test]
 fn memory_stays_within_the_horizon() {
     for (name, f) in workload::formulas() {
         let bound = f.horizon() as usize + 2;
-        let small = peak_retained(&f, 10_000);
-        let large = peak_retained(&f, 100_000);
+        let (small, small_cap) = peak_retained(&f, 10_000);
+        let (large, large_cap) = peak_retained(&f, 100_000);
         assert!(small <= bound, "{name}: {small} observations retained, bound {bound}");
         assert!(large <= bound, "{name}: {large} observations retained, bound {bound}");
+        assert!(large_cap <= (4 * bound).max(16), "{name}: room for {large_cap} observations, bound {bound}");
         // Flat: ten times the trace, the same peak.
-        assert_eq!(small, large, "{name}");
+        assert_eq!((small, small_cap), (large, large_cap), "{name}");
     }
 }
 

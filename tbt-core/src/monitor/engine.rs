@@ -356,9 +356,14 @@ impl Engine {
         if self.next == self.start { Running } else { root.value_at(self.start, self.start) }
     }
 
-    /// Number of observations held (for memory measurements).
+    /// Number of observations still needed (for memory measurements).
     pub(crate) fn retained(&self) -> usize {
-        self.next - self.base
+        self.next - self.live_from()
+    }
+
+    /// Number of observations the rings have room for.
+    pub(crate) fn capacity(&self) -> usize {
+        self.times.buf.len()
     }
 
     /// Processes observation `self.next` at time `t` with the propositions'
@@ -374,10 +379,8 @@ impl Engine {
         self.run(false, valuation);
     }
 
-    /// Forgets the positions every node has decided; grows the rings if the
-    /// live span still fills more than half of them.
-    #[cold]
-    fn make_room(&mut self) {
+    /// The first position some node may still read.
+    fn live_from(&self) -> usize {
         let mut keep = if self.signal { self.emit } else { self.next };
         for n in &self.nodes {
             // Positions a node may still read: from its first undecided one
@@ -393,8 +396,14 @@ impl Engine {
             keep = keep.min(self.start);
         }
         // Keep the last observation: closing and new windows read it.
-        keep = keep.min(self.next.saturating_sub(1)).max(self.base);
-        self.base = keep;
+        keep.min(self.next.saturating_sub(1)).max(self.base)
+    }
+
+    /// Forgets the positions every node has decided; grows the rings if the
+    /// live span still fills more than half of them.
+    #[cold]
+    fn make_room(&mut self) {
+        self.base = self.live_from();
         let cap = self.times.buf.len();
         if 2 * (self.next - self.base + 1) > cap {
             self.resize(2 * cap);

@@ -309,8 +309,16 @@ impl<S: ?Sized> SignalMonitor<S> {
         self.next == 0
     }
 
-    /// Number of observations held in memory (bounded by the horizon).
+    /// Number of observations the monitor still needs: those inside the
+    /// horizon of an undecided position (bounded by the horizon).
     pub fn retained(&self) -> usize {
         self.engine.retained()
+    }
+
+    /// Number of observations the monitor has memory for: its buffers grow by
+    /// doubling, so this stays below four times the largest
+    /// [`retained`](SignalMonitor::retained) seen (and at least 16).
+    pub fn capacity(&self) -> usize {
+        self.engine.capacity()
     }
 }
