@@ -22,6 +22,8 @@
 //! * [`trace`]: observations and the errors of bad input.
 //! * [`automata`]: networks of timed automata built from a tree, and their
 //!   simulation over a trace.
+//! * [`interchange`]: the JSON formats of trees, traces and results, and
+//!   replaying a trace ([`interchange::replay_monitor`]).
 //!
 //! ## Example
 //!
@@ -58,6 +60,7 @@
 
 pub mod automata;
 pub mod formula;
+pub mod interchange;
 pub mod monitor;
 pub mod offline;
 pub mod props;
@@ -67,6 +70,7 @@ pub mod trace;
 pub mod tree;
 
 pub use formula::{Formula, Interval, IntervalError};
+pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
 pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};
 pub use props::{MissingProp, Props};
 pub use ternary::Ternary;
