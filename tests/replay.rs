@@ -15,7 +15,11 @@ fn tbt(args: &[&str], input: &str) -> Output {
         .spawn()
         .expect("the tbt binary runs");
     let mut stdin = child.stdin.take().unwrap();
-    stdin.write_all(input.as_bytes()).unwrap();
+    // A command that exits before reading all its input closes the pipe:
+    // that is its answer, not a failure of the test.
+    if let Err(e) = stdin.write_all(input.as_bytes()) {
+        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "{e}");
+    }
     drop(stdin);
     child.wait_with_output().unwrap()
 }
