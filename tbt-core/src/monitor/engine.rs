@@ -585,14 +585,18 @@ fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
                     node.set(k, other);
                 }
             } else {
-                for i in 0..cs.len() {
-                    let c = match &node.op {
-                        Op::And(cs) | Op::Or(cs) => cs[i],
-                        _ => unreachable!(),
-                    };
+                // Borrow the operand list out of `op` while `node` is updated.
+                let cs = match &mut node.op {
+                    Op::And(cs) | Op::Or(cs) => std::mem::take(cs),
+                    _ => unreachable!(),
+                };
+                for &c in &cs {
                     for &(l, v) in &done[c].events {
                         count_event(node, l, v == absorbing, absorbing, other, n);
                     }
+                }
+                if let Op::And(slot) | Op::Or(slot) = &mut node.op {
+                    *slot = cs;
                 }
             }
         }
@@ -613,7 +617,7 @@ fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
 /// One child decided position `l`: `absorbs` if its value decides the
 /// operator (`absorbing`); otherwise it counts towards `other`, reached when
 /// all `n` children agree.
-#[inline]
+#[inline(always)]
 fn count_event(node: &mut ENode, l: usize, absorbs: bool, absorbing: Ternary, other: Ternary, n: u32) {
     let decided = if node.single { node.single_val != Running } else { node.vals.get(l) != Running };
     if decided {
