@@ -64,6 +64,9 @@ pub mod interchange;
 pub mod monitor;
 pub mod offline;
 pub mod props;
+pub mod spec;
+#[cfg(feature = "syntax")]
+pub mod syntax;
 pub mod ternary;
 pub mod time;
 pub mod trace;
@@ -73,6 +76,7 @@ pub use formula::{Formula, Interval, IntervalError};
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
 pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};
 pub use props::{MissingProp, Props};
+pub use spec::{Spec, SpecError};
 pub use ternary::Ternary;
 pub use trace::{Observation, ObservationError};
 pub use tree::{Node, NodeId, NodeKind, Tree, TreeError, TreeErrorKind, TreeNode};

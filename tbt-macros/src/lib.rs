@@ -1,1 +1,20 @@
-//! The `tbt!` proc macro (work in progress).
+//! The `tbt!` proc macro: Temporal Behavior Trees inline in Rust.
+//!
+//! A thin shim: the grammar is parsed and validated by `tbt_core::syntax`
+//! (the same code that reads `.tbt` files at run time); this crate only turns
+//! the validated spec into Rust ([`expand`](crate)), or, on error, into
+//! `compile_error!`s at the offending tokens and a stand-in of the spec's items.
+//! Use it through the `tbt` crate, whose docs describe the grammar.
+
+mod expand;
+mod fallback;
+
+use proc_macro::TokenStream;
+
+/// Defines Temporal Behavior Trees: `VIS spec NAME for STATE { props… root }`.
+///
+/// See the `tbt` crate's documentation for the grammar and what is generated.
+#[proc_macro]
+pub fn tbt(input: TokenStream) -> TokenStream {
+    expand::expand(input.into()).into()
+}

@@ -1,0 +1,16 @@
+struct Robot {
+    x: f64,
+    ok: bool,
+}
+
+tbt::tbt! {
+    spec S for Robot {
+        prop near = |r| r.x < 1.0;
+        sequence {
+            go: eventually[0, 5] near;
+            go: always[0, 2] near;
+        }
+    }
+}
+
+fn main() {}

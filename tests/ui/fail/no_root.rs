@@ -1,0 +1,12 @@
+struct Robot {
+    x: f64,
+    ok: bool,
+}
+
+tbt::tbt! {
+    spec S for Robot {
+        prop near = |r| r.x < 1.0;
+    }
+}
+
+fn main() {}

@@ -1,0 +1,14 @@
+struct Robot {
+    x: f64,
+    ok: bool,
+}
+
+tbt::tbt! {
+    spec S for Robot {
+        prop near = |r| r.x < 1.0;
+        eventually[0, 5] near;
+        always[0, 5] near;
+    }
+}
+
+fn main() {}

@@ -1,0 +1,13 @@
+struct Robot {
+    x: f64,
+    ok: bool,
+}
+
+tbt::tbt! {
+    spec S for Robot {
+        prop near = |r| r.x < 1.0;
+        eventually[0, 5] far;
+    }
+}
+
+fn main() {}
