@@ -51,11 +51,7 @@ fn props() -> Props<Robot> {
 /// One step towards `goal` along x first, then y.
 fn toward(from: (i32, i32), goal: (i32, i32)) -> (i32, i32) {
     let (x, y) = from;
-    if x != goal.0 {
-        (x + (goal.0 - x).signum(), y)
-    } else {
-        (x, y + (goal.1 - y).signum())
-    }
+    if x != goal.0 { (x + (goal.0 - x).signum(), y) } else { (x, y + (goal.1 - y).signum()) }
 }
 
 /// The robot's run: to A, then (battery low) to the charger, then to B.

@@ -55,3 +55,8 @@ pub use tbt_macros::tbt;
 
 #[doc = include_str!("../docs/grammar.md")]
 pub mod grammar {}
+
+/// The README's examples, run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

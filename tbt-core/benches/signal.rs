@@ -47,11 +47,8 @@ fn memory_table() {
     println!("peak SignalMonitor::retained() / capacity() (observations needed / room for), period 1");
     println!("{:<4} {:>8} {:>10} {:>10} {:>10}", "", "horizon", "N=10^4", "N=10^6", "N=10^7");
     for (name, f) in workload::formulas() {
-        let peaks: Vec<String> = sizes
-            .iter()
-            .map(|&n| peak_retained(&f, &props, n))
-            .map(|(r, c)| format!("{r}/{c}"))
-            .collect();
+        let peaks: Vec<String> =
+            sizes.iter().map(|&n| peak_retained(&f, &props, n)).map(|(r, c)| format!("{r}/{c}")).collect();
         println!("{name:<4} {:>8} {:>10} {:>10} {:>10}", f.horizon(), peaks[0], peaks[1], peaks[2]);
     }
     println!();
