@@ -141,10 +141,11 @@ fn sizes_are_pinned() {
         }
     }
     // One eventually leaf: idle, entry, wait, step, success, failure; edges:
-    // start, 2 from the entry, the trigger, 5 from the step (x < 3: p / !p;
-    // x == 3: p / !p; x > 3).
+    // start; from the entry p, and !p split on `finished` (closed at once:
+    // failure; else wait); the trigger and `close` into the step; from the
+    // step the closing edge and 5 more (x < 3: p / !p; x == 3: p / !p; x > 3).
     let leaf = build(&tree(Node::action(ev(0.0, 3.0, p("p")))), 1.0).unwrap();
-    assert_eq!(sizes(&leaf), [(6, 9)]);
+    assert_eq!(sizes(&leaf), [(6, 12)]);
     assert_eq!(leaf.clocks.len(), 1);
     // The mobile-robot mission (Fig. 2): three actions, one condition.
     let mission = tree(Node::sequence([
@@ -153,32 +154,43 @@ fn sizes_are_pinned() {
         Node::action(ev(0.0, 3.0, p("at_b"))),
     ]));
     let nta = build(&mission, 1.0).unwrap();
-    assert_eq!(sizes(&nta), [(13, 27)]);
+    assert_eq!(sizes(&nta), [(13, 36)]);
     assert_eq!(nta.clocks.len(), 3);
     // Parallel[2,1] of three leaves: a root template with the counters and one
-    // template per child.
+    // template per child. Root: idle, entry, call/ret per child, drain/ret for
+    // children 1 and 2 (asked after a decision), wait, success, failure.
+    // Edges: start, entry, 3 ticks; ret0 and ret1: 2 for success (below and
+    // at M - 1), 1 for failure, 1 running; ret2: the same, but its "go on"
+    // edges (success below M - 1, running) split on `finished` (a closing
+    // pass, else wait); 2 drain ticks, 3 replies at the first drain, 3 at
+    // the second split by the counters into the two exits; wait: obs, close.
     let par = tree(Node::parallel(
         2,
         1,
         [Node::action(ev(0.0, 3.0, p("a"))), Node::action(ev(0.0, 3.0, p("b"))), Node::action(alw(0.0, 3.0, p("c")))],
     ));
     let nta = build(&par, 1.0).unwrap();
-    assert_eq!(sizes(&nta), [(11, 18), (6, 13), (6, 13), (6, 13)]);
+    let root_edges = 1 + 1 + 3 + (4 + 4 + 6) + (2 + 3 + 6) + 2;
+    // A child: idle, entry, wait, step, done, done_ack; edges: start, 3 from
+    // the entry, tick, 6 from the step, done's tick and reply, 2 resets by `run`.
+    let child = (6, 1 + 3 + 1 + 6 + 2 + 2);
+    assert_eq!(sizes(&nta), [(15, root_edges), child, child, child]);
     let names: Vec<&str> = nta.vars.iter().map(|v| v.name.as_str()).collect();
-    assert_eq!(names, ["a", "b", "c", "m_n0", "k_n0"]);
-    assert_eq!(nta.channels.len(), 2 + 4 * 3);
-    assert_eq!(nta.channel(ChannelId(1)).kind, ChannelKind::Broadcast);
+    assert_eq!(names, ["a", "b", "c", "finished", "m_n0", "k_n0", "closing_n0"]);
+    assert_eq!(nta.channels.len(), 3 + 4 * 3);
+    assert_eq!(nta.channel(nta.interface.close).kind, ChannelKind::Broadcast);
+    assert_eq!(nta.channel(ChannelId(2)).kind, ChannelKind::Broadcast);
     // A Parallel with one child is the child (Algorithm 2, line 1).
     let one = tree(Node::parallel(1, 1, [Node::action(ev(0.0, 3.0, p("p")))]));
-    assert_eq!(sizes(&build(&one, 1.0).unwrap()), [(6, 9)]);
+    assert_eq!(sizes(&build(&one, 1.0).unwrap()), [(6, 12)]);
     // Decorators: Not adds nothing, Timeout a clock, Retry a counter and a clock.
     let not = build(&tree(Node::invert(Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
-    assert_eq!(sizes(&not), [(6, 9)]);
+    assert_eq!(sizes(&not), [(6, 12)]);
     let to = build(&tree(Node::timeout(2.0, Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
     assert_eq!((to.clocks.len(), to.size().0), (2, 6));
     let re = build(&tree(Node::retry(3, Node::action(ev(0.0, 3.0, p("p"))))), 1.0).unwrap();
-    assert_eq!((re.clocks.len(), re.vars.len(), re.size().0), (2, 2, 6));
-    assert_eq!(re.vars[1].kind, VarKind::Int { min: 0, max: 2, init: 0 });
+    assert_eq!((re.clocks.len(), re.vars.len(), re.size().0), (2, 3, 6));
+    assert_eq!(re.vars[2].kind, VarKind::Int { min: 0, max: 2, init: 0 });
 }
 
 #[test]
@@ -299,4 +311,173 @@ fn free_environment_offers_every_valuation() {
     let again = add_free_environment(&mut nta);
     assert_eq!(again, env);
     assert_eq!(nta.templates.len(), 2);
+}
+
+/// The verdict after `finish()` and every node's status then.
+fn finish(t: &Tree, times: &[f64], vals: &[&[bool]]) -> (Verdict, Vec<NodeStatus>) {
+    let vals: Vec<Vec<bool>> = vals.iter().map(|v| v.to_vec()).collect();
+    let r = simulate_run(t, times, &vals).unwrap();
+    (r.finish, r.finish_statuses)
+}
+
+use tbt_core::NodeStatus::{self, Done, Halted, Idle, Running};
+
+#[test]
+fn closing_a_leaf_decides_with_open_false() {
+    let times = [0.0, 1.0];
+    // A waiting eventually fails, a waiting always succeeds, a waiting until fails.
+    let e = tree(Node::action(ev(0.0, 3.0, p("p"))));
+    assert_eq!(finish(&e, &times, &[&[false], &[false]]).0, Verdict { value: F, at: Some(1) });
+    let a = tree(Node::action(alw(0.0, 3.0, p("p"))));
+    assert_eq!(finish(&a, &times, &[&[true], &[true]]).0, Verdict { value: S, at: Some(1) });
+    // always[2,3] p: the window holds no observed position: S.
+    let late = tree(Node::action(alw(2.0, 3.0, p("p"))));
+    assert_eq!(finish(&late, &times, &[&[false], &[false]]).0, Verdict { value: S, at: Some(1) });
+    let u = tree(Node::action(Formula::until(p("p"), 0.0, 5.0, p("q")).unwrap()));
+    assert_eq!(finish(&u, &times, &[&[true, false], &[true, false]]).0, Verdict { value: F, at: Some(1) });
+    // Boolean combinations combine the closed values: !eventually || always.
+    let c = tree(Node::action(ev(0.0, 3.0, p("p")).not().and(alw(0.0, 3.0, p("q")))));
+    assert_eq!(finish(&c, &times, &[&[false, true], &[false, true]]).0, Verdict { value: S, at: Some(1) });
+    // A decision made before finish stands.
+    let (v, st) = finish(&e, &[0.0, 1.0, 2.0], &[&[false], &[true], &[false]]);
+    assert_eq!((v, st), (Verdict { value: S, at: Some(1) }, vec![Done { value: S, start: 0, at: 1 }]));
+}
+
+#[test]
+fn nodes_started_during_finish_process_the_last_observation_then_close() {
+    // Sequence(always[0,5] a, always[0,5] b): a holds throughout; closing the
+    // first child hands over at 1; the second child sees observation 1.
+    let t = tree(Node::sequence([Node::action(alw(0.0, 5.0, p("a"))), Node::action(alw(0.0, 5.0, p("b")))]));
+    let (v, st) = finish(&t, &[0.0, 1.0], &[&[true, false], &[true, true]]);
+    assert_eq!(v, Verdict { value: S, at: Some(1) });
+    assert_eq!(st[2], Done { value: S, start: 1, at: 1 });
+    let (v, st) = finish(&t, &[0.0, 1.0], &[&[true, false], &[true, false]]);
+    assert_eq!((v, st[2]), (Verdict { value: F, at: Some(1) }, Done { value: F, start: 1, at: 1 }));
+    // A Parallel started during finish first lets every child process the last
+    // observation (the condition succeeds there), and only then closes the
+    // children still running: the eventually is halted, not failed.
+    let t = tree(Node::sequence([
+        Node::action(alw(0.0, 5.0, p("a"))),
+        Node::parallel(1, 1, [Node::action(ev(0.0, 5.0, p("b"))), Node::condition(p("c"))]),
+    ]));
+    let (v, st) = finish(&t, &[0.0, 1.0], &[&[true, false, false], &[true, false, true]]);
+    assert_eq!(v, Verdict { value: S, at: Some(1) });
+    assert_eq!(
+        st,
+        [
+            Done { value: S, start: 0, at: 1 },
+            Done { value: S, start: 0, at: 1 },
+            Done { value: S, start: 1, at: 1 },
+            Halted { start: 1, at: 1 },
+            Done { value: S, start: 1, at: 1 },
+        ]
+    );
+    // Retry restarts at the last position; the fresh attempt fails there too.
+    let r = tree(Node::retry(3, Node::action(ev(0.0, 5.0, p("a")))));
+    let (v, st) = finish(&r, &[0.0, 1.0], &[&[false], &[false]]);
+    assert_eq!(v, Verdict { value: F, at: Some(1) });
+    assert_eq!(st, [Done { value: F, start: 0, at: 1 }, Done { value: F, start: 1, at: 1 }]);
+    // A Timeout whose child closes within the bound takes the child's value.
+    let to = tree(Node::timeout(2.0, Node::action(alw(0.0, 5.0, p("a")))));
+    assert_eq!(finish(&to, &[0.0, 1.0], &[&[true], &[true]]).0, Verdict { value: S, at: Some(1) });
+}
+
+#[test]
+fn a_closing_parallel_counts_in_child_order() {
+    // Both children are running at the last observation; closing decides the
+    // always S and the eventually F, counted in child order.
+    let kids = || [Node::action(alw(0.0, 5.0, p("a"))), Node::action(ev(0.0, 5.0, p("b")))];
+    let t = tree(Node::parallel(1, 1, kids()));
+    let (v, st) = finish(&t, &[0.0, 1.0], &[&[true, false], &[true, false]]);
+    assert_eq!(v, Verdict { value: S, at: Some(1) });
+    // The second child still closes by its own rule: done, not halted.
+    assert_eq!(st[2], Done { value: F, start: 0, at: 1 });
+    let [x, y] = kids();
+    let swapped = tree(Node::parallel(1, 1, [y, x]));
+    // Propositions in the order of first occurrence: b, a.
+    assert_eq!(swapped.props(), ["b", "a"]);
+    assert_eq!(finish(&swapped, &[0.0, 1.0], &[&[false, true], &[false, true]]).0, Verdict { value: F, at: Some(1) });
+}
+
+#[test]
+fn finish_on_an_empty_trace_changes_nothing_and_ends_the_trace() {
+    let t = tree(Node::sequence([Node::condition(p("a")), Node::action(ev(0.0, 3.0, p("b")))]));
+    let mut sim = Simulator::for_tree(&t).unwrap();
+    assert_eq!(sim.finish(), Ok(Verdict::RUNNING));
+    assert_eq!(sim.statuses(), Some(vec![Idle, Idle, Idle]));
+    assert!(sim.is_finished());
+    let e = sim.step(0.0, &[true, true]).unwrap_err();
+    assert!(matches!(e, AutomataError::Trace { position: 0, .. }), "{e}");
+    // Idempotent after a non-empty trace too.
+    let mut sim = Simulator::for_tree(&t).unwrap();
+    sim.step(0.0, &[true, false]).unwrap();
+    assert_eq!(
+        sim.statuses(),
+        Some(vec![Running { since: 0 }, Done { value: S, start: 0, at: 0 }, Running { since: 0 }])
+    );
+    let v = sim.finish().unwrap();
+    assert_eq!(v, Verdict { value: F, at: Some(0) });
+    assert_eq!(sim.finish(), Ok(v));
+    // A simulator of a bare network has no statuses.
+    assert_eq!(Simulator::new(build(&t, 1.0).unwrap()).unwrap().statuses(), None);
+}
+
+#[test]
+fn children_of_a_deciding_parallel_process_the_observation() {
+    // Parallel[1,1](a, eventually[0,5] b, c) with a and c true at 0: the
+    // first child decides; the others still process observation 0: c decides
+    // there by its own run (done), the eventually keeps running (halted).
+    let t = tree(Node::parallel(
+        1,
+        1,
+        [Node::condition(p("a")), Node::action(ev(0.0, 5.0, p("b"))), Node::condition(p("c"))],
+    ));
+    let r = simulate_run(&t, &[0.0], &[vec![true, false, true]]).unwrap();
+    assert_eq!(r.verdicts, [Verdict { value: S, at: Some(0) }]);
+    assert_eq!(
+        r.statuses,
+        [
+            Done { value: S, start: 0, at: 0 },
+            Done { value: S, start: 0, at: 0 },
+            Halted { start: 0, at: 0 },
+            Done { value: S, start: 0, at: 0 },
+        ]
+    );
+    assert_eq!(r.finish_statuses, r.statuses);
+    // A timeout halts its running child at the observation where it fires.
+    let to = tree(Node::timeout(1.0, Node::action(ev(0.0, 5.0, p("a")))));
+    let r = simulate_run(&to, &[0.0, 2.0], &[vec![false], vec![false]]).unwrap();
+    assert_eq!(r.statuses, [Done { value: F, start: 0, at: 1 }, Halted { start: 0, at: 1 }]);
+}
+
+#[test]
+fn environments_can_end_the_trace() {
+    let t = tree(Node::action(ev(0.0, 3.0, p("p"))));
+    let mut nta = build(&t, 0.5).unwrap();
+    let env = add_trace_environment_with_finish(&mut nta, &[1.0, 2.5], &[vec![false], vec![false]]).unwrap();
+    assert_eq!(nta.validate(), Ok(()));
+    let e = nta.template(env);
+    // before0..before2, obs0, obs1, finished; the two observations' edges and the close.
+    assert_eq!((e.locations.len(), e.edges.len()), (6, 5));
+    assert_eq!(e.location(LocationId(2)).kind, LocationKind::Urgent);
+    let close = e.edges.last().unwrap();
+    assert_eq!(close.sync, Some(Sync::send(nta.interface.close)));
+    assert_eq!(close.updates, [Update::Bool { var: nta.interface.finished, value: true }]);
+    assert_eq!(nta.var(nta.interface.finished).kind, VarKind::Bool { init: false });
+    // The free environment may end the trace from `ready`, with no delay.
+    let mut free = build(&t, 1.0).unwrap();
+    let env = add_free_environment_with_finish(&mut free);
+    assert_eq!(free.validate(), Ok(()));
+    let e = free.template(env);
+    assert_eq!((e.locations.len(), e.edges.len()), (2 + 1 + 1 + 2, 2 + 2 + 1 + 2));
+    assert!(e.edges.iter().any(|x| x.sync == Some(Sync::send(free.interface.close))));
+    // The root receives `close` in every waiting location, nowhere else.
+    let root = free.template(free.interface.root);
+    let closers: Vec<&str> = root
+        .edges
+        .iter()
+        .filter(|x| x.sync == Some(Sync::receive(free.interface.close)))
+        .map(|x| root.location(x.source).name.as_str())
+        .collect();
+    assert_eq!(closers, ["n0_wait"]);
 }

@@ -1,9 +1,11 @@
 //! The automata network, simulated over random traces, agrees with the monitor
 //! on the root verdict and its decision position after every prefix
-//! (SEMANTICS.md 5), for random trees whose leaves are in the supported fragment.
+//! (SEMANTICS.md 5), on the verdict after `finish()` at every prefix
+//! (SEMANTICS.md 4.2), and on every node's status after every prefix and after
+//! `finish()`, for random trees whose leaves are in the supported fragment.
 
 use proptest::prelude::*;
-use tbt_core::automata::simulate;
+use tbt_core::automata::{Simulator, simulate, simulate_run};
 use tbt_core::{Formula, Monitor, Node, Props, Tree};
 
 const PROPS: [&str; 3] = ["a", "b", "c"];
@@ -88,14 +90,36 @@ fn trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
     )
 }
 
+/// Ends copies of both runs and compares the verdicts and statuses.
+fn check_finish(sim: &Simulator, m: &Monitor<[bool]>, what: &dyn Fn() -> String) -> Result<(), TestCaseError> {
+    let (mut sim, mut m) = (sim.clone(), m.clone());
+    let got = sim.finish().map_err(|e| TestCaseError::fail(format!("{e}\n{}", what())))?;
+    let expected = m.finish();
+    prop_assert_eq!(got, expected, "finish after {}", what());
+    prop_assert!(expected.is_decided() || m.is_empty());
+    prop_assert_eq!(sim.statuses().unwrap(), m.statuses(), "statuses after finish after {}", what());
+    Ok(())
+}
+
 fn check(tree: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<(), TestCaseError> {
-    let sim = simulate(tree, times, vals).map_err(|e| TestCaseError::fail(format!("{e}\n{tree}")))?;
+    let mut sim = Simulator::for_tree(tree).map_err(|e| TestCaseError::fail(format!("{e}\n{tree}")))?;
     let mut m = Monitor::new(tree.clone(), Props::indexed(tree.props())).unwrap();
-    // Valuations are given for a, b, c; the tree reads its own props in its order.
+    check_finish(&sim, &m, &|| format!("the empty prefix of\n{tree}"))?;
     for (k, (&t, v)) in times.iter().zip(vals).enumerate() {
+        let what = || format!("prefix {k} of\n{tree}times {times:?}\nvaluations {vals:?}");
         let expected = m.step(t, &v[..]).unwrap();
-        prop_assert_eq!(sim[k], expected, "prefix {} of\n{}times {:?}\nvaluations {:?}", k, tree, times, vals);
+        let got = sim.step(t, v).map_err(|e| TestCaseError::fail(format!("{e}\n{}", what())))?;
+        prop_assert_eq!(got, expected, "{}", what());
+        prop_assert_eq!(sim.statuses().unwrap(), m.statuses(), "statuses after {}", what());
+        check_finish(&sim, &m, &what)?;
     }
+    // The whole-trace entry point reports the same.
+    let run = simulate_run(tree, times, vals).map_err(|e| TestCaseError::fail(format!("{e}\n{tree}")))?;
+    prop_assert_eq!(&run.verdicts, &simulate(tree, times, vals).unwrap());
+    prop_assert_eq!(run.verdicts.last().copied().unwrap_or(tbt_core::Verdict::RUNNING), m.verdict());
+    prop_assert_eq!(&run.statuses, &m.statuses());
+    prop_assert_eq!(run.finish, m.finish());
+    prop_assert_eq!(&run.finish_statuses, &m.statuses());
     Ok(())
 }
 

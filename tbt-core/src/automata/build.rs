@@ -32,6 +32,46 @@
 //!   failing attempt started at this very observation (`z == 0`: time stamps
 //!   strictly increase), in which case a fresh attempt would decide the same and
 //!   the node decides at once (as the monitor does).
+//! * Once a Parallel has decided at child `i`, it still asks children
+//!   `i+1..N` (locations `drain`/`dret`) to process the observation, ignoring
+//!   their answers, and leaves by the exit its counters tell (`m == M`: success)
+//!   only then: every started node processes each observation completely
+//!   (SEMANTICS.md 4), so a child that decides there by its own run is `Done`,
+//!   one still running is `Halted`.
+//!
+//! # The end of the trace (`finish()`, SEMANTICS.md 4.2)
+//!
+//! The environment ends the trace right after the last observation, before any
+//! time passes ([`add_trace_environment_with_finish`]): it sets the Boolean
+//! `finished` and broadcasts `close!`. Every template has a *closing flag*:
+//! `finished` in the root template, and in the template of a child of a
+//! Parallel `P` the Boolean `closing_P`, which `P` clears when it starts and
+//! sets for its closing pass.
+//!
+//! * A leaf waiting in `W` moves on `close?` (root template) or on its `tick`
+//!   (child template) to its committed step location, as for an observation;
+//!   there, if the closing flag is set, one edge takes the leaf's **closing
+//!   decision**, the ternary value with `open` false: each temporal atom still
+//!   `R` becomes `F` (`eventually`, `until`: no observed position of the window
+//!   satisfied it) or `S` (`always`: none violated it), and the leaf's Boolean
+//!   combination of its atoms is then decided. It depends on the waiting
+//!   location only (no clock, no valuation), so the leaf stays deterministic:
+//!   every other edge of the step location requires the flag to be clear.
+//! * A node started while its template's closing flag is set (a hand-over or a
+//!   restart during `finish()`) starts at the last position and processes the
+//!   last observation (the valuation variables still hold it, and no time has
+//!   passed); a leaf that would then wait takes its closing decision instead,
+//!   at once. Decisions propagate up through the same exits as during an
+//!   observation, so Sequence, Selector, Not, Timeout (its clock still reads
+//!   `t_n - t_s <= b`), Retry and Repeat close by their own rules in committed
+//!   locations.
+//! * A Parallel `P` woken by `close?` (or by a `tick` while its own template's
+//!   flag is set) makes a **closing pass**: it sets `closing_P` and asks its
+//!   children in child order, so their closing decisions are counted in child
+//!   order. A Parallel *started* during `finish()` first makes an ordinary pass
+//!   with `closing_P` clear (every child processes the last observation, and the
+//!   decisions there are counted first), and then, still undecided, a closing
+//!   pass. After a closing pass every child has decided, so `P` has decided.
 //!
 //! Names come from node labels (or `n<pre-order index>` for unlabelled nodes),
 //! propositions keep their names when they are identifiers, and every global
@@ -43,7 +83,22 @@ use std::rc::Rc;
 use super::AutomataError;
 use super::leaf::{LeafError, LeafMachine, Outcome};
 use super::model::*;
+use crate::ternary::Ternary;
 use crate::tree::{NodeId, NodeKind, Tree};
+
+/// What taking an edge means for the statuses of the tree's nodes
+/// (SEMANTICS.md 4): kept beside the network, never read by its semantics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Event {
+    /// The node starts (its subtree is reset to idle first: a restart reports
+    /// the current attempt).
+    Start(NodeId),
+    /// The node decides; its descendants still running are halted.
+    Decide(NodeId, Ternary),
+}
+
+/// The events of every edge, per template, in the order of [`Template::edges`].
+pub(crate) type EdgeEvents = Vec<Vec<Vec<Event>>>;
 
 /// Converts a time bound to ticks of `unit`: `round(b / unit)` if
 /// `|b - n·unit| <= 1e-9 · max(|b|, unit)` (SEMANTICS.md 5), else an error naming `what`.
@@ -220,13 +275,28 @@ impl Names {
 /// a test that chooses between two continuations.
 #[derive(Clone, Debug)]
 enum Cont {
-    Go { loc: LocationId, updates: Vec<Update>, reply: Option<ChannelId> },
+    Go { loc: LocationId, updates: Vec<Update>, reply: Option<ChannelId>, events: Vec<Event> },
     Split { cond: Constraint, yes: Rc<Cont>, no: Rc<Cont> },
 }
 
 impl Cont {
     fn go(loc: LocationId, updates: Vec<Update>) -> Cont {
-        Cont::Go { loc, updates, reply: None }
+        Cont::Go { loc, updates, reply: None, events: vec![] }
+    }
+
+    /// The same continuation, with `events` happening first on every branch.
+    fn tagged(&self, events: &[Event]) -> Cont {
+        match self {
+            Cont::Go { loc, updates, reply, events: more } => Cont::Go {
+                loc: *loc,
+                updates: updates.clone(),
+                reply: *reply,
+                events: events.iter().chain(more).copied().collect(),
+            },
+            Cont::Split { cond, yes, no } => {
+                Cont::Split { cond: *cond, yes: Rc::new(yes.tagged(events)), no: Rc::new(no.tagged(events)) }
+            }
+        }
     }
 }
 
@@ -312,15 +382,29 @@ struct Ctx {
 
 impl Ctx {
     fn wait(&self, loc: LocationId, updates: Vec<Update>) -> Cont {
-        let mut c = Cont::Go { loc, updates, reply: self.running };
+        let mut c = Cont::Go { loc, updates, reply: self.running, events: vec![] };
         for (cond, fail) in &self.expiries {
             c = Cont::Split { cond: *cond, yes: Rc::new(fail.clone()), no: Rc::new(c) };
         }
         c
     }
 
-    fn swapped(&self) -> Ctx {
-        Ctx { success: self.failure.clone(), failure: self.success.clone(), ..self.clone() }
+    /// The exits of a child whose decision `v` makes `id` decide `v` too.
+    fn deciding(&self, id: NodeId) -> Ctx {
+        Ctx {
+            success: self.success.tagged(&[Event::Decide(id, Ternary::Success)]),
+            failure: self.failure.tagged(&[Event::Decide(id, Ternary::Failure)]),
+            ..self.clone()
+        }
+    }
+
+    /// The exits of the child of `Not` node `id`.
+    fn swapped(&self, id: NodeId) -> Ctx {
+        Ctx {
+            success: self.failure.tagged(&[Event::Decide(id, Ternary::Failure)]),
+            failure: self.success.tagged(&[Event::Decide(id, Ternary::Success)]),
+            ..self.clone()
+        }
     }
 }
 
@@ -346,9 +430,13 @@ enum Alloc {
     Parallel {
         entry: LocationId,
         calls: Vec<(LocationId, LocationId)>,
+        /// Children `1..N` asked once the Parallel has decided.
+        drains: Vec<(LocationId, LocationId)>,
         wait: LocationId,
         m: VarId,
         k: VarId,
+        /// `true` during the pass that closes the children.
+        closing: VarId,
         run: ChannelId,
         children: Vec<ChildChannels>,
     },
@@ -367,7 +455,15 @@ struct Tpl {
     node: NodeId,
     locations: Vec<Location>,
     edges: Vec<Edge>,
+    events: Vec<Vec<Event>>,
     trigger: ChannelId,
+    /// The broadcast `close` channel, in the root template (children of a
+    /// Parallel are closed by their parent's `tick`).
+    closer: Option<ChannelId>,
+    /// The Boolean that is `true` while the template is being closed:
+    /// `finished` in the root template, the `closing` flag of the Parallel in
+    /// a child template.
+    closing: VarId,
     acks: BTreeMap<(LocationId, ChannelId), LocationId>,
 }
 
@@ -386,7 +482,29 @@ impl Tpl {
     }
 
     fn edge(&mut self, source: LocationId, target: LocationId, guard: Guard, sync: Option<Sync>, updates: Vec<Update>) {
+        self.edge_with(source, target, guard, sync, updates, vec![]);
+    }
+
+    fn edge_with(
+        &mut self,
+        source: LocationId,
+        target: LocationId,
+        guard: Guard,
+        sync: Option<Sync>,
+        updates: Vec<Update>,
+        events: Vec<Event>,
+    ) {
         self.edges.push(Edge { source, target, guard, sync, updates });
+        self.events.push(events);
+    }
+
+    /// The edges that wake `loc` up: the template's trigger and, in the root
+    /// template, the end of the trace.
+    fn wake(&mut self, loc: LocationId, target: LocationId) {
+        self.edge(loc, target, Guard::always(), Some(Sync::receive(self.trigger)), vec![]);
+        if let Some(close) = self.closer {
+            self.edge(loc, target, Guard::always(), Some(Sync::receive(close)), vec![]);
+        }
     }
 
     /// Emits the edges from `source` for every branch of `cont`.
@@ -396,18 +514,19 @@ impl Tpl {
                 self.emit(source, guard.clone().with(*cond), sync, updates.clone(), yes);
                 self.emit(source, guard.with(negate(*cond)), sync, updates, no);
             }
-            Cont::Go { loc, updates: more, reply } => {
+            Cont::Go { loc, updates: more, reply, events } => {
                 if !satisfiable(&guard) {
                     return;
                 }
                 let mut ups = updates;
                 ups.extend_from_slice(more);
+                let ev = events.clone();
                 match (reply, sync) {
-                    (None, _) => self.edge(source, *loc, guard, sync, ups),
-                    (Some(r), None) => self.edge(source, *loc, guard, Some(Sync::send(*r)), ups),
+                    (None, _) => self.edge_with(source, *loc, guard, sync, ups, ev),
+                    (Some(r), None) => self.edge_with(source, *loc, guard, Some(Sync::send(*r)), ups, ev),
                     (Some(r), Some(_)) => {
                         let ack = self.ack(*loc, *r);
-                        self.edge(source, ack, guard, sync, ups);
+                        self.edge_with(source, ack, guard, sync, ups, ev);
                     }
                 }
             }
@@ -440,6 +559,11 @@ struct Builder<'a> {
     leaves: Vec<Option<LeafMachine>>,
     alloc: Vec<Alloc>,
     base: Vec<String>,
+    /// The Boolean `finished`: set by the environment when the trace ends.
+    finished: VarId,
+    /// The broadcast channel on which the environment ends the trace.
+    close: ChannelId,
+    events: Vec<Option<Vec<Vec<Event>>>>,
 }
 
 impl Builder<'_> {
@@ -515,9 +639,19 @@ impl Builder<'_> {
                         (c, r)
                     })
                     .collect();
+                let drains = (1..node.children().len())
+                    .map(|i| {
+                        let c =
+                            tpl.loc(format!("{base}_drain{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
+                        let r =
+                            tpl.loc(format!("{base}_dret{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
+                        (c, r)
+                    })
+                    .collect();
                 let wait = tpl.loc(format!("{base}_wait"), LocationKind::Normal, Some(id), LocationRole::Wait);
                 let m = self.var(&format!("m_{base}"), VarKind::Int { min: 0, max: *success as i64, init: 0 });
                 let k = self.var(&format!("k_{base}"), VarKind::Int { min: 0, max: *failure as i64, init: 0 });
+                let closing = self.var(&format!("closing_{base}"), VarKind::Bool { init: false });
                 let run = self.channel(&format!("run_{base}"), ChannelKind::Broadcast);
                 let children = node
                     .children()
@@ -532,7 +666,7 @@ impl Builder<'_> {
                         }
                     })
                     .collect();
-                self.alloc[id.index()] = Alloc::Parallel { entry, calls, wait, m, k, run, children };
+                self.alloc[id.index()] = Alloc::Parallel { entry, calls, drains, wait, m, k, closing, run, children };
                 return Ok(());
             }
             _ => Alloc::None,
@@ -544,35 +678,42 @@ impl Builder<'_> {
         Ok(())
     }
 
-    /// Where `id` starts: its entry location and the updates of its start.
-    fn start(&self, id: NodeId) -> (LocationId, Vec<Update>) {
+    /// Where `id` starts: its entry location, the updates of its start, and
+    /// the nodes started in this template (in pre-order; the children of a
+    /// multi-child Parallel start in their own templates).
+    fn start(&self, id: NodeId) -> (LocationId, Vec<Update>, Vec<Event>) {
         let node = self.tree.node(id);
-        match &self.alloc[id.index()] {
-            Alloc::Leaf { entry, .. } | Alloc::Parallel { entry, .. } => (*entry, vec![]),
+        let (l, u, mut e) = match &self.alloc[id.index()] {
+            Alloc::Leaf { entry, .. } | Alloc::Parallel { entry, .. } => (*entry, vec![], vec![]),
             Alloc::Timeout { clock, .. } => {
-                let (l, mut u) = self.start(node.children()[0]);
+                let (l, mut u, e) = self.start(node.children()[0]);
                 u.insert(0, Update::ResetClock(*clock));
-                (l, u)
+                (l, u, e)
             }
             Alloc::Counter { var, clock, .. } => {
-                let (l, mut u) = self.start(node.children()[0]);
+                let (l, mut u, e) = self.start(node.children()[0]);
                 u.splice(0..0, [Update::Int { var: *var, op: AssignOp::Set, value: 0 }, Update::ResetClock(*clock)]);
-                (l, u)
+                (l, u, e)
             }
             Alloc::None => self.start(node.children()[0]),
-        }
+        };
+        e.insert(0, Event::Start(id));
+        (l, u, e)
     }
 
     fn start_cont(&self, id: NodeId) -> Cont {
-        let (l, u) = self.start(id);
-        Cont::go(l, u)
+        let (loc, updates, events) = self.start(id);
+        Cont::Go { loc, updates, reply: None, events }
     }
 
     /// Pass 2: the edges of `id`'s subtree, with exits `ctx`.
     fn emit(&mut self, tpl: &mut Tpl, id: NodeId, ctx: &Ctx) -> Result<(), AutomataError> {
+        use Ternary::{Failure, Success};
         let tree = self.tree;
         let node = tree.node(id);
         let children = node.children();
+        // The template's closing flag is set: the trace has ended.
+        let closing_now = Constraint::Bool { var: tpl.closing, value: true };
         match (node.kind(), self.alloc[id.index()].clone()) {
             (NodeKind::Action(_) | NodeKind::Condition(_), Alloc::Leaf { entry, waits, clock }) => {
                 let m = self.leaves[id.index()].clone().expect("compiled");
@@ -586,17 +727,31 @@ impl Builder<'_> {
                             .collect(),
                     )
                 };
-                let target = |o: Outcome, reset: bool| -> Cont {
+                let decided = |o: Outcome| -> Cont {
                     match o {
-                        Outcome::Success => ctx.success.clone(),
-                        Outcome::Failure => ctx.failure.clone(),
+                        Outcome::Success => ctx.success.tagged(&[Event::Decide(id, Success)]),
+                        Outcome::Failure => ctx.failure.tagged(&[Event::Decide(id, Failure)]),
+                        Outcome::Stay(_) => unreachable!("a closed leaf decides"),
+                    }
+                };
+                // At the entry, a leaf that keeps running waits for the next
+                // observation, or, when the trace has ended (a start during
+                // `finish()`), is closed at once.
+                let target = |o: Outcome, at_entry: bool| -> Cont {
+                    match o {
                         Outcome::Stay(j) => {
-                            let ups = match (reset, clock) {
+                            let ups = match (at_entry, clock) {
                                 (true, Some(c)) => vec![Update::ResetClock(c)],
                                 _ => vec![],
                             };
-                            ctx.wait(waits[j].0, ups)
+                            let wait = ctx.wait(waits[j].0, ups);
+                            if at_entry {
+                                Cont::Split { cond: closing_now, yes: Rc::new(decided(m.closed[j])), no: Rc::new(wait) }
+                            } else {
+                                wait
+                            }
                         }
+                        o => decided(o),
                     }
                 };
                 for e in &m.entry {
@@ -604,7 +759,9 @@ impl Builder<'_> {
                 }
                 for (j, edges) in m.states.iter().enumerate() {
                     let (w, p) = waits[j];
-                    tpl.edge(w, p, Guard::always(), Some(Sync::receive(tpl.trigger)), vec![]);
+                    tpl.wake(w, p);
+                    // The end of the trace: decide with `open` false.
+                    tpl.emit(p, Guard(vec![closing_now]), None, vec![], &decided(m.closed[j]));
                     for e in edges {
                         let mut g = lit(&e.cube);
                         let c = clock.expect("a leaf with states has a clock");
@@ -612,82 +769,142 @@ impl Builder<'_> {
                             let bound = self.ticks(xb.bound, || format!("{id}: interval bound"))?;
                             g.0.insert(0, Constraint::Clock(ClockConstraint { clock: c, op: xb.op, bound }));
                         }
+                        g.0.insert(0, negate(closing_now));
                         tpl.emit(p, g, None, vec![], &target(e.outcome, false));
                     }
                 }
             }
             (NodeKind::Sequence | NodeKind::Selector, _) => {
                 let seq = matches!(node.kind(), NodeKind::Sequence);
+                let own = ctx.deciding(id);
                 for (i, &c) in children.iter().enumerate() {
                     let next = if i + 1 < children.len() {
                         self.start_cont(children[i + 1])
                     } else if seq {
-                        ctx.success.clone()
+                        own.success.clone()
                     } else {
-                        ctx.failure.clone()
+                        own.failure.clone()
                     };
                     let cctx =
-                        if seq { Ctx { success: next, ..ctx.clone() } } else { Ctx { failure: next, ..ctx.clone() } };
+                        if seq { Ctx { success: next, ..own.clone() } } else { Ctx { failure: next, ..own.clone() } };
                     self.emit(tpl, c, &cctx)?;
                 }
             }
-            (NodeKind::Not, _) => self.emit(tpl, children[0], &ctx.swapped())?,
+            (NodeKind::Not, _) => self.emit(tpl, children[0], &ctx.swapped(id))?,
             (NodeKind::Timeout(_), Alloc::Timeout { clock, bound }) => {
                 let within = Constraint::Clock(ClockConstraint { clock, op: CmpOp::Le, bound });
-                let mut cctx = ctx.clone();
+                let own = ctx.deciding(id);
+                let mut cctx = own.clone();
                 cctx.success =
-                    Cont::Split { cond: within, yes: Rc::new(ctx.success.clone()), no: Rc::new(ctx.failure.clone()) };
-                cctx.expiries.push((negate(within), ctx.failure.clone()));
+                    Cont::Split { cond: within, yes: Rc::new(own.success.clone()), no: Rc::new(own.failure.clone()) };
+                cctx.expiries.push((negate(within), own.failure.clone()));
                 self.emit(tpl, children[0], &cctx)?;
             }
             (NodeKind::Retry(_) | NodeKind::Repeat(_), Alloc::Counter { var, clock, last: max }) => {
                 let retry = matches!(node.kind(), NodeKind::Retry(_));
-                let (l, mut u) = self.start(children[0]);
-                u.splice(0..0, [Update::Int { var, op: AssignOp::Add, value: 1 }, Update::ResetClock(clock)]);
-                let again = Cont::go(l, u);
-                let give_up = if retry { ctx.failure.clone() } else { ctx.success.clone() };
+                let own = ctx.deciding(id);
+                let (loc, mut updates, events) = self.start(children[0]);
+                updates.splice(0..0, [Update::Int { var, op: AssignOp::Add, value: 1 }, Update::ResetClock(clock)]);
+                let again = Cont::Go { loc, updates, reply: None, events };
+                let give_up = if retry { own.failure.clone() } else { own.success.clone() };
                 let last = Constraint::Int { var, op: CmpOp::Ge, rhs: IntTerm::Const(max) };
                 let here = Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: 0 });
                 let counted = Cont::Split { cond: last, yes: Rc::new(give_up.clone()), no: Rc::new(again) };
                 let on_end = Cont::Split { cond: here, yes: Rc::new(give_up), no: Rc::new(counted) };
                 let cctx =
-                    if retry { Ctx { failure: on_end, ..ctx.clone() } } else { Ctx { success: on_end, ..ctx.clone() } };
+                    if retry { Ctx { failure: on_end, ..own.clone() } } else { Ctx { success: on_end, ..own.clone() } };
                 self.emit(tpl, children[0], &cctx)?;
             }
             (
                 NodeKind::Parallel { success, failure },
-                Alloc::Parallel { entry, calls, wait, m, k, run, children: chans },
+                Alloc::Parallel { entry, calls, drains, wait, m, k, closing, run, children: chans },
             ) => {
                 let (mm, kk) = (*success as i64, *failure as i64);
+                let own = ctx.deciding(id);
                 let set0 = |v| Update::Int { var: v, op: AssignOp::Set, value: 0 };
-                tpl.edge(entry, calls[0].0, Guard::always(), Some(Sync::send(run)), vec![set0(m), set0(k)]);
+                let flag = |value| Update::Bool { var: closing, value };
+                tpl.edge(
+                    entry,
+                    calls[0].0,
+                    Guard::always(),
+                    Some(Sync::send(run)),
+                    vec![set0(m), set0(k), flag(false)],
+                );
+                // A pass asks every child, in order, to process the observation;
+                // when the template is being closed, a second pass (with
+                // `closing` set) closes them (SEMANTICS.md 4.2: the closing
+                // decisions count after those at the last observation).
+                let closing_pass = Cont::go(calls[0].0, vec![flag(true)]);
                 let cmp = |v, op, c| Constraint::Int { var: v, op, rhs: IntTerm::Const(c) };
                 let inc = |v| Update::Int { var: v, op: AssignOp::Add, value: 1 };
+                let recv = |c| Some(Sync::receive(c));
+                // Once decided (`m == M` or `k == K`), the Parallel still asks
+                // the remaining children, in order, to process the observation
+                // (SEMANTICS.md 4: they may decide there by their own run), and
+                // then leaves by the exit its counters tell. (A guard reads the
+                // counters before the edge's updates: the decision at the last
+                // child leaves at once by the exit of its value.)
+                let exit = Cont::Split {
+                    cond: cmp(m, CmpOp::Ge, mm),
+                    yes: Rc::new(own.success.clone()),
+                    no: Rc::new(own.failure.clone()),
+                };
+                let after = |i: usize, by: &Cont| {
+                    if i + 1 < calls.len() { Cont::go(drains[i].0, vec![]) } else { by.clone() }
+                };
                 for (i, &(call, ret)) in calls.iter().enumerate() {
                     let ch = chans[i];
-                    let next =
-                        if i + 1 < calls.len() { Cont::go(calls[i + 1].0, vec![]) } else { ctx.wait(wait, vec![]) };
+                    let next = if i + 1 < calls.len() {
+                        Cont::go(calls[i + 1].0, vec![])
+                    } else {
+                        Cont::Split {
+                            cond: closing_now,
+                            yes: Rc::new(closing_pass.clone()),
+                            no: Rc::new(ctx.wait(wait, vec![])),
+                        }
+                    };
                     tpl.edge(call, ret, Guard::always(), Some(Sync::send(ch.tick)), vec![]);
-                    let recv = |c| Some(Sync::receive(c));
                     // Fig. 3c: below the threshold a result is counted; at
                     // `M - 1` (resp. `K - 1`) the next one decides.
-                    for (v, th, chan, exit) in [(m, mm, ch.success, &ctx.success), (k, kk, ch.failure, &ctx.failure)] {
+                    for (v, th, chan, by) in [(m, mm, ch.success, &own.success), (k, kk, ch.failure, &own.failure)] {
+                        let decided = after(i, by);
                         if th > 1 {
                             tpl.emit(ret, Guard(vec![cmp(v, CmpOp::Lt, th - 1)]), recv(chan), vec![inc(v)], &next);
-                            tpl.emit(ret, Guard(vec![cmp(v, CmpOp::Ge, th - 1)]), recv(chan), vec![inc(v)], exit);
+                            tpl.emit(ret, Guard(vec![cmp(v, CmpOp::Ge, th - 1)]), recv(chan), vec![inc(v)], &decided);
                         } else {
-                            tpl.emit(ret, Guard::always(), recv(chan), vec![inc(v)], exit);
+                            tpl.emit(ret, Guard::always(), recv(chan), vec![inc(v)], &decided);
                         }
                     }
                     tpl.emit(ret, Guard::always(), recv(ch.running), vec![], &next);
                 }
-                tpl.edge(wait, calls[0].0, Guard::always(), Some(Sync::receive(tpl.trigger)), vec![]);
+                for (j, &(call, ret)) in drains.iter().enumerate() {
+                    let ch = chans[j + 1];
+                    tpl.edge(call, ret, Guard::always(), Some(Sync::send(ch.tick)), vec![]);
+                    let next = if j + 2 < calls.len() { Cont::go(drains[j + 1].0, vec![]) } else { exit.clone() };
+                    for chan in [ch.success, ch.failure, ch.running] {
+                        tpl.emit(ret, Guard::always(), recv(chan), vec![], &next);
+                    }
+                }
+                match tpl.closer {
+                    Some(close) => {
+                        tpl.edge(wait, calls[0].0, Guard::always(), Some(Sync::receive(tpl.trigger)), vec![]);
+                        tpl.edge(wait, calls[0].0, Guard::always(), Some(Sync::receive(close)), vec![flag(true)]);
+                    }
+                    None => {
+                        let pass = Cont::Split {
+                            cond: closing_now,
+                            yes: Rc::new(closing_pass),
+                            no: Rc::new(Cont::go(calls[0].0, vec![])),
+                        };
+                        tpl.emit(wait, Guard::always(), Some(Sync::receive(tpl.trigger)), vec![], &pass);
+                    }
+                }
                 for (i, &c) in children.iter().enumerate() {
-                    self.child_template(c, run, chans[i])?;
+                    self.child_template(c, run, closing, chans[i])?;
                 }
             }
             (NodeKind::Parallel { .. } | NodeKind::Retry(_) | NodeKind::Repeat(_), Alloc::None) => {
-                self.emit(tpl, children[0], ctx)?;
+                self.emit(tpl, children[0], &ctx.deciding(id))?;
             }
             (k, a) => unreachable!("allocation {a:?} does not fit {}", k.keyword()),
         }
@@ -696,16 +913,20 @@ impl Builder<'_> {
 
     fn reserve(&mut self) -> TemplateId {
         self.templates.push(None);
+        self.events.push(None);
         TemplateId(self.templates.len() as u32 - 1)
     }
 
-    fn new_tpl(&mut self, base: &str, node: NodeId, trigger: ChannelId) -> Tpl {
+    fn new_tpl(&mut self, base: &str, node: NodeId, trigger: ChannelId, closing: VarId) -> Tpl {
         Tpl {
             name: self.names.fresh(&format!("T_{base}")),
             node,
             locations: vec![],
             edges: vec![],
+            events: vec![],
             trigger,
+            closer: None,
+            closing,
             acks: BTreeMap::new(),
         }
     }
@@ -718,25 +939,32 @@ impl Builder<'_> {
             edges: tpl.edges,
             node: Some(tpl.node),
         });
+        self.events[id.index()] = Some(tpl.events);
     }
 
     /// The template of one child of a multi-child Parallel.
-    fn child_template(&mut self, c: NodeId, run: ChannelId, ch: ChildChannels) -> Result<(), AutomataError> {
+    fn child_template(
+        &mut self,
+        c: NodeId,
+        run: ChannelId,
+        closing: VarId,
+        ch: ChildChannels,
+    ) -> Result<(), AutomataError> {
         let tid = self.reserve();
         let base = self.base[c.index()].clone();
-        let mut tpl = self.new_tpl(&base, c, ch.tick);
+        let mut tpl = self.new_tpl(&base, c, ch.tick, closing);
         let idle = tpl.loc("idle".into(), LocationKind::Normal, None, LocationRole::Idle);
         self.allocate(&mut tpl, c)?;
         let done = tpl.loc("done".into(), LocationKind::Normal, None, LocationRole::Done);
         let done_ack = tpl.loc("done_ack".into(), LocationKind::Committed, None, LocationRole::Step);
         let ctx = Ctx {
-            success: Cont::Go { loc: done, updates: vec![], reply: Some(ch.success) },
-            failure: Cont::Go { loc: done, updates: vec![], reply: Some(ch.failure) },
+            success: Cont::Go { loc: done, updates: vec![], reply: Some(ch.success), events: vec![] },
+            failure: Cont::Go { loc: done, updates: vec![], reply: Some(ch.failure), events: vec![] },
             expiries: vec![],
             running: Some(ch.running),
         };
-        let (l, u) = self.start(c);
-        tpl.edge(idle, l, Guard::always(), Some(Sync::receive(ch.tick)), u);
+        let (l, u, e) = self.start(c);
+        tpl.edge_with(idle, l, Guard::always(), Some(Sync::receive(ch.tick)), u, e);
         self.emit(&mut tpl, c, &ctx)?;
         tpl.edge(done, done_ack, Guard::always(), Some(Sync::receive(ch.tick)), vec![]);
         tpl.edge(done_ack, done, Guard::always(), Some(Sync::send(ch.running)), vec![]);
@@ -761,6 +989,11 @@ impl Builder<'_> {
 /// Fails if a leaf is outside the supported fragment (see the `leaf` module
 /// documentation in [`crate::automata`]) or a bound is not a multiple of the unit.
 pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
+    build_with_events(tree, time_unit).map(|(nta, _)| nta)
+}
+
+/// [`build`], and the events of every edge (for the statuses a simulation reports).
+pub(crate) fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents), AutomataError> {
     if !(time_unit > 0.0 && time_unit.is_finite()) {
         return Err(AutomataError::BadUnit(time_unit));
     }
@@ -788,31 +1021,38 @@ pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
         leaves,
         alloc: vec![Alloc::None; tree.len()],
         base: vec![],
+        finished: VarId(0),
+        close: ChannelId(0),
+        events: vec![],
     };
     for name in props_names {
         b.vars.push(Var { name, kind: VarKind::Bool { init: false } });
         b.props.push(VarId(b.vars.len() as u32 - 1));
     }
+    b.finished = b.var("finished", VarKind::Bool { init: false });
     // Node names: the label, else `n<index>`; unique among node names.
     let mut node_names = Names::default();
     b.base = tree.iter().map(|(id, n)| node_names.fresh(n.label().unwrap_or(&format!("n{}", id.0)))).collect();
     let observe = b.channel("obs", ChannelKind::Broadcast);
+    b.close = b.channel("close", ChannelKind::Broadcast);
     let root = NodeId::ROOT;
     let tid = b.reserve();
     let base = b.base[0].clone();
-    let mut tpl = b.new_tpl(&base, root, observe);
+    let mut tpl = b.new_tpl(&base, root, observe, b.finished);
+    tpl.closer = Some(b.close);
     let idle = tpl.loc("idle".into(), LocationKind::Normal, None, LocationRole::Idle);
     b.allocate(&mut tpl, root)?;
     let success = tpl.loc("success".into(), LocationKind::Normal, None, LocationRole::Success);
     let failure = tpl.loc("failure".into(), LocationKind::Normal, None, LocationRole::Failure);
-    let (l, u) = b.start(root);
-    tpl.edge(idle, l, Guard::always(), Some(Sync::receive(observe)), u);
+    let (l, u, e) = b.start(root);
+    tpl.edge_with(idle, l, Guard::always(), Some(Sync::receive(observe)), u, e);
     let ctx =
         Ctx { success: Cont::go(success, vec![]), failure: Cont::go(failure, vec![]), expiries: vec![], running: None };
     b.emit(&mut tpl, root, &ctx)?;
     b.finish_tpl(tid, tpl, idle);
     let templates: Vec<Template> =
         b.templates.into_iter().map(|t| t.expect("every reserved template is built")).collect();
+    let events: EdgeEvents = b.events.into_iter().map(|e| e.expect("every reserved template is built")).collect();
     let mut names = b.names;
     let system = templates
         .iter()
@@ -829,10 +1069,19 @@ pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
         channels: b.channels,
         templates,
         system,
-        interface: Interface { observe, props: b.props, root: TemplateId(0), success, failure, environment: None },
+        interface: Interface {
+            observe,
+            props: b.props,
+            root: TemplateId(0),
+            success,
+            failure,
+            environment: None,
+            close: b.close,
+            finished: b.finished,
+        },
     };
     debug_assert_eq!(nta.validate(), Ok(()));
-    Ok(nta)
+    Ok((nta, events))
 }
 
 /// Adds an environment that may make any observation at any time (strictly
@@ -840,8 +1089,22 @@ pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
 /// checking a spec on its own (can it succeed, can it fail).
 ///
 /// The environment sets the propositions one by one in committed locations,
-/// then broadcasts `obs!`.
+/// then broadcasts `obs!`. It never ends the trace: what it reaches is what
+/// the monitor reports before `finish()`.
 pub fn add_free_environment(nta: &mut Nta) -> TemplateId {
+    free_environment(nta, false)
+}
+
+/// [`add_free_environment`], and the environment may also end the trace at any
+/// time after the first observation (without letting time pass after the last
+/// one): it sets [`Interface::finished`] and broadcasts [`Interface::close`]
+/// from a location `finish`, then stays in `finished`. What it reaches is then
+/// also what the monitor reports after `finish()` (SEMANTICS.md 4.2).
+pub fn add_free_environment_with_finish(nta: &mut Nta) -> TemplateId {
+    free_environment(nta, true)
+}
+
+fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
     let mut names = Names { used: all_names(nta) };
     let clock = ClockId(nta.clocks.len() as u32);
     nta.clocks.push(Clock { name: names.fresh("t_env") });
@@ -889,6 +1152,35 @@ pub fn add_free_environment(nta: &mut Nta) -> TemplateId {
         sync: Some(Sync::send(nta.interface.observe)),
         updates: vec![Update::ResetClock(clock)],
     });
+    if finish {
+        // `ready` may be left for `finish` at any time; `finish` is urgent, and
+        // is entered only while no time has passed since the last observation.
+        let urgent = Location {
+            name: "finish".into(),
+            kind: LocationKind::Urgent,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        };
+        locations.push(urgent);
+        let fin = LocationId(locations.len() as u32 - 1);
+        locations.push(Location {
+            name: "finished".into(),
+            kind: LocationKind::Normal,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        });
+        let done = LocationId(locations.len() as u32 - 1);
+        edges.push(Edge {
+            source: ready,
+            target: fin,
+            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: 0 })]),
+            sync: None,
+            updates: vec![],
+        });
+        edges.push(closing_edge(nta, fin, done));
+    }
     push_environment(nta, &mut names, locations, init, edges)
 }
 
@@ -900,6 +1192,39 @@ pub fn add_trace_environment(
     nta: &mut Nta,
     times: &[f64],
     valuations: &[Vec<bool>],
+) -> Result<TemplateId, AutomataError> {
+    trace_environment(nta, times, valuations, false)
+}
+
+/// [`add_trace_environment`], and then the end of the trace (`finish()`,
+/// SEMANTICS.md 4.2): the location after the last observation is urgent, and
+/// its edge to the final location `finished` sets [`Interface::finished`] and
+/// broadcasts [`Interface::close`], once the network has come to rest and
+/// before any time passes.
+pub fn add_trace_environment_with_finish(
+    nta: &mut Nta,
+    times: &[f64],
+    valuations: &[Vec<bool>],
+) -> Result<TemplateId, AutomataError> {
+    trace_environment(nta, times, valuations, true)
+}
+
+/// The edge that ends the trace.
+fn closing_edge(nta: &Nta, source: LocationId, target: LocationId) -> Edge {
+    Edge {
+        source,
+        target,
+        guard: Guard::always(),
+        sync: Some(Sync::send(nta.interface.close)),
+        updates: vec![Update::Bool { var: nta.interface.finished, value: true }],
+    }
+}
+
+fn trace_environment(
+    nta: &mut Nta,
+    times: &[f64],
+    valuations: &[Vec<bool>],
+    finish: bool,
 ) -> Result<TemplateId, AutomataError> {
     check_trace(times, valuations)?;
     let ticks: Vec<i64> = times
@@ -954,6 +1279,19 @@ pub fn add_trace_environment(
             sync: Some(Sync::send(nta.interface.observe)),
             updates: vec![],
         });
+    }
+    if finish {
+        let last = LocationId(times.len() as u32);
+        locations[last.index()].kind = LocationKind::Urgent;
+        locations.push(Location {
+            name: "finished".into(),
+            kind: LocationKind::Normal,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        });
+        let done = LocationId(locations.len() as u32 - 1);
+        edges.push(closing_edge(nta, last, done));
     }
     Ok(push_environment(nta, &mut names, locations, LocationId(0), edges))
 }

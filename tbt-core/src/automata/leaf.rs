@@ -30,6 +30,12 @@
 //! behaviour into one clock interval and the valuations into disjoint cubes, so
 //! that the guards leaving a location are pairwise exclusive and cover every
 //! case: the automaton is deterministic and reacts to every observation.
+//!
+//! **Closing.** For every waiting state the automaton also records the
+//! decision when the trace ends there (`finish()`, `open` false): every atom
+//! still `R` becomes `F` for `eventually` and `until` and `S` for `always`
+//! (the window's observed positions decided nothing, and no later one will
+//! come), and the leaf's combination of its atoms is then `S` or `F`.
 
 use std::cmp::Ordering;
 
@@ -122,6 +128,9 @@ pub(crate) struct LeafMachine {
     pub entry: Vec<LeafEdge>,
     /// For every waiting state, the edges taken at the next observation.
     pub states: Vec<Vec<LeafEdge>>,
+    /// For every waiting state, the decision when the trace ends there
+    /// (`finish()`, `open` false): never [`Outcome::Stay`].
+    pub closed: Vec<Outcome>,
 }
 
 fn eval_prop(f: &Formula, props: &[String], sigma: u32) -> bool {
@@ -194,6 +203,19 @@ type IndexOf<'a> = dyn FnMut(Vec<Ternary>, &mut Vec<Vec<Ternary>>) -> usize + 'a
 fn region_cmp(region: usize, consts: &[f64], c: f64) -> Ordering {
     let j = consts.iter().position(|&k| k == c).expect("a listed constant");
     region.cmp(&(2 * j))
+}
+
+/// The value of an atom still `R` after the last observation, once the trace
+/// is closed (`open` false, SEMANTICS.md 3.1): no observed position of the
+/// window decided it, so the window's contributions are all `F` for
+/// `eventually` and `until` and all `S` for `always` (empty sets included).
+fn close_atom(atom: &Atom, cur: Ternary) -> Ternary {
+    match (atom, cur) {
+        (_, Success | Failure) => cur,
+        (Atom::Eventually(..) | Atom::Until(..), Running) => Failure,
+        (Atom::Always(..), Running) => Success,
+        (Atom::Now(_), Running) => unreachable!("propositional atoms are decided at the first observation"),
+    }
 }
 
 fn step_atom(atom: &Atom, cur: Ternary, region: usize, consts: &[f64], props: &[String], sigma: u32) -> Ternary {
@@ -308,7 +330,18 @@ impl LeafMachine {
             }
             states.push(edges);
         }
-        Ok(LeafMachine { props, timed, entry, states })
+        let closed = vectors
+            .iter()
+            .map(|v| {
+                let end: Vec<Ternary> = atoms.iter().zip(v).map(|(a, &cur)| close_atom(a, cur)).collect();
+                match skel.eval(&end) {
+                    Success => Outcome::Success,
+                    Failure => Outcome::Failure,
+                    Running => unreachable!("every atom is decided once the trace is closed"),
+                }
+            })
+            .collect();
+        Ok(LeafMachine { props, timed, entry, states, closed })
     }
 }
 
@@ -390,6 +423,27 @@ mod tests {
         assert_eq!(m.entry[1], LeafEdge { clock: vec![], cube: vec![(0, false)], outcome: Outcome::Stay(0) });
         // x < 3: p -> S, !p -> wait; x == 3: p -> S, !p -> F; x > 3: F
         assert_eq!(m.states[0].len(), 5);
+    }
+
+    #[test]
+    fn closing_decides_every_waiting_state() {
+        // Waiting eventually: F; waiting always: S; waiting until: F.
+        for (f, want) in [
+            (Formula::eventually(0.0, 3.0, p("p")).unwrap(), Outcome::Failure),
+            (Formula::always(0.0, 3.0, p("p")).unwrap(), Outcome::Success),
+            (Formula::until(p("p"), 0.0, 3.0, p("q")).unwrap(), Outcome::Failure),
+        ] {
+            let m = LeafMachine::new(&f).unwrap();
+            assert_eq!(m.closed, [want], "{f}");
+        }
+        // eventually p || always q: the state where both run closes S (always);
+        // the state where only the eventually runs (q failed) closes F.
+        let f = Formula::eventually(0.0, 3.0, p("p")).unwrap().or(Formula::always(0.0, 3.0, p("q")).unwrap());
+        let m = LeafMachine::new(&f).unwrap();
+        assert_eq!(m.closed.len(), m.states.len());
+        let mut got = m.closed.clone();
+        got.sort_by_key(|o| matches!(o, Outcome::Success));
+        assert_eq!(got, [Outcome::Failure, Outcome::Success]);
     }
 
     #[test]

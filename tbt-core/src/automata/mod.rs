@@ -6,12 +6,13 @@
 //!   and committed locations, typed guards, invariants and updates.
 //! * [`outer`]: the outer logic of each control node as an automaton over
 //!   `{F, R, S}` (Table 2, Lemmas 5.5–5.7).
-//! * [`build`]: the network of a tree (leaf automata generated from the
+//! * [`build`](mod@build): the network of a tree (leaf automata generated from the
 //!   formulas, composed by Algorithms 1 and 2), time units, and environments
 //!   ([`add_trace_environment`], [`add_free_environment`]).
-//! * [`Simulator`] / [`simulate`]: the network run over a concrete trace; it
-//!   agrees with [`crate::Monitor`] on the verdict and the decision position
-//!   after every prefix (tested on random trees and traces).
+//! * [`Simulator`] / [`simulate`] / [`simulate_run`]: the network run over a
+//!   concrete trace, and ended; it agrees with [`crate::Monitor`] on the
+//!   verdict and the decision position after every prefix and after `finish()`,
+//!   and on every node's status (tested on random trees and traces).
 //!
 //! # Supported leaves
 //!
@@ -22,23 +23,54 @@
 //! [`AutomataError::Unsupported`] naming the operator. All operators of a leaf
 //! are evaluated at the leaf's start, so one clock per leaf suffices.
 //!
+//! Why the fragment stops there: in `eventually[a,b] always[c,d] p` the inner
+//! formula must be evaluated at *every* observed position `l` of the outer
+//! window, each evaluation with its own time origin `t_l`. The number of
+//! positions in a window is not bounded by the formula (time stamps are any
+//! increasing doubles), so a deterministic automaton would need an unbounded
+//! number of clocks, or a bound on the sampling rate that the semantics does not
+//! have: each pending obligation (a start `l` whose inner value is still `R`)
+//! needs its own clock, and arbitrarily many may be pending at once. Exact
+//! constructions exist for subclasses (for instance when a known minimal gap
+//! between time stamps bounds the number of positions in a window), but they
+//! are not attempted here: such leaves are left to the monitor.
+//!
+//! # Node statuses
+//!
+//! [`Simulator::for_tree`] (and [`simulate_run`]) also report every node's
+//! status (as `Monitor::statuses`): which nodes run is read from the current
+//! location of every template (a location belongs to a node; the nodes on the
+//! way up to the template's node run with it, and a child template counts only
+//! while its Parallel runs); the start and decision positions, and the Done or
+//! Halted of nodes that stopped, are recorded from the edges taken, whose
+//! meaning (which nodes they start and decide) the builder keeps beside the
+//! network. The simulator checks at every rest point that both agree.
+//!
 //! # `finish()`
 //!
-//! The automata have no "end of trace" event: the verdict after
-//! `Monitor::finish` (SEMANTICS.md 4.2) is the monitor's alone.
+//! The network has an end-of-trace event: the environment sets the Boolean
+//! [`Interface::finished`] and broadcasts [`Interface::close`] after the last
+//! observation, without letting time pass; every running node then decides as
+//! its own rule gives with `open` false, exactly as `Monitor::finish` does
+//! (SEMANTICS.md 4.2; the construction is described in [`build`](mod@build)).
+//! [`Simulator::finish`] plays it, and [`add_trace_environment_with_finish`] /
+//! [`add_free_environment_with_finish`] put it in an exported model.
 //!
 //! # Example
 //!
 //! ```
-//! use tbt_core::automata::{build, simulate};
+//! use tbt_core::automata::{build, simulate, simulate_run};
 //! use tbt_core::{Formula, Node, Ternary, Tree};
 //! let reach = |p: &str| Formula::eventually(0.0, 10.0, Formula::prop(p)).unwrap();
 //! let tree = Tree::new(Node::sequence([Node::action(reach("at_a")), Node::action(reach("at_b"))])).unwrap();
 //! let nta = build(&tree, 1.0).unwrap();
 //! // Two leaves of three locations, idle, success, failure.
-//! assert_eq!(nta.size(), (9, 17));
+//! assert_eq!(nta.size().0, 9);
 //! let v = simulate(&tree, &[0.0, 1.0, 2.0], &[vec![false, false], vec![true, false], vec![false, true]]).unwrap();
 //! assert_eq!((v[2].value, v[2].at), (Ternary::Success, Some(2)));
+//! // Ended after the second observation, the second leaf (started there) fails.
+//! let r = simulate_run(&tree, &[0.0, 1.0], &[vec![false, false], vec![true, false]]).unwrap();
+//! assert_eq!((r.finish.value, r.finish.at), (Ternary::Failure, Some(1)));
 //! ```
 //!
 //! Every function here is deterministic: the same tree gives the same network,
@@ -56,9 +88,12 @@ pub use model::{
     TemplateId, Update, Var, VarId, VarKind,
 };
 
-pub use build::{add_free_environment, add_trace_environment, build, exact_time_unit, identifier, to_ticks};
+pub use build::{
+    add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
+    build, exact_time_unit, identifier, to_ticks,
+};
 pub use leaf::{MAX_LEAF_PROPS, MAX_LEAF_STATES};
-pub use sim::{MAX_CASCADE, Simulator, simulate};
+pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
 
 use crate::tree::NodeId;
 

@@ -421,6 +421,15 @@ pub struct Interface {
     pub failure: LocationId,
     /// The environment template, if the network has one.
     pub environment: Option<TemplateId>,
+    /// The broadcast channel on which the environment declares that no
+    /// observation follows (`finish()`, SEMANTICS.md 4.2), right after the last
+    /// observation and without letting time pass; before it, the environment
+    /// sets [`Interface::finished`].
+    pub close: ChannelId,
+    /// The Boolean variable that is `true` once the trace has ended: a node
+    /// that starts or is asked to process an observation then decides with
+    /// `open` false.
+    pub finished: VarId,
 }
 
 /// A network of timed automata with global declarations and a system line.
@@ -591,7 +600,10 @@ impl Nta {
             }
         }
         let i = &self.interface;
-        if i.observe.index() >= self.channels.len() || i.root.index() >= self.templates.len() {
+        if i.observe.index() >= self.channels.len()
+            || i.close.index() >= self.channels.len()
+            || i.root.index() >= self.templates.len()
+        {
             return Err("the interface refers to a missing channel or template".into());
         }
         let root = &self.templates[i.root.index()];
@@ -601,6 +613,7 @@ impl Nta {
         for &p in &i.props {
             boolean(p, "interface")?;
         }
+        boolean(i.finished, "interface")?;
         Ok(())
     }
 }

@@ -7,19 +7,27 @@
 //! determinism: if two transitions are enabled at once, or none while a process
 //! is committed, it reports an error instead of choosing.
 //!
+//! [`Simulator::finish`] ends the trace as the environment of
+//! [`super::add_trace_environment_with_finish`] does: it sets
+//! [`Interface::finished`] and broadcasts [`Interface::close`] at the time of
+//! the last observation, then runs the network to rest again.
+//!
 //! Clocks are real-valued: a clock holds the time stamp of its last reset, and
 //! a constraint `x <= n` is decided on the exact value of `t - t_reset` against
 //! `n · time_unit` (with [`crate::time::cmp_diff`]), so with the exact time unit
 //! of [`super::exact_time_unit`] the simulation compares with the very bounds
 //! the monitor uses, whatever the time stamps of the trace.
 
+use std::sync::Arc;
+
+use super::build::{EdgeEvents, Event, build_with_events};
 use super::model::*;
-use super::{AutomataError, build, exact_time_unit};
-use crate::monitor::Verdict;
+use super::{AutomataError, exact_time_unit};
+use crate::monitor::{NodeStatus, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
 use crate::trace::check_time;
-use crate::tree::Tree;
+use crate::tree::{NodeId, Tree};
 
 /// The most transitions one observation may cause (a guard against networks
 /// that do not come to rest).
@@ -35,6 +43,44 @@ pub struct Simulator {
     last: Option<f64>,
     next: usize,
     verdict: Verdict,
+    finished: bool,
+    /// The tree, the events of every edge and the node statuses they give,
+    /// for a network built by [`Simulator::for_tree`].
+    statuses: Option<Statuses>,
+}
+
+/// Node statuses kept beside a run: the automata's locations tell which nodes
+/// run; start and decision positions are recorded from the edges taken.
+#[derive(Clone, Debug)]
+struct Statuses {
+    tree: Arc<Tree>,
+    events: Arc<EdgeEvents>,
+    nodes: Vec<NodeStatus>,
+}
+
+impl Statuses {
+    fn apply(&mut self, e: Event, k: usize) -> Result<(), AutomataError> {
+        match e {
+            Event::Start(id) => {
+                let end = self.tree.node(id).subtree_end().index();
+                self.nodes[id.index()..end].fill(NodeStatus::Idle);
+                self.nodes[id.index()] = NodeStatus::Running { since: k };
+            }
+            Event::Decide(id, value) => {
+                let NodeStatus::Running { since } = self.nodes[id.index()] else {
+                    return Err(AutomataError::Simulation(format!("observation {k}: {id} decides but is not running")));
+                };
+                self.nodes[id.index()] = NodeStatus::Done { value, start: since, at: k };
+                let end = self.tree.node(id).subtree_end().index();
+                for d in &mut self.nodes[id.index() + 1..end] {
+                    if let NodeStatus::Running { since } = *d {
+                        *d = NodeStatus::Halted { start: since, at: k };
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -65,7 +111,22 @@ impl Simulator {
             last: None,
             next: 0,
             verdict: Verdict::RUNNING,
+            finished: false,
+            statuses: None,
         })
+    }
+
+    /// A simulator of the network of `tree`, built with [`exact_time_unit`],
+    /// that also reports node statuses ([`Simulator::statuses`]).
+    pub fn for_tree(tree: &Tree) -> Result<Simulator, AutomataError> {
+        let (nta, events) = build_with_events(tree, exact_time_unit(tree)?)?;
+        let mut sim = Simulator::new(nta)?;
+        sim.statuses = Some(Statuses {
+            tree: Arc::new(tree.clone()),
+            events: Arc::new(events),
+            nodes: vec![NodeStatus::Idle; tree.len()],
+        });
+        Ok(sim)
     }
 
     /// The network.
@@ -85,6 +146,31 @@ impl Simulator {
     /// or failure location.
     pub fn verdict(&self) -> Verdict {
         self.verdict
+    }
+
+    /// Every node's status, in pre-order (as [`crate::Monitor::statuses`]), for a
+    /// simulator made by [`Simulator::for_tree`]; `None` otherwise.
+    ///
+    /// A node runs exactly when a location of its subtree is current in the
+    /// template that runs it (and, in a child template of a Parallel, when that
+    /// Parallel runs); the simulator checks this after every observation. Start
+    /// and decision positions are recorded from the edges taken: the builder
+    /// tells which nodes each edge starts and decides, in order.
+    pub fn statuses(&self) -> Option<Vec<NodeStatus>> {
+        self.statuses.as_ref().map(|s| s.nodes.clone())
+    }
+
+    /// The status of `node`, for a simulator made by [`Simulator::for_tree`].
+    ///
+    /// # Panics
+    /// If `node` is not a node of the tree.
+    pub fn status(&self, node: NodeId) -> Option<NodeStatus> {
+        self.statuses.as_ref().map(|s| s.nodes[node.index()])
+    }
+
+    /// `true` after [`Simulator::finish`].
+    pub fn is_finished(&self) -> bool {
+        self.finished
     }
 
     /// Number of observations processed.
@@ -131,8 +217,14 @@ impl Simulator {
             .collect()
     }
 
-    fn apply(&mut self, m: &Move, now: f64) -> Result<(), AutomataError> {
+    fn apply(&mut self, m: &Move, now: f64, k: usize) -> Result<(), AutomataError> {
         for &(p, e) in &m.parts {
+            if let Some(st) = self.statuses.as_mut() {
+                let events = Arc::clone(&st.events);
+                for &ev in events.get(p).map_or(&[][..], |t| &t[e]) {
+                    st.apply(ev, k)?;
+                }
+            }
             let edge = &self.nta.templates[p].edges[e];
             for u in &edge.updates {
                 match *u {
@@ -225,10 +317,17 @@ impl Simulator {
     /// [`Interface::props`]; missing entries read `false`) at time `t`, runs
     /// the network to rest and returns the root's verdict.
     ///
-    /// A time stamp that is not finite or not greater than the previous one is
-    /// refused, and the simulator is left as it was.
+    /// A time stamp that is not finite or not greater than the previous one,
+    /// or any observation after [`Simulator::finish`], is refused, and the
+    /// simulator is left as it was.
     pub fn step(&mut self, t: f64, valuation: &[bool]) -> Result<Verdict, AutomataError> {
         let k = self.next;
+        if self.finished {
+            return Err(AutomataError::Trace {
+                position: k,
+                message: "the trace is finished: no observation follows `finish()`".into(),
+            });
+        }
         check_time(k, t, self.last).map_err(|e| AutomataError::Trace { position: k, message: e.to_string() })?;
         if self.last.is_none() {
             self.resets.iter_mut().for_each(|r| *r = t);
@@ -239,10 +338,44 @@ impl Simulator {
             self.vals[v.index()] = i64::from(valuation.get(i).copied().unwrap_or(false));
         }
         // The environment's broadcast: every process that can receive does.
-        let obs = Some(Sync::receive(self.nta.interface.observe));
+        self.broadcast(self.nta.interface.observe, t, k)?;
+        self.settle(t, k)?;
+        Ok(self.verdict)
+    }
+
+    /// Ends the trace (SEMANTICS.md 4.2): sets [`Interface::finished`],
+    /// broadcasts [`Interface::close`] at the time of the last observation,
+    /// runs the network to rest and returns the root's verdict, which is then
+    /// decided at the last position. Idempotent; on an empty trace it changes
+    /// nothing (the root never started).
+    pub fn finish(&mut self) -> Result<Verdict, AutomataError> {
+        if self.finished {
+            return Ok(self.verdict);
+        }
+        self.finished = true;
+        let Some(t) = self.last else { return Ok(self.verdict) };
+        let n = self.next - 1;
+        self.vals[self.nta.interface.finished.index()] = 1;
+        self.broadcast(self.nta.interface.close, t, n)?;
+        self.settle(t, n)?;
+        if !self.verdict.is_decided() {
+            let i = &self.nta.interface;
+            let tpl = self.nta.template(i.root);
+            return Err(AutomataError::Simulation(format!(
+                "`{}` has not decided at the end of the trace (it is in `{}`)",
+                tpl.name,
+                tpl.location(self.locs[i.root.index()]).name
+            )));
+        }
+        Ok(self.verdict)
+    }
+
+    /// The environment's broadcast on `channel` at time `now`, position `k`.
+    fn broadcast(&mut self, channel: ChannelId, now: f64, k: usize) -> Result<(), AutomataError> {
+        let recv = Some(Sync::receive(channel));
         let mut parts = Vec::new();
         for p in (0..self.nta.templates.len()).filter(|&p| self.runs(p)) {
-            let en = self.enabled(p, obs, t);
+            let en = self.enabled(p, recv, now);
             if en.len() > 1 {
                 return Err(self.choice(p));
             }
@@ -250,10 +383,15 @@ impl Simulator {
                 parts.push((p, e));
             }
         }
-        self.apply(&Move { parts }, t)?;
+        self.apply(&Move { parts }, now, k)
+    }
+
+    /// Runs the committed cascade at time `now`, position `k`, until no
+    /// process is committed; then reads the verdict and checks the statuses.
+    fn settle(&mut self, now: f64, k: usize) -> Result<(), AutomataError> {
         let mut steps = 0;
         loop {
-            let moves = self.committed_moves(t);
+            let moves = self.committed_moves(now);
             let stuck = (0..self.nta.templates.len()).find(|&p| {
                 self.runs(p) && self.nta.templates[p].location(self.locs[p]).kind == LocationKind::Committed
             });
@@ -267,7 +405,7 @@ impl Simulator {
                         tpl.location(self.locs[p]).name
                     )));
                 }
-                (1, _) => self.apply(&moves[0], t)?,
+                (1, _) => self.apply(&moves[0], now, k)?,
                 (_, Some(_)) => return Err(self.choice(moves[0].parts[0].0)),
             }
             steps += 1;
@@ -286,7 +424,54 @@ impl Simulator {
                 self.verdict = Verdict { value: Ternary::Failure, at: Some(k) };
             }
         }
-        Ok(self.verdict)
+        self.check_statuses(k)
+    }
+
+    /// The nodes that run according to the current locations: in every
+    /// template, the node of the current location and its ancestors up to the
+    /// template's node, provided the Parallel that owns a child template runs.
+    fn running_by_location(&self, tree: &Tree) -> Vec<bool> {
+        let mut running = vec![false; tree.len()];
+        // Child templates come after the template of their Parallel.
+        for (p, tpl) in self.nta.templates.iter().enumerate() {
+            let Some(top) = tpl.node.filter(|_| self.runs(p)) else { continue };
+            if tree.node(top).parent().is_some_and(|q| !running[q.index()]) {
+                continue;
+            }
+            let mut cur = tpl.location(self.locs[p]).node;
+            while let Some(x) = cur {
+                running[x.index()] = true;
+                cur = if x == top { None } else { tree.node(x).parent() };
+            }
+        }
+        running
+    }
+
+    /// Checks that the recorded statuses agree with the locations and the
+    /// verdict.
+    fn check_statuses(&self, k: usize) -> Result<(), AutomataError> {
+        let Some(st) = &self.statuses else { return Ok(()) };
+        let by_location = self.running_by_location(&st.tree);
+        for (i, s) in st.nodes.iter().enumerate() {
+            if matches!(s, NodeStatus::Running { .. }) != by_location[i] {
+                return Err(AutomataError::Simulation(format!(
+                    "observation {k}: {} is {s} but the locations say it {}",
+                    NodeId(i as u32),
+                    if by_location[i] { "runs" } else { "does not run" }
+                )));
+            }
+        }
+        let root = match st.nodes[0] {
+            NodeStatus::Done { value, at, .. } => Verdict { value, at: Some(at) },
+            _ => Verdict::RUNNING,
+        };
+        if root != self.verdict {
+            return Err(AutomataError::Simulation(format!(
+                "observation {k}: the root's status says {root}, its location {}",
+                self.verdict
+            )));
+        }
+        Ok(())
     }
 
     fn choice(&self, p: usize) -> AutomataError {
@@ -306,18 +491,41 @@ impl Simulator {
 /// `valuations[k]` is the valuation of observation `k`, in the order of
 /// [`Tree::props`] (missing entries read `false`). A bad time stamp, or a
 /// length mismatch, is an [`AutomataError::Trace`] naming its position; a leaf
-/// outside the supported fragment is [`AutomataError::Unsupported`].
-///
-/// `finish()` (SEMANTICS.md 4.2) is not simulated: the automata have no
-/// "end of trace" event, so a verdict after `finish` comes from the monitor.
+/// outside the supported fragment is [`AutomataError::Unsupported`]. For the
+/// verdict after `finish()` and the node statuses, see [`simulate_run`].
 pub fn simulate(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<Vec<Verdict>, AutomataError> {
+    simulate_run(tree, times, valuations).map(|r| r.verdicts)
+}
+
+/// Everything a simulation of a whole trace reports.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SimulationRun {
+    /// The root's verdict after every prefix (as `Monitor::step` returns it).
+    pub verdicts: Vec<Verdict>,
+    /// Every node's status after the last observation, in pre-order (as
+    /// `Monitor::statuses`; all idle for an empty trace).
+    pub statuses: Vec<NodeStatus>,
+    /// The root's verdict after the end of the trace (as `Monitor::finish`
+    /// returns it): decided at the last position unless the trace is empty.
+    pub finish: Verdict,
+    /// Every node's status after the end of the trace.
+    pub finish_statuses: Vec<NodeStatus>,
+}
+
+/// Runs the network of `tree` (built with [`exact_time_unit`]) over the trace,
+/// then ends the trace ([`Simulator::finish`]), and reports the verdicts and
+/// node statuses. Errors as for [`simulate`].
+pub fn simulate_run(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<SimulationRun, AutomataError> {
     if times.len() != valuations.len() {
         return Err(AutomataError::Trace {
             position: times.len().min(valuations.len()),
             message: format!("{} time stamps but {} valuations", times.len(), valuations.len()),
         });
     }
-    let nta = build(tree, exact_time_unit(tree)?)?;
-    let mut sim = Simulator::new(nta)?;
-    times.iter().zip(valuations).map(|(&t, v)| sim.step(t, v)).collect()
+    let mut sim = Simulator::for_tree(tree)?;
+    let verdicts = times.iter().zip(valuations).map(|(&t, v)| sim.step(t, v)).collect::<Result<Vec<_>, _>>()?;
+    let statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
+    let finish = sim.finish()?;
+    let finish_statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
+    Ok(SimulationRun { verdicts, statuses, finish, finish_statuses })
 }
