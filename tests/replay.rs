@@ -283,31 +283,33 @@ fn window_edges_use_the_exact_doubles() {
 }
 
 #[test]
-fn automata_engine_agrees_or_says_it_is_missing() {
-    let input =
-        [case(json!("ex1"), example_1_tree(), example_1_trace(7)), case(json!("3a"), example_3_tree(), json!([]))]
-            .join("\n");
+fn automata_engine_agrees_with_the_monitor() {
+    let input = [
+        case(json!("ex1"), example_1_tree(), example_1_trace(7)),
+        case(json!("ex1-cut"), example_1_tree(), example_1_trace(5)),
+        case(json!("3a"), example_3_tree(), json!([])),
+    ]
+    .join("\n");
     let automata = tbt(&["replay", "--engine", "automata"], &input);
-    match automata.status.code() {
-        Some(2) => {
-            let stderr = String::from_utf8_lossy(&automata.stderr);
-            assert!(stderr.contains("the automata engine is not available in this build"), "{stderr}");
-            assert!(automata.stdout.is_empty());
-        }
-        code => {
-            assert_eq!(code, Some(0), "{}", String::from_utf8_lossy(&automata.stderr));
-            let monitor = tbt(&["replay", "--engine", "monitor"], &input);
-            let parse = |o: &Output| -> Vec<Value> {
-                String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect()
-            };
-            for (a, m) in parse(&automata).iter().zip(parse(&monitor)) {
-                for key in ["id", "verdicts", "decided_at"] {
-                    assert_eq!(a[key], m[key], "{key}");
-                }
-                for key in ["final", "finish"] {
-                    assert_eq!((&a[key]["verdict"], &a[key]["at"]), (&m[key]["verdict"], &m[key]["at"]), "{key}");
-                }
-            }
-        }
-    }
+    assert_eq!(automata.status.code(), Some(0), "{}", String::from_utf8_lossy(&automata.stderr));
+    let monitor = tbt(&["replay", "--engine", "monitor"], &input);
+    let parse = |o: &Output| -> Vec<Value> {
+        String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+    };
+    let (a, m) = (parse(&automata), parse(&monitor));
+    assert_eq!(a.len(), 3);
+    // Verdicts, decision positions and every status, before and after finish().
+    assert_eq!(a, m);
+}
+
+#[test]
+fn automata_engine_names_a_leaf_outside_its_fragment() {
+    let nested = json!({"action": {"ev": {"a": 0, "b": 5, "f": {"alw": {"a": 0, "b": 1, "f": {"p": "p"}}}}}});
+    let input = case(json!("nested"), nested, trace(2, |_| vec![("p", true)]));
+    let out = tbt(&["replay", "--engine", "automata"], &input);
+    assert_eq!(out.status.code(), Some(0));
+    let line: Value = serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap();
+    assert_eq!(line["id"], "nested");
+    let error = line["error"].as_str().expect("an error line");
+    assert!(error.contains("outside the supported fragment"), "{error}");
 }

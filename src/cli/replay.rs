@@ -33,13 +33,7 @@ enum Engine {
 pub fn run(args: Args) -> ExitCode {
     let runner = match args.engine {
         Engine::Monitor => ReplayRecord::monitor,
-        Engine::Automata => match automata_runner() {
-            Ok(r) => r,
-            Err(msg) => {
-                eprintln!("tbt replay: {msg}");
-                return ExitCode::from(2);
-            }
-        },
+        Engine::Automata => ReplayRecord::automata,
     };
     let stdin = io::stdin();
     let stdout = io::stdout();
@@ -54,11 +48,6 @@ pub fn run(args: Args) -> ExitCode {
 
 /// Runs one case value (a parsed input line) and reports its output line.
 type CaseRunner = fn(&Value) -> ReplayRecord;
-
-/// The case runner of `--engine automata`.
-fn automata_runner() -> Result<CaseRunner, &'static str> {
-    Err("the automata engine is not available in this build")
-}
 
 /// An I/O failure that stops the run.
 #[derive(Debug, thiserror::Error)]

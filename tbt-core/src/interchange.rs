@@ -979,6 +979,10 @@ pub enum ReplayError {
     /// The monitor could not be built.
     #[error(transparent)]
     Build(#[from] BuildError),
+    /// The timed-automata engine could not run the case (for example a leaf
+    /// outside its fragment).
+    #[error("automata engine: {0}")]
+    Automata(#[from] crate::automata::AutomataError),
 }
 
 /// Replays `trace` through the online [`Monitor`] of `tree` (a
@@ -1001,6 +1005,38 @@ pub fn replay_monitor(tree: &Tree, trace: &[Observation]) -> Result<ReplayRun, R
     let verdict = m.finish();
     let finish = Snapshot { verdict, status: Some(m.statuses()) };
     Ok(ReplayRun { verdicts, decided_at, last, finish })
+}
+
+/// Replays `trace` through the network of timed automata of `tree`
+/// ([`crate::automata::simulate_run`]): the same results as
+/// [`replay_monitor`] for every tree in the automata's fragment, statuses
+/// included.
+pub fn replay_automata(tree: &Tree, trace: &[Observation]) -> Result<ReplayRun, ReplayError> {
+    let names = tree.props();
+    let mut times = Vec::with_capacity(trace.len());
+    let mut valuations = Vec::with_capacity(trace.len());
+    for (position, o) in trace.iter().enumerate() {
+        // Refuse bad time stamps exactly as the monitor does.
+        crate::trace::check_time(position, o.t, times.last().copied())?;
+        let v = names
+            .iter()
+            .map(|name| {
+                o.props.get(name).copied().ok_or_else(|| ReplayError::MissingProp { position, prop: name.clone() })
+            })
+            .collect::<Result<Vec<bool>, _>>()?;
+        times.push(o.t);
+        valuations.push(v);
+    }
+    let run = crate::automata::simulate_run(tree, &times, &valuations)?;
+    Ok(ReplayRun {
+        verdicts: run.verdicts.iter().map(|v| v.value).collect(),
+        decided_at: run.verdicts.iter().map(|v| v.at).collect(),
+        last: Snapshot {
+            verdict: run.verdicts.last().copied().unwrap_or(Verdict::RUNNING),
+            status: Some(run.statuses),
+        },
+        finish: Snapshot { verdict: run.finish, status: Some(run.finish_statuses) },
+    })
 }
 
 /// What one line of `tbt replay` reports.
@@ -1042,6 +1078,17 @@ impl ReplayRecord {
         let outcome = match ReplayCase::from_json(case) {
             Err(e) => ReplayOutcome::Invalid(e.to_string()),
             Ok(c) => ReplayOutcome::from_result(replay_monitor(&c.tree, &c.trace)),
+        };
+        ReplayRecord { id, outcome }
+    }
+
+    /// Replays one case value through the timed-automata network; never
+    /// fails: errors are reported in the record.
+    pub fn automata(case: &Value) -> ReplayRecord {
+        let id = case.get("id").cloned().unwrap_or(Value::Null);
+        let outcome = match ReplayCase::from_json(case) {
+            Err(e) => ReplayOutcome::Invalid(e.to_string()),
+            Ok(c) => ReplayOutcome::from_result(replay_automata(&c.tree, &c.trace)),
         };
         ReplayRecord { id, outcome }
     }
