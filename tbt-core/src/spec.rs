@@ -67,6 +67,15 @@ pub trait Spec {
             Err(e) => panic!("spec `{}` is inconsistent: {e}", Self::NAME),
         }
     }
+
+    /// The network of timed automata of the tree (SEMANTICS.md 5), its time
+    /// bounds in integer ticks of the largest power of two that divides them
+    /// all ([`crate::automata::exact_time_unit`]). Fails for a leaf outside
+    /// the automata's fragment, naming it.
+    fn automaton() -> Result<crate::automata::Nta, crate::automata::AutomataError> {
+        let tree = Self::tree();
+        crate::automata::build(&tree, crate::automata::exact_time_unit(&tree)?)
+    }
 }
 
 /// Why a spec's tree could not be built from its parts (the builder calls that

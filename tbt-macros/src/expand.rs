@@ -151,6 +151,11 @@ fn spec(spec: &SpecAst) -> TokenStream {
                 <#name as ::tbt::Spec>::tree()
             }
 
+            /// The network of timed automata of the tree.
+            pub fn automaton() -> ::core::result::Result<::tbt::automata::Nta, ::tbt::automata::AutomataError> {
+                <#name as ::tbt::Spec>::automaton()
+            }
+
             /// The function of every proposition.
             pub fn props() -> ::tbt::Props<#state> {
                 <#name as ::tbt::Spec>::props()

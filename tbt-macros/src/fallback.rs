@@ -38,6 +38,9 @@ pub(crate) fn stand_in(spec: &SpecAst) -> TokenStream {
             pub fn monitor() -> ::tbt::Monitor<#state> { ::core::unreachable!() }
             pub fn tree() -> ::std::sync::Arc<::tbt::Tree> { ::core::unreachable!() }
             pub fn props() -> ::tbt::Props<#state> { ::core::unreachable!() }
+            pub fn automaton() -> ::core::result::Result<::tbt::automata::Nta, ::tbt::automata::AutomataError> {
+                ::core::unreachable!()
+            }
         }
 
         impl ::tbt::Spec for #name {
