@@ -57,6 +57,8 @@ pub(crate) fn node_enum(spec: &SpecAst) -> (Ident, TokenStream) {
     let doc = format!("The labelled nodes of [`{name}`], in pre-order.");
     let tokens = quote! {
         #[doc = #doc]
+        // A spec need not ask for the status of every labelled node.
+        #[allow(dead_code)]
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
         #vis enum #enum_name {
             #(#decls)*
