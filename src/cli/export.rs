@@ -1,13 +1,246 @@
-//! `tbt export`.
+//! `tbt export`: a spec as UPPAAL XML, TChecker `.tck` or Graphviz DOT.
+//!
+//! The tree comes from a `.tbt` file (or, with `--json`, from a tree in the
+//! JSON form of INTERCHANGE.md). The exported network is the tree's automata
+//! with a free environment (any valuation at any time), so that a model
+//! checker can ask whether the spec can succeed or fail at all. Errors go to
+//! standard error with the file they come from; the exit status is then 2.
 
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use tbt_core::Tree;
 
 /// Arguments of `tbt export`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The `.tbt` spec to export.
+    #[arg(value_name = "SPEC.tbt", required_unless_present = "json", conflicts_with = "json")]
+    spec: Option<PathBuf>,
+    /// Read the tree from a JSON file (the tree form of INTERCHANGE.md) instead of a `.tbt` spec.
+    #[arg(long, value_name = "TREE.json")]
+    json: Option<PathBuf>,
+    /// The output format: `dot` draws the tree and the network, `dot-tree` the tree alone.
+    #[arg(long, value_enum)]
+    format: Format,
+    /// The time unit U: clock constants are ticks of U, and every time bound must be an integer
+    /// multiple of U. Default: the first of 1, 0.1, 0.01, 0.001 that fits every bound.
+    #[arg(long, value_name = "U")]
+    time_unit: Option<f64>,
+    /// Write the output to FILE instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// The environment that plays observations: `free` makes any observation at any time,
+    /// forever; `finish` may also end the trace after any observation.
+    #[arg(long, value_enum, default_value_t = Env::Free)]
+    environment: Env,
+}
+
+/// The environments of `tbt export`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Env {
+    /// Any valuation at any time, forever.
+    Free,
+    /// Any valuation at any time, and the trace may end after any observation.
+    Finish,
+}
+
+/// The output formats of `tbt export`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// UPPAAL XML (flat-1_6) with queries.
+    Uppaal,
+    /// TChecker's `.tck` file format.
+    Tchecker,
+    /// Graphviz DOT of the tree and of the network.
+    Dot,
+    /// Graphviz DOT of the tree only (any tree, also outside the automata fragment).
+    DotTree,
+}
 
 /// Runs `tbt export`.
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("tbt export: not available in this build");
+pub fn run(args: Args) -> ExitCode {
+    match export(&args) {
+        Ok(text) => match write_output(args.output.as_deref(), &text) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(msg) => fail(&msg),
+        },
+        Err(msg) => fail(&msg),
+    }
+}
+
+fn fail(msg: &str) -> ExitCode {
+    eprintln!("tbt export: {msg}");
     ExitCode::from(2)
+}
+
+/// The exported text, or the error message (with the file it concerns).
+fn export(args: &Args) -> Result<String, String> {
+    let (tree, name, source) = read_tree(args)?;
+    let context = |e: tbt_uppaal::ExportError| format!("{}: {e}", source.display());
+    if args.format == Format::DotTree {
+        return Ok(tbt_uppaal::dot::tree_to_dot(&tree));
+    }
+    let env = match args.environment {
+        Env::Free => tbt_uppaal::Environment::Free,
+        Env::Finish => tbt_uppaal::Environment::FreeWithFinish,
+    };
+    let nta = tbt_uppaal::network_with(&tree, args.time_unit, env).map_err(context)?;
+    match args.format {
+        Format::Uppaal => tbt_uppaal::uppaal::to_xml(&nta).map_err(context),
+        Format::Tchecker => tbt_uppaal::tchecker::to_tck(&nta, &name).map_err(context),
+        Format::Dot => {
+            let mut s = tbt_uppaal::dot::tree_to_dot(&tree);
+            s.push_str(&tbt_uppaal::dot::nta_to_dot(&nta).map_err(context)?);
+            Ok(s)
+        }
+        Format::DotTree => unreachable!("handled above"),
+    }
+}
+
+/// The tree, a system name for it, and the file it came from.
+fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), String> {
+    if let Some(path) = &args.json {
+        let text = read(path)?;
+        let tree = tbt_core::interchange::parse_tree(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok((tree, system_name(file_stem(path)), path.clone()));
+    }
+    let path = args.spec.as_ref().ok_or_else(|| "no spec given (SPEC.tbt or --json TREE.json)".to_string())?;
+    let text = read(path)?;
+    let (tree, name) = parse_spec(&text)
+        .map_err(|lines| lines.lines().map(|l| format!("{}:{l}", path.display())).collect::<Vec<_>>().join("\n"))?;
+    Ok((tree, system_name(&name), path.clone()))
+}
+
+/// Parses a `.tbt` file into its tree and spec name; the error is one
+/// `LINE:COLUMN: MESSAGE` per line.
+fn parse_spec(text: &str) -> Result<(Tree, String), String> {
+    let spec = tbt_core::syntax::parse_text(text).map_err(|d| d.to_string())?;
+    Ok((spec.tree().clone(), spec.name().to_string()))
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+}
+
+fn file_stem(path: &Path) -> &str {
+    path.file_stem().and_then(|s| s.to_str()).unwrap_or("tbt")
+}
+
+/// `name` as an identifier for TChecker's `system:` line.
+fn system_name(name: &str) -> String {
+    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if !s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        s.insert(0, '_');
+    }
+    if tbt_uppaal::tchecker::is_reserved(&s) {
+        s.push('_');
+    }
+    s
+}
+
+fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
+    match output {
+        Some(path) => fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display())),
+        None => {
+            let mut out = io::stdout().lock();
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.flush())
+                .map_err(|e| format!("cannot write the output: {e}"))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(spec: Option<&Path>, json: Option<&Path>, format: Format, unit: Option<f64>) -> Args {
+        Args {
+            spec: spec.map(Path::to_path_buf),
+            json: json.map(Path::to_path_buf),
+            format,
+            time_unit: unit,
+            output: None,
+            environment: Env::Free,
+        }
+    }
+
+    fn temp(name: &str, text: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("tbt-export-test-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        fs::write(&p, text).unwrap();
+        p
+    }
+
+    const SPEC: &str = "spec Reach { prop at_a = x > 1; reach_a: eventually[0, 2.5] at_a; }";
+
+    #[test]
+    fn exports_a_spec_in_every_format() {
+        let p = temp("reach.tbt", SPEC);
+        let xml = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap();
+        assert!(xml.contains("<formula>E&lt;&gt; reach_a.success</formula>"), "{xml}");
+        // 2.5 is 25 ticks of the default unit 0.1.
+        assert!(xml.contains("x_reach_a &lt;= 25") || xml.contains("x_reach_a &lt; 25"), "{xml}");
+        let tck = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap();
+        assert!(tck.contains("system:Reach\n"), "{tck}");
+        let mut finish = args(Some(&p), None, Format::Tchecker, None);
+        finish.environment = Env::Finish;
+        let tck = export(&finish).unwrap();
+        assert!(tck.lines().any(|l| l.starts_with("sync:env@close_send:")), "{tck}");
+        let dot = export(&args(Some(&p), None, Format::Dot, Some(0.5))).unwrap();
+        assert!(dot.starts_with("digraph tree {") && dot.contains("digraph network {"), "{dot}");
+    }
+
+    #[test]
+    fn a_bound_off_the_time_unit_is_an_error_naming_it() {
+        let p = temp("reach2.tbt", SPEC);
+        let e = export(&args(Some(&p), None, Format::Uppaal, Some(1.0))).unwrap_err();
+        assert!(e.starts_with(&format!("{}: ", p.display())), "{e}");
+        assert!(e.contains("2.5") && e.contains("time unit 1"), "{e}");
+    }
+
+    #[test]
+    fn parse_errors_name_the_file_and_position() {
+        let p = temp("bad.tbt", "spec S { prop p = x; eventually[5, 1] p; }");
+        let e = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap_err();
+        assert!(e.starts_with(&format!("{}:1:", p.display())) && e.contains(": interval is reversed"), "{e}");
+        let missing = Path::new("/nonexistent/spec.tbt");
+        assert!(export(&args(Some(missing), None, Format::Uppaal, None)).unwrap_err().contains("cannot read"));
+    }
+
+    #[test]
+    fn trees_outside_the_fragment_still_draw() {
+        let p = temp("fg.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0, 1] p; }");
+        let e = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err();
+        assert!(e.contains("eventually[0, 5] always[0, 1] p"), "{e}");
+        let dot = export(&args(Some(&p), None, Format::DotTree, None)).unwrap();
+        assert!(dot.contains("eventually[0, 5] always[0, 1] p"), "{dot}");
+    }
+
+    #[test]
+    fn exports_a_json_tree() {
+        let p = temp(
+            "two-step.json",
+            r#"{"seq": [{"action": {"ev": {"a": 0, "b": 3, "f": {"p": "a"}}}, "label": "first"},
+                        {"cond": {"p": "b"}, "label": "second"}], "label": "both"}"#,
+        );
+        let tck = export(&args(None, Some(&p), Format::Tchecker, Some(1.0))).unwrap();
+        assert!(tck.contains("system:two_step\n"), "{tck}");
+        assert!(tck.contains("location:both:success{labels:success}"), "{tck}");
+        let bad = temp("bad.json", r#"{"seq": []}"#);
+        let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err();
+        assert!(e.starts_with(&format!("{}: ", bad.display())), "{e}");
+    }
+
+    #[test]
+    fn system_names_are_identifiers() {
+        assert_eq!(system_name("Mission"), "Mission");
+        assert_eq!(system_name("my spec-1"), "my_spec_1");
+        assert_eq!(system_name("1st"), "_1st");
+        assert_eq!(system_name("system"), "system_");
+    }
 }

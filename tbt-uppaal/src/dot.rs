@@ -1,0 +1,184 @@
+//! Graphviz DOT pictures of a tree and of a network.
+//!
+//! * [`tree_to_dot`]: one box per node, labelled with its label (if any), its
+//!   kind with its parameters (`parallel(success = 2, failure = 1)`,
+//!   `timeout(5)`, …) and, for leaves, its formula in the grammar; children
+//!   left to right in order.
+//! * [`nta_to_dot`]: one cluster per template, and [`template_to_dot`]: one
+//!   template. Locations show their name, kind and invariant; the initial
+//!   location has an arrow from a point; the root's success and failure are
+//!   double circles; edges show guard, synchronisation and updates in
+//!   UPPAAL's syntax (the same text as the XML export).
+//!
+//! Every identifier and label is a double-quoted DOT string, escaped by
+//! [`quote`].
+
+use std::fmt::Write as _;
+
+use tbt_core::automata::{LocationKind, Nta, TemplateId};
+use tbt_core::{NodeKind, Tree};
+
+use crate::ExportError;
+use crate::names::Names;
+use crate::uppaal;
+
+/// `s` as a double-quoted DOT string: `"` and `\` are escaped, a line break
+/// becomes the escape `\n` (carriage returns are dropped).
+pub fn quote(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => {}
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The kind of a node with its parameters, as in the grammar.
+fn kind_text(kind: &NodeKind) -> String {
+    match kind {
+        NodeKind::Parallel { success, failure } => format!("parallel(success = {success}, failure = {failure})"),
+        NodeKind::Timeout(b) => format!("timeout({b})"),
+        NodeKind::Retry(n) => format!("retry({n})"),
+        NodeKind::Repeat(n) => format!("repeat({n})"),
+        k => k.keyword().to_string(),
+    }
+}
+
+/// The tree as a DOT digraph named `tree`.
+pub fn tree_to_dot(tree: &Tree) -> String {
+    let mut out = String::from("digraph tree {\n  ordering=out;\n  node [fontname=\"Helvetica\"];\n");
+    for (id, n) in tree.iter() {
+        let mut lines: Vec<String> = Vec::new();
+        if let Some(l) = n.label() {
+            lines.push(l.to_string());
+        }
+        lines.push(kind_text(n.kind()));
+        let shape = match n.kind() {
+            NodeKind::Action(f) | NodeKind::Condition(f) => {
+                lines.push(f.to_string());
+                if matches!(n.kind(), NodeKind::Action(_)) { "ellipse" } else { "note" }
+            }
+            k if k.is_decorator() => "diamond",
+            _ => "box",
+        };
+        let _ =
+            writeln!(out, "  {} [shape={shape}, label={}];", quote(&format!("n{}", id.0)), quote(&lines.join("\n")));
+    }
+    for (id, n) in tree.iter() {
+        for c in n.children() {
+            let _ = writeln!(out, "  {} -> {};", quote(&format!("n{}", id.0)), quote(&format!("n{}", c.0)));
+        }
+    }
+    out.push_str("}\n");
+    out
+}
+
+/// The network as a DOT digraph named `network`, one cluster per template.
+///
+/// # Errors
+/// [`ExportError::Invalid`] if the network is inconsistent.
+pub fn nta_to_dot(nta: &Nta) -> Result<String, ExportError> {
+    crate::check(nta)?;
+    let names = Names::new(nta, &uppaal::rules());
+    let mut out =
+        String::from("digraph network {\n  node [fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\"];\n");
+    for t in 0..nta.templates.len() {
+        let _ = writeln!(out, "  subgraph {} {{", quote(&format!("cluster_{t}")));
+        template_body(&mut out, nta, &names, TemplateId(t as u32), "    ");
+        out.push_str("  }\n");
+    }
+    out.push_str("}\n");
+    Ok(out)
+}
+
+/// One template of the network as a DOT digraph named after it.
+///
+/// # Errors
+/// [`ExportError::Invalid`] if the network is inconsistent or has no
+/// template `t`.
+pub fn template_to_dot(nta: &Nta, t: TemplateId) -> Result<String, ExportError> {
+    crate::check(nta)?;
+    if t.index() >= nta.templates.len() {
+        return Err(ExportError::Invalid(format!("there is no template {}", t.0)));
+    }
+    let names = Names::new(nta, &uppaal::rules());
+    let mut out = format!(
+        "digraph {} {{\n  node [fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\"];\n",
+        quote(&names.templates[t.index()])
+    );
+    template_body(&mut out, nta, &names, t, "  ");
+    out.push_str("}\n");
+    Ok(out)
+}
+
+fn template_body(out: &mut String, nta: &Nta, names: &Names, tid: TemplateId, pad: &str) {
+    let ti = tid.index();
+    let t = nta.template(tid);
+    let title = match crate::process_index(nta, tid) {
+        Some(p) => format!("{} (process {})", names.templates[ti], names.processes[p]),
+        None => names.templates[ti].clone(),
+    };
+    let _ = writeln!(out, "{pad}label={};", quote(&title));
+    let node = |l: usize| quote(&format!("t{ti}_l{l}"));
+    let i = &nta.interface;
+    for (li, loc) in t.locations.iter().enumerate() {
+        let mut lines = vec![names.locations[ti][li].clone()];
+        let mut attrs: Vec<String> = Vec::new();
+        match loc.kind {
+            LocationKind::Normal => {}
+            LocationKind::Urgent => {
+                lines.push("[urgent]".into());
+                attrs.push("style=dotted".into());
+            }
+            LocationKind::Committed => {
+                lines.push("[committed]".into());
+                attrs.push("style=dashed".into());
+            }
+        }
+        if !loc.invariant.is_empty() {
+            lines.push(
+                loc.invariant.iter().map(|c| uppaal::clock_constraint(c, names)).collect::<Vec<_>>().join(" && "),
+            );
+        }
+        let terminal = tid == i.root && (li == i.success.index() || li == i.failure.index());
+        attrs.insert(0, format!("shape={}", if terminal { "doublecircle" } else { "ellipse" }));
+        attrs.push(format!("label={}", quote(&lines.join("\n"))));
+        let _ = writeln!(out, "{pad}{} [{}];", node(li), attrs.join(", "));
+    }
+    let start = quote(&format!("t{ti}_start"));
+    let _ = writeln!(out, "{pad}{start} [shape=point, label=\"\"];");
+    let _ = writeln!(out, "{pad}{start} -> {};", node(t.initial.index()));
+    for e in &t.edges {
+        let text: Vec<String> = uppaal::edge_labels(e, names).into_iter().map(|(_, s)| s).collect();
+        if text.is_empty() {
+            let _ = writeln!(out, "{pad}{} -> {};", node(e.source.index()), node(e.target.index()));
+        } else {
+            let _ = writeln!(
+                out,
+                "{pad}{} -> {} [label={}];",
+                node(e.source.index()),
+                node(e.target.index()),
+                quote(&text.join("\n"))
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoting() {
+        assert_eq!(quote("a"), "\"a\"");
+        assert_eq!(quote("say \"hi\"\\n"), "\"say \\\"hi\\\"\\\\n\"");
+        assert_eq!(quote("two\r\nlines"), "\"two\\nlines\"");
+    }
+}

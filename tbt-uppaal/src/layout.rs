@@ -1,0 +1,216 @@
+//! A simple layered layout of a template, for editors that draw it.
+//!
+//! Locations are put in layers by their breadth-first distance from the
+//! initial location along the edges (in edge order), top to bottom, each layer
+//! centred; locations the search does not reach form a last layer. An edge
+//! that goes down to a later layer is a straight line; a self-loop gets two
+//! nails above its location; an edge that goes back up or sideways, and every
+//! further edge between the same two locations, gets a nail pushed aside from
+//! the straight line, alternately left and right, so that no two edges are
+//! drawn on top of each other. Each edge has a point where its labels start.
+
+use std::collections::{HashMap, VecDeque};
+
+use tbt_core::automata::Template;
+
+/// Horizontal distance between neighbours in a layer.
+const DX: i64 = 220;
+/// Vertical distance between layers.
+const DY: i64 = 170;
+/// Distance of a nail from the straight line, per parallel edge.
+const BEND: f64 = 45.0;
+/// Line height of stacked labels.
+pub(crate) const LINE: i64 = 17;
+
+/// A point in editor coordinates (y grows downwards).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Point {
+    /// Horizontal.
+    pub x: i64,
+    /// Vertical.
+    pub y: i64,
+}
+
+/// Where an edge is drawn.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct EdgeLayout {
+    /// Where its first label goes (further labels follow one line lower each).
+    pub label: Point,
+    /// Its nails, from source to target.
+    pub nails: Vec<Point>,
+}
+
+/// Where a template's locations and edges are drawn.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Layout {
+    /// Per location.
+    pub locations: Vec<Point>,
+    /// Per edge.
+    pub edges: Vec<EdgeLayout>,
+}
+
+/// The breadth-first layer of every location (unreached ones in a last layer).
+fn layers(t: &Template) -> Vec<usize> {
+    let n = t.locations.len();
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for e in &t.edges {
+        adj[e.source.index()].push(e.target.index());
+    }
+    let mut depth = vec![usize::MAX; n];
+    let mut queue = VecDeque::new();
+    if t.initial.index() < n {
+        depth[t.initial.index()] = 0;
+        queue.push_back(t.initial.index());
+    }
+    while let Some(l) = queue.pop_front() {
+        for &m in &adj[l] {
+            if depth[m] == usize::MAX {
+                depth[m] = depth[l] + 1;
+                queue.push_back(m);
+            }
+        }
+    }
+    let last = depth.iter().copied().filter(|&d| d != usize::MAX).max().map_or(0, |d| d + 1);
+    depth.iter().map(|&d| if d == usize::MAX { last } else { d }).collect()
+}
+
+/// The layout of `t`. Deterministic: it depends only on the template.
+pub(crate) fn layout(t: &Template) -> Layout {
+    let depth = layers(t);
+    let n = t.locations.len();
+    // Order within a layer: breadth-first discovery order, which is the order
+    // of the first edge reaching each location; ties (unreached) by index.
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut first_seen = vec![usize::MAX; n];
+    if t.initial.index() < n {
+        first_seen[t.initial.index()] = 0;
+    }
+    for (i, e) in t.edges.iter().enumerate() {
+        let m = e.target.index();
+        if first_seen[m] == usize::MAX && depth[m] == depth[e.source.index()] + 1 {
+            first_seen[m] = i + 1;
+        }
+    }
+    order.sort_by_key(|&l| (depth[l], first_seen[l], l));
+    let mut width: HashMap<usize, i64> = HashMap::new();
+    for &l in &order {
+        *width.entry(depth[l]).or_default() += 1;
+    }
+    let mut locations = vec![Point { x: 0, y: 0 }; n];
+    let mut pos_in_layer: HashMap<usize, i64> = HashMap::new();
+    for &l in &order {
+        let d = depth[l];
+        let pos = pos_in_layer.entry(d).or_default();
+        let w = width[&d];
+        locations[l] = Point { x: (2 * *pos - w + 1) * DX / 2, y: d as i64 * DY };
+        *pos += 1;
+    }
+    let mut seen: HashMap<(usize, usize), usize> = HashMap::new();
+    let edges = t
+        .edges
+        .iter()
+        .map(|e| {
+            let (s, g) = (e.source.index(), e.target.index());
+            let k = {
+                let c = seen.entry((s.min(g), s.max(g))).or_default();
+                *c += 1;
+                *c - 1
+            };
+            edge_layout(locations[s], locations[g], s == g, depth[g] > depth[s], k)
+        })
+        .collect();
+    Layout { locations, edges }
+}
+
+/// The layout of the `k`-th edge between two locations at `a` and `b`.
+fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -> EdgeLayout {
+    if self_loop {
+        let lift = 55 + 30 * k as i64;
+        let spread = 30 + 10 * k as i64;
+        return EdgeLayout {
+            label: Point { x: a.x + spread, y: a.y - lift - 3 * LINE },
+            nails: vec![Point { x: a.x - spread, y: a.y - lift }, Point { x: a.x + spread, y: a.y - lift }],
+        };
+    }
+    let mid = ((a.x + b.x) as f64 / 2.0, (a.y + b.y) as f64 / 2.0);
+    if downwards && k == 0 {
+        return EdgeLayout {
+            label: Point { x: mid.0.round() as i64 + 8, y: mid.1.round() as i64 - LINE },
+            nails: vec![],
+        };
+    }
+    // The k-th bent edge: offsets 1, -1, 2, -2, … times BEND, perpendicular
+    // to the straight line.
+    let step = if downwards { k } else { k + 1 };
+    let magnitude = step.div_ceil(2).max(1) as f64 * BEND;
+    let sign = if step % 2 == 1 { 1.0 } else { -1.0 };
+    let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
+    let len = (dx * dx + dy * dy).sqrt().max(1.0);
+    let (px, py) = (-dy / len * magnitude * sign, dx / len * magnitude * sign);
+    let nail = Point { x: (mid.0 + px).round() as i64, y: (mid.1 + py).round() as i64 };
+    EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: vec![nail] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tbt_core::automata::{Edge, Guard, Location, LocationId, LocationKind, LocationRole};
+
+    fn template(n: usize, edges: &[(u32, u32)]) -> Template {
+        Template {
+            name: "T".into(),
+            locations: (0..n)
+                .map(|i| Location {
+                    name: format!("l{i}"),
+                    kind: LocationKind::Normal,
+                    invariant: vec![],
+                    node: None,
+                    role: LocationRole::Other,
+                })
+                .collect(),
+            initial: LocationId(0),
+            edges: edges
+                .iter()
+                .map(|&(s, t)| Edge {
+                    source: LocationId(s),
+                    target: LocationId(t),
+                    guard: Guard::always(),
+                    sync: None,
+                    updates: vec![],
+                })
+                .collect(),
+            node: None,
+        }
+    }
+
+    #[test]
+    fn layers_follow_the_edges_and_points_are_distinct() {
+        // 0 -> 1, 0 -> 2, 1 -> 3, 3 -> 0 (back), 1 -> 1 (loop), 4 unreached.
+        let t = template(5, &[(0, 1), (0, 2), (1, 3), (3, 0), (1, 1)]);
+        let l = layout(&t);
+        assert_eq!(layers(&t), [0, 1, 1, 2, 3]);
+        assert_eq!(l.locations[0], Point { x: 0, y: 0 });
+        assert_eq!(l.locations[1], Point { x: -DX / 2, y: DY });
+        assert_eq!(l.locations[2], Point { x: DX / 2, y: DY });
+        assert_eq!(l.locations[4].y, 3 * DY);
+        let mut pts: Vec<(i64, i64)> = l.locations.iter().map(|p| (p.x, p.y)).collect();
+        pts.sort_unstable();
+        pts.dedup();
+        assert_eq!(pts.len(), t.locations.len());
+        // Straight down, no nails; the back edge and the loop are bent.
+        assert!(l.edges[0].nails.is_empty());
+        assert_eq!(l.edges[3].nails.len(), 1);
+        assert_eq!(l.edges[4].nails.len(), 2);
+    }
+
+    #[test]
+    fn parallel_edges_are_bent_apart() {
+        let t = template(2, &[(0, 1), (0, 1), (0, 1), (1, 0)]);
+        let l = layout(&t);
+        assert!(l.edges[0].nails.is_empty());
+        let nails: Vec<Point> = l.edges[1..].iter().map(|e| e.nails[0]).collect();
+        assert_ne!(nails[0], nails[1]);
+        assert_ne!(nails[1], nails[2]);
+        assert_ne!(nails[0], nails[2]);
+    }
+}
