@@ -39,7 +39,9 @@
 
 use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
-use crate::time::{diff_ge, diff_gt, diff_le, diff_lt};
+use std::cmp::Ordering;
+
+use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 
 /// A propositional formula compiled for evaluation on one valuation.
 #[derive(Clone, Debug)]
@@ -103,6 +105,21 @@ enum Op {
     AlwaysOf(Interval, PropExpr),
     /// `until` over propositional operands, evaluated in place.
     UntilOf(Interval, PropExpr, PropExpr),
+    /// A conjunction (`and`) or disjunction of `eventually[0, b]` /
+    /// `always[0, b]` over propositional operands, evaluated in place.
+    JunctionOf {
+        and: bool,
+        parts: Vec<Part>,
+    },
+}
+
+/// One `eventually[0, b]` / `always[0, b]` operand of [`Op::JunctionOf`].
+#[derive(Clone, Debug)]
+struct Part {
+    params: FromNow,
+    expr: PropExpr,
+    /// Every position of this operand below `pending` is decided.
+    pending: usize,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,8 +129,25 @@ enum Algo {
     /// Sliding window over an ordered child (eventually/always) or immediate
     /// operands (until).
     Fast,
+    /// `eventually[0, b]` / `always[0, b]` over a propositional operand
+    /// ([`window_from_now`]); its parameters are in [`FromNow`].
+    FromNow,
+    /// [`Op::JunctionOf`].
+    Junction,
     /// Re-evaluation from the definition.
     General,
+}
+
+/// Parameters of [`Algo::FromNow`], kept out of `Op` so that the hot loop
+/// reads them without matching.
+#[derive(Clone, Copy, Debug)]
+struct FromNow {
+    /// The operand when it is a single proposition.
+    prop: Option<usize>,
+    /// The window's upper bound.
+    b: f64,
+    /// `Success` for eventually, `Failure` for always.
+    hit: Ternary,
 }
 
 /// A ring of per-position values indexed by absolute position: position `l`
@@ -183,11 +217,15 @@ impl Queue {
 #[derive(Clone, Debug)]
 struct ENode {
     op: Op,
+    from_now: FromNow,
     algo: Algo,
     ordered: bool,
     single: bool,
     /// Whether `vals` is kept (someone reads this node's values by position).
     keeps_vals: bool,
+    /// Whether `events` is kept (a parent, or the in-order drain of an
+    /// ordered signal root, reads them).
+    emits: bool,
     /// Values by position (full mode, when `keeps_vals`).
     vals: Ring<Ternary>,
     /// The value at `start` (single mode).
@@ -224,7 +262,9 @@ impl ENode {
         } else if self.keeps_vals {
             self.vals.set(l, v);
         }
-        self.events.push((l, v));
+        if self.emits {
+            self.events.push((l, v));
+        }
     }
 
     #[inline]
@@ -296,14 +336,19 @@ impl Engine {
             for c in reads {
                 nodes[c].keeps_vals = true;
             }
-            if matches!(nodes[i].algo, Algo::General) || matches!(nodes[i].op, Op::And(_) | Op::Or(_) | Op::Implies(..))
+            if matches!(nodes[i].algo, Algo::General | Algo::Junction)
+                || matches!(nodes[i].op, Op::And(_) | Op::Or(_) | Op::Implies(..))
             {
                 nodes[i].keeps_vals = true;
             }
         }
+        let root = nodes.last_mut().expect("a formula has a root");
         if !single {
-            nodes.last_mut().expect("a formula has a root").keeps_vals = true;
+            root.keeps_vals = true;
         }
+        // The root's events are read only by the in-order drain of an
+        // ordered signal root; a single root is read by its value.
+        root.emits = !single && root.ordered;
         let mut e = Engine {
             nodes,
             times: Ring::default(),
@@ -325,7 +370,7 @@ impl Engine {
             if n.keeps_vals && !n.single {
                 n.vals.resize(cap, lo, hi);
             }
-            if matches!(n.op, Op::And(_) | Op::Or(_) | Op::Implies(..)) && !n.single {
+            if matches!(n.op, Op::And(_) | Op::Or(_) | Op::Implies(..) | Op::JunctionOf { .. }) && !n.single {
                 n.counts.resize(cap, lo, hi);
             }
         }
@@ -341,6 +386,11 @@ impl Engine {
             n.q1.clear();
             n.q2.clear();
             n.single_count = 0;
+            if let Op::JunctionOf { parts, .. } = &mut n.op {
+                for p in parts {
+                    p.pending = start;
+                }
+            }
         }
         self.base = start;
         self.next = start;
@@ -386,8 +436,15 @@ impl Engine {
             // Positions a node may still read: from its first undecided one
             // (operators read times and their own values from there, and
             // general operators their operands' values too).
-            if !n.single && (n.keeps_vals || n.algo == Algo::Fast) {
+            if !n.single && (n.keeps_vals || matches!(n.algo, Algo::Fast | Algo::FromNow)) {
                 keep = keep.min(n.pending);
+            }
+            // The operands of a junction read the times of their own
+            // undecided positions.
+            if let Op::JunctionOf { parts, .. } = &n.op {
+                for p in parts {
+                    keep = keep.min(p.pending);
+                }
             }
         }
         // A single root needs the start position until it decides.
@@ -451,6 +508,19 @@ impl Engine {
             let node = &mut rest[0];
             node.events.clear();
             match node.algo {
+                Algo::FromNow => {
+                    let FromNow { prop, b, hit } = node.from_now;
+                    let now = (!closing).then(|| {
+                        let v = match (prop, &node.op) {
+                            (Some(p), _) => ctx.valuation[p],
+                            (None, Op::EventuallyOf(_, e) | Op::AlwaysOf(_, e)) => e.eval(ctx.valuation),
+                            _ => unreachable!("from-now nodes have a propositional operand"),
+                        };
+                        v == (hit == Success)
+                    });
+                    window_from_now(node, now, b, hit, &ctx)
+                }
+                Algo::Junction => junction(node, &ctx),
                 Algo::Immediate => immediate(node, &ctx),
                 Algo::Pointwise => pointwise(node, done, &ctx),
                 Algo::Fast => match node.op {
@@ -490,7 +560,31 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
         let child_single = single && !temporal;
         let kids = |g: &Formula, out: &mut Vec<ENode>| compile(g, prop_index, child_single, out);
         let expr = |g: &Formula| PropExpr::compile(g, prop_index);
+        let from_now_part = |g: &Formula| match g {
+            Formula::Eventually(iv, h) | Formula::Always(iv, h) if iv.lo() == 0.0 && h.is_propositional() => {
+                let e = expr(h);
+                Some(Part {
+                    params: FromNow {
+                        prop: if let PropExpr::Prop(p) = e { Some(p) } else { None },
+                        b: iv.hi(),
+                        hit: if matches!(g, Formula::Eventually(..)) { Success } else { Failure },
+                    },
+                    expr: e,
+                    pending: 0,
+                })
+            }
+            _ => None,
+        };
+        let fused = match f {
+            Formula::And(gs) | Formula::Or(gs) if !gs.is_empty() => {
+                gs.iter().map(from_now_part).collect::<Option<Vec<Part>>>()
+            }
+            _ => None,
+        };
         let op = match f {
+            _ if fused.is_some() => {
+                Op::JunctionOf { and: matches!(f, Formula::And(_)), parts: fused.expect("checked") }
+            }
             Formula::Eventually(iv, g) if g.is_propositional() => Op::EventuallyOf(*iv, expr(g)),
             Formula::Always(iv, g) if g.is_propositional() => Op::AlwaysOf(*iv, expr(g)),
             Formula::Until(iv, a, b) if a.is_propositional() && b.is_propositional() => {
@@ -512,6 +606,8 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
             _ => unreachable!("atoms are propositional"),
         };
         let (algo, ordered) = match &op {
+            Op::JunctionOf { .. } => (Algo::Junction, false),
+            Op::EventuallyOf(iv, _) | Op::AlwaysOf(iv, _) if iv.lo() == 0.0 => (Algo::FromNow, true),
             Op::EventuallyOf(..) | Op::AlwaysOf(..) | Op::UntilOf(..) => (Algo::Fast, true),
             // Over an ordered (non-propositional) operand, decisions stay in
             // order only if no window is empty, i.e. with a = 0: an empty
@@ -523,12 +619,22 @@ fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize, single: bool, out: &
         };
         (op, algo, ordered)
     };
+    let from_now = match &op {
+        Op::EventuallyOf(iv, e) | Op::AlwaysOf(iv, e) => FromNow {
+            prop: if let PropExpr::Prop(p) = e { Some(*p) } else { None },
+            b: iv.hi(),
+            hit: if matches!(op, Op::EventuallyOf(..)) { Success } else { Failure },
+        },
+        _ => FromNow { prop: None, b: 0.0, hit: Success },
+    };
     out.push(ENode {
+        from_now,
         op,
         algo,
         ordered,
         single,
         keeps_vals: false,
+        emits: true,
         vals: Ring::default(),
         single_val: Running,
         events: Vec::new(),
@@ -721,6 +827,106 @@ fn window_fast(
         node.set(i, decided);
         node.pending += 1;
     }
+}
+
+/// `eventually[0, b]` (`hit = Success`) or `always[0, b]` (`hit = Failure`)
+/// over a propositional operand; `now`: whether the new observation is a hit
+/// (`None` when closing). Every undecided position has seen no hit yet, so no
+/// witness needs remembering: the new observation first closes the windows it
+/// lies beyond (or on the edge of, without being a hit), then, if it is a hit,
+/// decides every position still open.
+#[inline(always)]
+fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: Ternary, ctx: &Ctx<'_>) {
+    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+    let Some(is_hit) = now else {
+        // Closing: no hit in any open window.
+        while node.pending < end {
+            node.set(node.pending, !hit);
+            node.pending += 1;
+        }
+        return;
+    };
+    let k = ctx.last();
+    node.open_position(k);
+    let tk = ctx.t(k);
+    while node.pending < end {
+        let i = node.pending;
+        match cmp_diff(tk, ctx.t(i), b) {
+            Ordering::Greater => {}
+            Ordering::Equal if !is_hit => {}
+            _ => break,
+        }
+        node.set(i, !hit);
+        node.pending += 1;
+    }
+    if is_hit {
+        while node.pending < end {
+            node.set(node.pending, hit);
+            node.pending += 1;
+        }
+    }
+}
+
+/// A conjunction or disjunction of `eventually[0, b]` / `always[0, b]` over
+/// propositional operands: each operand runs [`window_from_now`]'s
+/// algorithm in place and hands its decisions straight to the junction's
+/// count, as [`pointwise`] would receive them as events.
+fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
+    let k = ctx.last();
+    let new = !ctx.closing && (!node.single || k == ctx.start);
+    if new {
+        node.open_position(k);
+        if node.single {
+            node.single_count = 0;
+        } else {
+            node.counts.set(k, 0);
+        }
+    }
+    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+    let Op::JunctionOf { and, parts } = &mut node.op else { unreachable!("a junction") };
+    let (absorbing, other) = if *and { (Failure, Success) } else { (Success, Failure) };
+    let n = parts.len() as u32;
+    // Taken out of `op` while the node's values are updated.
+    let mut parts = std::mem::take(parts);
+    let tk = ctx.t(k);
+    for part in &mut parts {
+        let FromNow { prop, b, hit } = part.params;
+        let decide = |node: &mut ENode, i: usize, v: Ternary| {
+            count_event(node, i, v == absorbing, absorbing, other, n);
+        };
+        if ctx.closing {
+            while part.pending < end {
+                decide(node, part.pending, !hit);
+                part.pending += 1;
+            }
+            continue;
+        }
+        let v = match prop {
+            Some(p) => ctx.valuation[p],
+            None => part.expr.eval(ctx.valuation),
+        };
+        let is_hit = v == (hit == Success);
+        while part.pending < end {
+            let i = part.pending;
+            match cmp_diff(tk, ctx.t(i), b) {
+                Ordering::Greater => {}
+                Ordering::Equal if !is_hit => {}
+                _ => break,
+            }
+            decide(node, i, !hit);
+            part.pending += 1;
+        }
+        if is_hit {
+            while part.pending < end {
+                decide(node, part.pending, hit);
+                part.pending += 1;
+            }
+        }
+    }
+    if let Op::JunctionOf { parts: slot, .. } = &mut node.op {
+        *slot = parts;
+    }
+    advance_pending(node, ctx);
 }
 
 /// `phi until[a, b] psi` with propositional operands (`now`: their values at
