@@ -29,7 +29,7 @@ tbt! {
 tbt! {
     spec Nested for Robot {
         prop at_a = |r| r.cell == (1, 8);
-        hold: eventually[0, 10] always[0, 2] at_a;
+        hold: eventually[0, 10] always[1, 2] at_a;
     }
 }
 
@@ -72,7 +72,7 @@ fn the_mission_compiles_to_the_network_of_its_tree() {
 fn a_leaf_outside_the_fragment_is_named() {
     match Nested::automaton() {
         Err(AutomataError::Unsupported { subformula, .. }) => {
-            assert_eq!(subformula, "eventually[0, 10] always[0, 2] at_a")
+            assert_eq!(subformula, "eventually[0, 10] always[1, 2] at_a")
         }
         other => panic!("expected an unsupported-leaf error, got {other:?}"),
     }

@@ -214,11 +214,11 @@ mod tests {
 
     #[test]
     fn trees_outside_the_fragment_still_draw() {
-        let p = temp("fg.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0, 1] p; }");
+        let p = temp("fg.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0.5, 1] p; }");
         let e = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err();
-        assert!(e.contains("eventually[0, 5] always[0, 1] p"), "{e}");
+        assert!(e.contains("eventually[0, 5] always[0.5, 1] p"), "{e}");
         let dot = export(&args(Some(&p), None, Format::DotTree, None)).unwrap();
-        assert!(dot.contains("eventually[0, 5] always[0, 1] p"), "{dot}");
+        assert!(dot.contains("eventually[0, 5] always[0.5, 1] p"), "{dot}");
     }
 
     #[test]

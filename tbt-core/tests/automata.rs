@@ -59,16 +59,66 @@ fn leaf_examples_of_semantics_3_2() {
 }
 
 #[test]
-fn nested_temporal_operators_are_refused_by_name() {
-    // Example 7 of SEMANTICS 3.2 is outside the fragment.
+fn nested_hold_leaves_decide_where_the_semantics_does() {
+    // Example 7 of SEMANTICS 3.2: the window of `always` started at 4 closes at 6.
+    let t = tree(Node::action(ev(0.0, 10.0, alw(0.0, 2.0, p("p")))));
+    let times: Vec<f64> = (0..=12).map(f64::from).collect();
+    let vals: Vec<&[bool]> = (0..=12).map(|k| if k < 4 { &[false][..] } else { &[true][..] }).collect();
+    let got = run(&t, &times, &vals);
+    assert_eq!(got[5], (R, None));
+    assert_eq!(got[6], (S, Some(6)));
+    // The observation at exactly start + d must satisfy p; one strictly after
+    // closes the inner window without reading p.
+    assert_eq!(run(&t, &[0.0, 1.0, 2.0], &[&[true], &[true], &[false]]).last(), Some(&(R, None)));
+    assert_eq!(run(&t, &[0.0, 1.0, 2.0], &[&[true], &[true], &[true]]).last(), Some(&(S, Some(2))));
+    assert_eq!(run(&t, &[0.0, 1.0, 3.0], &[&[true], &[true], &[false]]).last(), Some(&(S, Some(2))));
+    // A run that starts at the outer window's end still counts; once it breaks
+    // with the window closed, the leaf fails.
+    let short = tree(Node::action(ev(0.0, 3.0, alw(0.0, 2.0, p("p")))));
+    let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+    let v = [&[false][..], &[false], &[false], &[true], &[false]];
+    assert_eq!(run(&short, &times, &v), [(R, None), (R, None), (R, None), (R, None), (F, Some(4))]);
+    // Ended while that run is pending, it succeeds (open false: its window's
+    // observed positions all satisfy p).
+    assert_eq!(finish(&short, &times[..4], &v[..4]).0, Verdict { value: S, at: Some(3) });
+    // A run starting after the window does not count.
+    assert_eq!(run(&short, &[0.0, 3.5], &[&[false], &[true]]), [(R, None), (F, Some(1))]);
+    // With a > 0, the counted start of a run begun before the window is its
+    // first observation inside: here t = 2, so the run is S at t = 4.
+    let late = tree(Node::action(ev(2.0, 5.0, alw(0.0, 2.0, p("p")))));
+    let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+    assert_eq!(run(&late, &times, &[&[true][..]; 5]).last(), Some(&(S, Some(4))));
+    assert_eq!(run(&late, &times[..4], &[&[true][..]; 4]).last(), Some(&(R, None)));
+    // The dual: throughout [0,3], p within 2. Every start up to t = 2 sees p at
+    // t = 2; the start at 3 sees none at 3, 4, 5: F at t = 5.
+    let dual = tree(Node::action(alw(0.0, 3.0, ev(0.0, 2.0, p("p")))));
+    let times = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+    let v = [&[false][..], &[false], &[true], &[false], &[false], &[false]];
+    assert_eq!(run(&dual, &times, &v), [(R, None), (R, None), (R, None), (R, None), (R, None), (F, Some(5))]);
+    assert_eq!(finish(&dual, &times[..5], &v[..5]).0, Verdict { value: F, at: Some(4) });
+    // With p at t = 4 too, the start at 3 succeeds there, and the window is
+    // closed: S at t = 4.
+    let v = [&[false][..], &[false], &[true], &[false], &[true], &[false]];
+    assert_eq!(run(&dual, &times, &v).last(), Some(&(S, Some(4))));
+    // Two hold clocks, one per nested operator.
+    let both = tree(Node::action(ev(0.0, 10.0, alw(0.0, 2.0, p("p"))).and(alw(0.0, 3.0, ev(0.0, 1.0, p("q"))))));
+    let nta = build(&both, 1.0).unwrap();
+    let names: Vec<&str> = nta.clocks.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["x_n0", "y_n0", "y_n0_2"]);
+}
+
+#[test]
+fn nested_operators_outside_the_fragment_are_refused_by_name() {
+    // An inner window that does not start at 0 has no exact automaton.
     let t =
-        tree(Node::sequence([Node::action(ev(0.0, 1.0, p("a"))), Node::action(ev(0.0, 10.0, alw(0.0, 2.0, p("p"))))]));
+        tree(Node::sequence([Node::action(ev(0.0, 1.0, p("a"))), Node::action(ev(0.0, 10.0, alw(1.0, 2.0, p("p"))))]));
     let e = build(&t, 1.0).unwrap_err();
     assert_eq!(
         e,
-        AutomataError::Unsupported { node: tbt_core::NodeId(2), subformula: "eventually[0, 10] always[0, 2] p".into() }
+        AutomataError::Unsupported { node: tbt_core::NodeId(2), subformula: "eventually[0, 10] always[1, 2] p".into() }
     );
-    assert!(e.to_string().contains("`eventually[0, 10] always[0, 2] p`"), "{e}");
+    assert!(e.to_string().contains("`eventually[0, 10] always[1, 2] p`"), "{e}");
+    assert!(e.to_string().contains("always[0, d]"), "{e}");
     let u = tree(Node::action(Formula::until(ev(0.0, 1.0, p("a")), 0.0, 2.0, p("b")).unwrap()));
     assert!(matches!(simulate(&u, &[0.0], &[vec![true, true]]), Err(AutomataError::Unsupported { .. })));
 }
@@ -222,6 +272,24 @@ fn networks_are_deterministic_and_valid() {
         .collect();
     assert!(bounds.contains(&8) && bounds.contains(&4) && bounds.contains(&2), "{bounds:?}");
     assert!(bounds.iter().all(|&b| b >= 0));
+}
+
+#[test]
+fn names_never_collide_with_model_checker_keywords() {
+    // Propositions and labels named like keywords of UPPAAL (declarations,
+    // queries, built-in functions, one-letter tokens) or of TChecker.
+    let words = ["xor", "guard", "assign", "sqrt", "X", "A", "then", "nop", "location", "sup", "before_update"];
+    let leaves = words.iter().map(|w| Node::action(ev(0.0, 2.0, p(w))).label(*w));
+    let t = tree(Node::sequence(leaves).label("int"));
+    let nta = build(&t, 1.0).unwrap();
+    let vars: Vec<&str> = nta.vars.iter().map(|v| v.name.as_str()).collect();
+    for w in words {
+        assert!(vars.contains(&format!("{w}_2").as_str()), "{w}: {vars:?}");
+        assert!(!vars.contains(&w), "{w}");
+    }
+    let processes: Vec<&str> = nta.system.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(processes, ["int_2"]);
+    assert_eq!(nta.validate(), Ok(()));
 }
 
 #[test]

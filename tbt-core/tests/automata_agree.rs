@@ -2,7 +2,9 @@
 //! on the root verdict and its decision position after every prefix
 //! (SEMANTICS.md 5), on the verdict after `finish()` at every prefix
 //! (SEMANTICS.md 4.2), and on every node's status after every prefix and after
-//! `finish()`, for random trees whose leaves are in the supported fragment.
+//! `finish()`, for random trees whose leaves are in the supported fragment
+//! (nested `eventually always` and `always eventually` included), over traces
+//! whose time stamps hit window edges exactly as well as irregular ones.
 
 use proptest::prelude::*;
 use tbt_core::automata::{Simulator, simulate, simulate_run};
@@ -32,11 +34,28 @@ fn interval() -> impl Strategy<Value = (f64, f64)> {
     (0u32..5, 1u32..7).prop_map(|(a, w)| (a as f64 / 2.0, (a + w) as f64 / 2.0))
 }
 
+/// The inner bound `d` of a nested operator, in halves.
+fn hold_bound() -> impl Strategy<Value = f64> {
+    (1u32..6).prop_map(|d| d as f64 / 2.0)
+}
+
+/// `eventually[a,b] always[0,d] p` and its dual `always[a,b] eventually[0,d] p`.
+fn nested() -> impl Strategy<Value = Formula> {
+    prop_oneof![
+        (interval(), hold_bound(), propositional())
+            .prop_map(|((a, b), d, p)| { Formula::eventually(a, b, Formula::always(0.0, d, p).unwrap()).unwrap() }),
+        (interval(), hold_bound(), propositional())
+            .prop_map(|((a, b), d, p)| { Formula::always(a, b, Formula::eventually(0.0, d, p).unwrap()).unwrap() }),
+    ]
+}
+
 fn temporal() -> impl Strategy<Value = Formula> {
     prop_oneof![
-        (interval(), propositional()).prop_map(|((a, b), p)| Formula::eventually(a, b, p).unwrap()),
-        (interval(), propositional()).prop_map(|((a, b), p)| Formula::always(a, b, p).unwrap()),
-        (interval(), propositional(), propositional()).prop_map(|((a, b), p, q)| Formula::until(p, a, b, q).unwrap()),
+        2 => (interval(), propositional()).prop_map(|((a, b), p)| Formula::eventually(a, b, p).unwrap()),
+        2 => (interval(), propositional()).prop_map(|((a, b), p)| Formula::always(a, b, p).unwrap()),
+        2 => (interval(), propositional(), propositional())
+            .prop_map(|((a, b), p, q)| Formula::until(p, a, b, q).unwrap()),
+        3 => nested(),
     ]
 }
 
@@ -72,10 +91,20 @@ fn tree() -> impl Strategy<Value = Node> {
     })
 }
 
-/// A trace of up to 14 observations: a start time and positive gaps in
-/// quarters (so that many time differences equal window bounds exactly).
+/// A gap between two time stamps: mostly quarters (so that many time
+/// differences equal window bounds exactly), sometimes irregular (sevenths, not
+/// exact in binary, and arbitrary doubles).
+fn gap() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => (1u32..7).prop_map(|q| q as f64 / 4.0),
+        1 => (1u32..14).prop_map(|s| s as f64 / 7.0),
+        1 => 0.001f64..1.75,
+    ]
+}
+
+/// A trace of up to 14 observations: a start time and positive gaps.
 fn trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
-    (-4i32..4, prop::collection::vec((1u32..7, prop::collection::vec(any::<bool>(), 3)), 0..14)).prop_map(
+    (-4i32..4, prop::collection::vec((gap(), prop::collection::vec(any::<bool>(), 3)), 0..14)).prop_map(
         |(start, obs)| {
             let mut t = start as f64 / 4.0;
             let mut times = Vec::new();
@@ -83,7 +112,24 @@ fn trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
             for (gap, v) in obs {
                 times.push(t);
                 vals.push(v);
-                t += gap as f64 / 4.0;
+                t += gap;
+            }
+            (times, vals)
+        },
+    )
+}
+
+/// A trace of up to 40 observations, closer together and with propositions
+/// mostly true: several runs of a nested operator's operand fit in one window.
+fn long_trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
+    (-4i32..4, prop::collection::vec((gap(), prop::collection::vec(prop::bool::weighted(0.7), 3)), 0..40)).prop_map(
+        |(start, obs)| {
+            let mut t = start as f64 / 4.0;
+            let (mut times, mut vals) = (Vec::new(), Vec::new());
+            for (gap, v) in obs {
+                times.push(t);
+                vals.push(v);
+                t += gap / 2.0;
             }
             (times, vals)
         },
@@ -128,8 +174,14 @@ fn project(tree: &Tree, v: &[bool]) -> Vec<bool> {
     tree.props().iter().map(|p| v[PROPS.iter().position(|q| q == p).unwrap()]).collect()
 }
 
+/// The number of cases: `PROPTEST_CASES` if set, else 2000.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2000)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+    // 2000 cases unless `PROPTEST_CASES` asks for another number.
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     #[test]
     fn simulation_agrees_with_monitor(node in tree(), (times, vals) in trace()) {
@@ -140,6 +192,13 @@ proptest! {
 
     #[test]
     fn single_leaves_agree_with_monitor(f in leaf_formula(), (times, vals) in trace()) {
+        let tree = Tree::new(Node::action(f)).unwrap();
+        let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
+        check(&tree, &times, &vals)?;
+    }
+
+    #[test]
+    fn nested_leaves_agree_with_monitor(f in nested(), (times, vals) in long_trace()) {
         let tree = Tree::new(Node::action(f)).unwrap();
         let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
         check(&tree, &times, &vals)?;

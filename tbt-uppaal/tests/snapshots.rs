@@ -42,18 +42,32 @@ fn mobile_robot_root_has_n_plus_two_outer_locations() {
 
 #[test]
 fn pick_and_place_sequence() {
-    // The reach leaf of Fig. 8 is `eventually always`: a temporal operator
-    // over a temporal operator, outside the fragment of the leaf automata, so
-    // the export is refused with the subformula named (never a wrong model).
+    // Fig. 8: the reach leaf is `eventually[0,50] always[0,2] near_cube`, a
+    // nested pattern with an exact leaf automaton (one more clock, reset at the
+    // start of the current run of `near_cube`).
     let tree = common::pick_and_place();
     insta::assert_snapshot!("pick_and_place_tree_dot", dot::tree_to_dot(&tree));
+    let nta = network(&tree, Some(1.0)).unwrap();
+    let clocks: Vec<&str> = nta.clocks.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(clocks, ["x_reach_object", "y_reach_object", "x_grasp_object", "x_move_obj2target", "t_env"]);
+    insta::assert_snapshot!("pick_and_place_summary", summary(&nta));
+    insta::assert_snapshot!("pick_and_place_xml", uppaal::to_xml(&nta).unwrap());
+    insta::assert_snapshot!("pick_and_place_tck", tchecker::to_tck(&nta, "pick_and_place").unwrap());
+}
+
+#[test]
+fn nested_operators_outside_the_fragment_are_refused() {
+    // An inner window not starting at 0 has no exact automaton: the export is
+    // refused with the subformula named (never a wrong model).
+    use tbt_core::{Formula, Node, Tree};
+    let f = Formula::eventually(0.0, 50.0, Formula::always(1.0, 2.0, Formula::prop("near_cube")).unwrap()).unwrap();
+    let tree = Tree::new(Node::action(f)).unwrap();
     let err = network(&tree, Some(1.0)).unwrap_err();
     assert!(
         matches!(&err, ExportError::Automata(AutomataError::Unsupported { subformula, .. })
-            if subformula == "eventually[0, 50] always[0, 2] near_cube"),
+            if subformula == "eventually[0, 50] always[1, 2] near_cube"),
         "{err:?}"
     );
-    insta::assert_snapshot!("pick_and_place_error", err.to_string());
 }
 
 #[test]
@@ -68,7 +82,7 @@ fn one_tree_per_node_kind() {
 
 #[test]
 fn exports_are_deterministic() {
-    let mut trees = vec![common::mobile_robot()];
+    let mut trees = vec![common::mobile_robot(), common::pick_and_place()];
     trees.extend(common::node_kinds().into_iter().map(|(_, t)| t));
     for tree in trees {
         let (a, b) = (network(&tree, Some(1.0)).unwrap(), network(&tree.clone(), Some(1.0)).unwrap());

@@ -81,7 +81,7 @@ use std::collections::BTreeMap;
 use std::rc::Rc;
 
 use super::AutomataError;
-use super::leaf::{LeafError, LeafMachine, Outcome};
+use super::leaf::{LeafError, LeafMachine, Outcome, XBound};
 use super::model::*;
 use crate::ternary::Ternary;
 use crate::tree::{NodeId, NodeKind, Tree};
@@ -168,76 +168,175 @@ pub fn exact_time_unit(tree: &Tree) -> Result<f64, AutomataError> {
     Ok(unit)
 }
 
+/// Words no generated name may be: every keyword of UTAP (the UPPAAL parser,
+/// `keywords.cpp`: declarations, the new syntax, queries and built-in
+/// functions, whatever the syntax mode), the one-letter tokens of its lexer
+/// (`A`, `E`, `U`, `R`, `W`), the keywords and attribute keys of TChecker's
+/// system and program languages, and a few more words of those languages.
 const KEYWORDS: &[&str] = &[
+    "A",
+    "E",
+    "IO",
+    "M",
+    "Pmax",
+    "Pr",
+    "R",
+    "U",
+    "W",
+    "X",
+    "abs",
+    "acos",
+    "acosh",
+    "after_update",
+    "and",
+    "any",
+    "asin",
+    "asinh",
+    "assert",
+    "assign",
+    "atan",
+    "atan2",
+    "atanh",
+    "before_update",
     "bool",
+    "bounds",
+    "branchpoint",
+    "break",
     "broadcast",
+    "case",
+    "cbrt",
+    "ceil",
     "chan",
     "clock",
     "commit",
     "committed",
     "const",
+    "continue",
+    "control",
+    "control_t",
+    "copysign",
+    "cos",
+    "cosh",
+    "deadlock",
     "default",
     "do",
     "double",
+    "dynamic",
+    "edge",
     "else",
+    "erf",
+    "erfc",
     "event",
+    "exists",
+    "exit",
+    "exp",
+    "exp2",
+    "expm1",
+    "fabs",
     "false",
+    "fdim",
+    "fint",
+    "floor",
+    "fma",
+    "fmax",
+    "fmin",
+    "fmod",
     "for",
     "forall",
-    "exists",
+    "foreach",
+    "fpclassify",
+    "gantt",
+    "guard",
+    "hybrid",
+    "hypot",
     "if",
+    "ilogb",
+    "imitate",
     "imply",
+    "import",
+    "inf",
+    "init",
+    "initial",
     "int",
+    "invariant",
+    "io",
+    "isfinite",
+    "isinf",
+    "isnan",
+    "isnormal",
+    "isunordered",
+    "labels",
+    "ldexp",
+    "lgamma",
+    "ln",
+    "loadStrategy",
     "location",
+    "log",
+    "log10",
+    "log1p",
+    "log2",
+    "logb",
+    "maxE",
+    "maxPr",
     "meta",
+    "minE",
+    "minPr",
+    "nextafter",
+    "nop",
     "not",
+    "numOf",
     "or",
-    "and",
+    "pow",
     "priority",
+    "probability",
     "process",
+    "progress",
+    "provided",
+    "query",
+    "random",
+    "random_arcsine",
+    "random_beta",
+    "random_gamma",
+    "random_normal",
+    "random_poisson",
+    "random_tri",
+    "random_weibull",
     "return",
+    "round",
+    "sat",
+    "saveStrategy",
     "scalar",
     "select",
+    "signbit",
+    "simulate",
+    "simulation",
+    "sin",
+    "sinh",
+    "spawn",
+    "sqrt",
     "state",
+    "strategy",
+    "string",
     "struct",
     "sum",
+    "sup",
+    "switch",
+    "sync",
     "system",
+    "tan",
+    "tanh",
     "template",
+    "tgamma",
+    "then",
+    "trans",
     "true",
+    "trunc",
     "typedef",
+    "under",
     "urgent",
     "void",
     "while",
-    "edge",
-    "sync",
-    "provided",
-    "do",
-    "invariant",
-    "initial",
-    "labels",
-    "init",
-    "init",
-    "string",
-    "deadlock",
-    "inf",
-    "A",
-    "E",
-    "M",
-    "assert",
-    "before_update",
-    "after_update",
-    "hybrid",
-    "progress",
-    "gantt",
-    "switch",
-    "case",
-    "break",
-    "continue",
-    "return",
-    "IO",
-    "io",
-    "any",
-    "strategy",
+    "xor",
 ];
 
 /// Turns any text into an identifier: letters, digits and `_`, not starting
@@ -417,6 +516,8 @@ enum Alloc {
         entry: LocationId,
         waits: Vec<(LocationId, LocationId)>,
         clock: Option<ClockId>,
+        /// The clock of every hold atom of the leaf.
+        holds: Vec<ClockId>,
     },
     Timeout {
         clock: ClockId,
@@ -601,6 +702,7 @@ impl Builder<'_> {
                 let m = self.leaves[id.index()].as_ref().expect("leaves are compiled first");
                 let nstates = m.states.len();
                 let timed = m.timed;
+                let nholds = if nstates > 0 { m.holds } else { 0 };
                 let entry = tpl.loc(format!("{base}_entry"), LocationKind::Committed, Some(id), LocationRole::Entry);
                 let waits = (0..nstates)
                     .map(|j| {
@@ -617,7 +719,8 @@ impl Builder<'_> {
                     })
                     .collect();
                 let clock = if timed && nstates > 0 { Some(self.clock(&format!("x_{base}"))) } else { None };
-                Alloc::Leaf { entry, waits, clock }
+                let holds = (0..nholds).map(|_| self.clock(&format!("y_{base}"))).collect();
+                Alloc::Leaf { entry, waits, clock, holds }
             }
             NodeKind::Timeout(b) => {
                 let bound = self.ticks(*b, || format!("{id}: timeout bound"))?;
@@ -715,7 +818,7 @@ impl Builder<'_> {
         // The template's closing flag is set: the trace has ended.
         let closing_now = Constraint::Bool { var: tpl.closing, value: true };
         match (node.kind(), self.alloc[id.index()].clone()) {
-            (NodeKind::Action(_) | NodeKind::Condition(_), Alloc::Leaf { entry, waits, clock }) => {
+            (NodeKind::Action(_) | NodeKind::Condition(_), Alloc::Leaf { entry, waits, clock, holds }) => {
                 let m = self.leaves[id.index()].clone().expect("compiled");
                 let lit = |cube: &[(usize, bool)]| -> Guard {
                     Guard(
@@ -737,13 +840,15 @@ impl Builder<'_> {
                 // At the entry, a leaf that keeps running waits for the next
                 // observation, or, when the trace has ended (a start during
                 // `finish()`), is closed at once.
-                let target = |o: Outcome, at_entry: bool| -> Cont {
+                let target = |o: Outcome, resets: &[usize], at_entry: bool| -> Cont {
                     match o {
                         Outcome::Stay(j) => {
-                            let ups = match (at_entry, clock) {
+                            let mut ups = match (at_entry, clock) {
                                 (true, Some(c)) => vec![Update::ResetClock(c)],
                                 _ => vec![],
                             };
+                            // The hold clocks of the counted starts made here.
+                            ups.extend(resets.iter().map(|&h| Update::ResetClock(holds[h])));
                             let wait = ctx.wait(waits[j].0, ups);
                             if at_entry {
                                 Cont::Split { cond: closing_now, yes: Rc::new(decided(m.closed[j])), no: Rc::new(wait) }
@@ -755,7 +860,7 @@ impl Builder<'_> {
                     }
                 };
                 for e in &m.entry {
-                    tpl.emit(entry, lit(&e.cube), None, vec![], &target(e.outcome, true));
+                    tpl.emit(entry, lit(&e.cube), None, vec![], &target(e.outcome, &e.resets, true));
                 }
                 for (j, edges) in m.states.iter().enumerate() {
                     let (w, p) = waits[j];
@@ -765,12 +870,19 @@ impl Builder<'_> {
                     for e in edges {
                         let mut g = lit(&e.cube);
                         let c = clock.expect("a leaf with states has a clock");
-                        for xb in e.clock.iter().rev() {
+                        let on = |clock, xb: XBound| -> Result<Constraint, AutomataError> {
                             let bound = self.ticks(xb.bound, || format!("{id}: interval bound"))?;
-                            g.0.insert(0, Constraint::Clock(ClockConstraint { clock: c, op: xb.op, bound }));
+                            Ok(Constraint::Clock(ClockConstraint { clock, op: xb.op, bound }))
+                        };
+                        let mut clocks = vec![negate(closing_now)];
+                        for &xb in &e.clock {
+                            clocks.push(on(c, xb)?);
                         }
-                        g.0.insert(0, negate(closing_now));
-                        tpl.emit(p, g, None, vec![], &target(e.outcome, false));
+                        for &(h, xb) in &e.holds {
+                            clocks.push(on(holds[h], xb)?);
+                        }
+                        g.0.splice(0..0, clocks);
+                        tpl.emit(p, g, None, vec![], &target(e.outcome, &e.resets, false));
                     }
                 }
             }

@@ -1,16 +1,32 @@
 //! Deterministic leaf automata generated from a leaf's formula.
 //!
 //! **Fragment.** A leaf formula is supported when every temporal operator in it
-//! applies to propositional operands: `eventually[a,b] p`, `always[a,b] p` and
-//! `p until[a,b] q` with `p`, `q` propositional, combined by `!`, `&&`, `||`,
-//! `->` with each other and with propositional formulas. Every operator of the
-//! leaf is then evaluated at the leaf's start position `s` (SEMANTICS.md 3.1), so
-//! one clock `x`, reset at the start, measures `t_k - t_s` for all of them.
-//! Anything else (a temporal operator inside another one) is refused with an
-//! error naming the operator whose operand is not propositional.
+//! is one of
 //!
-//! **Construction.** Each temporal *atom* has a value in `{R, S, F}`; an atom
-//! still `R` at the observation `k` (clock value `x = t_k - t_s`, valuation `σ`)
+//! * `eventually[a,b] p`, `always[a,b] p`, `p until[a,b] q` with `p`, `q`
+//!   propositional (*simple* atoms);
+//! * `eventually[a,b] always[0,d] p` and its dual `always[a,b] eventually[0,d] p`
+//!   with `p` propositional (*hold* atoms: "within `[a,b]`, `p` starts to hold
+//!   for `d`" and "throughout `[a,b]`, `p` comes within `d`");
+//!
+//! combined by `!`, `&&`, `||`, `->` with each other and with propositional
+//! formulas. Every atom is evaluated at the leaf's start position `s`
+//! (SEMANTICS.md 3.1), so one clock `x`, reset at the start, measures
+//! `t_k - t_s` for all of them; each hold atom has one more clock `y` of its own.
+//! Anything else is refused with an error naming the operator whose operand is
+//! outside the fragment: a temporal operator over an `until`, over a Boolean
+//! combination of temporal operators, three deep, or over an inner operator
+//! whose interval does not start at `0` (`eventually[0,10] always[1,2] p`). The
+//! last ones are refused because they have no exact finite automaton: in
+//! `eventually[a,b] always[c,d] p` with `c > 0`, every observed position `l`
+//! of the outer window opens an obligation on `[t_l + c, t_l + d]`, and an
+//! obligation of a later `l` can survive a violation that kills an earlier
+//! one (a false `p` at a time in `[t_l + c, t_{l'} + c)` for `l < l'`), so a
+//! deterministic automaton must remember the time stamps of all pending
+//! starts, and a window holds arbitrarily many observations.
+//!
+//! **Simple atoms.** Each atom has a value in `{R, S, F}`; a simple atom still
+//! `R` at the observation `k` (clock value `x = t_k - t_s`, valuation `σ`)
 //! becomes
 //!
 //! | atom | `S` if | `F` if | else |
@@ -21,21 +37,83 @@
 //!
 //! (conditions tried left to right), which is exactly the value of SEMANTICS.md
 //! 3.1 on the prefix ending at `k`, with `open = x < b`. Propositional parts of
-//! the leaf are atoms decided at the first observation. The leaf's value is the
-//! ternary combination of its atoms; the leaf decides at the first observation
-//! where that value is not `R`. The states of the automaton are the reachable
-//! vectors of atom values whose combination is `R`. Its edges are obtained by
-//! enumerating the clock regions of the constants `{0, a, b, ...}` and the
-//! valuations of the leaf's propositions, merging adjacent regions with the same
-//! behaviour into one clock interval and the valuations into disjoint cubes, so
-//! that the guards leaving a location are pairwise exclusive and cover every
-//! case: the automaton is deterministic and reacts to every observation.
+//! the leaf are atoms decided at the first observation.
+//!
+//! **Hold atoms.** Write `E = eventually[a,b] A` with `A = always[0,d] p`,
+//! `W = {l : s <= l <= k, a <= t_l - t_s <= b}` its observed window, and call a
+//! *run* a maximal block of consecutive observed positions where `p` holds. By
+//! SEMANTICS.md 3.1, `V(A, l)` on the prefix ending at `k` is `F` if `p` fails
+//! at some `l' >= l` with `t_{l'} - t_l <= d`, else `S` if `t_k - t_l >= d`,
+//! else `R`; and `V(E, s)` is `S` if some `l` in `W` has `V(A, l) = S`, `F` if
+//! all of them have `F` and `t_k - t_s >= b`, else `R`.
+//!
+//! * *Dominance.* Let `l0 < l` lie in one run and in `W`. If `V(A, l) = S`,
+//!   then `V(A, l0) = S` already: the positions of `[t_{l0}, t_{l0} + d]` are
+//!   those of the run from `l0` to `l` (where `p` holds) and some of
+//!   `[t_l, t_l + d]` (where it holds too), and `t_k - t_{l0} >= t_k - t_l >= d`.
+//!   If `V(A, l0) = F`, the failing position `l'` comes after the run, so
+//!   `t_{l'} - t_l <= t_{l'} - t_{l0} <= d` and `V(A, l) = F` too. Positions
+//!   where `p` fails have `V(A, l) = F` at once. So `V(E, s)` is decided by the
+//!   *first position in `W` of each run* alone, its *counted start*, and since
+//!   `W` is an interval of positions, runs are met one after the other: at most
+//!   one counted start is pending at a time.
+//! * *Construction.* The atom's state is its value and a flag `run`: a counted
+//!   start `l0` is pending, and the clock `y` was reset at `l0`
+//!   (`y = t_k - t_{l0}`). At the observation `k` (`x`, `y`, `σ`), with
+//!   `P = p(σ)`:
+//!   1. if `run` and (`y > d`, or `y == d` and `P`): `S` (position `k` is past the
+//!      inner window, or its last point and satisfies `p`; every earlier
+//!      position of the window satisfied `p`, else the run had ended);
+//!   2. else if `run` and `P`: still pending (`y < d`);
+//!   3. otherwise no counted start is pending (none was, or the run has just
+//!      ended with `!P` at `y <= d`: that start is `F`); then if `P` and
+//!      `a <= x <= b`, position `k` is a counted start (the first position of its
+//!      run inside `W`, as no start of this run is pending): `run` is set and
+//!      `y` reset (`V(A, k) = R`, as `d > 0`);
+//!   4. else if `x >= b`: `F` (the window is closed, every counted start so far
+//!      is `F`, and no later position is in `W`);
+//!   5. else `R`, no run pending.
+//!
+//!   At the leaf's start `x = 0` and nothing is pending. Each step yields
+//!   exactly `V(E, s)` on the prefix ending at `k`: `S` exactly when the pending
+//!   counted start becomes `S` (case 1, by dominance the first `k` at which
+//!   some `l` in `W` has `V(A, l) = S`), `F` exactly when the window is closed
+//!   and no counted start is pending (case 4; a start still pending is `R`, so
+//!   `V(E, s)` cannot be `F` before), `R` otherwise. The edge at `y == d` is
+//!   where the observation at exactly `t_{l0} + d` lies inside the inner
+//!   window and must satisfy `p`; one strictly after closes the window without
+//!   reading `p`.
+//! * *Closing.* With `open` false everywhere, `V(A, l)` is the conjunction of
+//!   `p` over the observed positions of `[t_l, t_l + d]`: it is `S` for a
+//!   pending counted start (no position since `l0` violated `p`), `F` for every
+//!   other counted start, and dominance still holds. So the closing decision
+//!   of a hold atom still `R` is `S` if `run` is set, `F` otherwise.
+//! * *Dual.* `always[a,b] eventually[0,d] p` has, at every prefix and when
+//!   closed, exactly the value `not V(eventually[a,b] always[0,d] !p)`
+//!   (`not` exchanges `min` and `max` and fixes `R`): it is compiled as the
+//!   negation of that hold atom.
+//!
+//! **The product.** The leaf's value is the ternary combination of its atoms;
+//! the leaf decides at the first observation where that value is not `R`. The
+//! states of the automaton are the reachable vectors of atom states whose
+//! combination is `R`. Its edges are obtained by enumerating the clock regions
+//! of `x` over the constants `{0, a, b, ...}` of the atoms, the regions of
+//! every pending hold clock `y` over `{0, d}` (`y < d`, `y == d`, `y > d`;
+//! `y > 0`, as time stamps increase), and the valuations of the leaf's
+//! propositions; regions with `y > x` are impossible (`y` is reset at or after
+//! the start) and are left out. Adjacent regions of `x` with the same
+//! behaviour are merged into one clock interval, and the valuations into
+//! disjoint cubes, so that the guards leaving a location are pairwise exclusive
+//! and cover every possible case: the automaton is deterministic and reacts to
+//! every observation. An edge that keeps the leaf running resets the clocks of
+//! the counted starts it makes.
 //!
 //! **Closing.** For every waiting state the automaton also records the
-//! decision when the trace ends there (`finish()`, `open` false): every atom
-//! still `R` becomes `F` for `eventually` and `until` and `S` for `always`
+//! decision when the trace ends there (`finish()`, `open` false): every simple
+//! atom still `R` becomes `F` for `eventually` and `until` and `S` for `always`
 //! (the window's observed positions decided nothing, and no later one will
-//! come), and the leaf's combination of its atoms is then `S` or `F`.
+//! come), every hold atom as above, and the leaf's combination of its atoms is
+//! then `S` or `F`.
 
 use std::cmp::Ordering;
 
@@ -49,13 +127,30 @@ pub const MAX_LEAF_PROPS: usize = 16;
 /// The largest number of states of one leaf automaton.
 pub const MAX_LEAF_STATES: usize = 4096;
 
+/// The largest number of hold atoms (`eventually[a,b] always[0,d] p`, `always[a,b]
+/// eventually[0,d] p`) in one leaf: each has a clock, and the edges of a
+/// location enumerate the regions of the clocks pending there.
+pub const MAX_LEAF_HOLDS: usize = 6;
+
 #[derive(Clone, Debug)]
 enum Atom {
     Now(Formula),
     Eventually(Interval, Formula),
     Always(Interval, Formula),
     Until(Interval, Formula, Formula),
+    /// `eventually[outer] always[0,d] p`; the clock of the atom is the index of
+    /// the atom among the hold atoms of the leaf.
+    Hold {
+        outer: Interval,
+        d: f64,
+        p: Formula,
+        clock: usize,
+    },
 }
+
+/// The state of an atom: its value, and for a hold atom whether a counted
+/// start is pending (its clock then measures the time since that start).
+type St = (Ternary, bool);
 
 #[derive(Clone, Debug)]
 enum Skel {
@@ -67,9 +162,9 @@ enum Skel {
 }
 
 impl Skel {
-    fn eval(&self, v: &[Ternary]) -> Ternary {
+    fn eval(&self, v: &[St]) -> Ternary {
         match self {
-            Skel::Atom(i) => v[*i],
+            Skel::Atom(i) => v[*i].0,
             Skel::Not(s) => !s.eval(v),
             Skel::And(xs) => Ternary::min_of(xs.iter().map(|x| x.eval(v))),
             Skel::Or(xs) => Ternary::max_of(xs.iter().map(|x| x.eval(v))),
@@ -81,9 +176,9 @@ impl Skel {
 /// Why a formula has no leaf automaton.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum LeafError {
-    /// The subformula (a temporal operator) whose operand is not propositional.
+    /// The subformula (a temporal operator) whose operand is outside the fragment.
     Unsupported(String),
-    /// Too many propositions or states.
+    /// Too many propositions, hold atoms or states.
     TooLarge(String),
 }
 
@@ -98,7 +193,7 @@ pub(crate) enum Outcome {
     Stay(usize),
 }
 
-/// A clock constraint on the leaf clock, with a bound in the spec's time unit.
+/// A clock constraint, with a bound in the spec's time unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct XBound {
     pub op: crate::automata::CmpOp,
@@ -110,8 +205,12 @@ pub(crate) struct XBound {
 pub(crate) struct LeafEdge {
     /// Conjunction of constraints on the leaf clock (empty at the entry).
     pub clock: Vec<XBound>,
+    /// Conjunction of constraints on hold clocks `(hold index, constraint)`.
+    pub holds: Vec<(usize, XBound)>,
     /// Conjunction of literals `(proposition index in LeafMachine::props, value)`.
     pub cube: Vec<(usize, bool)>,
+    /// The hold clocks reset on the edge (only when the leaf keeps running).
+    pub resets: Vec<usize>,
     /// Where it goes.
     pub outcome: Outcome,
 }
@@ -124,6 +223,8 @@ pub(crate) struct LeafMachine {
     pub props: Vec<String>,
     /// `true` if some atom is temporal (the leaf needs a clock).
     pub timed: bool,
+    /// The number of hold atoms (one more clock each).
+    pub holds: usize,
     /// Edges of the entry (evaluated at the start, clock zero).
     pub entry: Vec<LeafEdge>,
     /// For every waiting state, the edges taken at the next observation.
@@ -154,6 +255,7 @@ fn eval_prop(f: &Formula, props: &[String], sigma: u32) -> bool {
 }
 
 fn skeleton(f: &Formula, atoms: &mut Vec<Atom>) -> Result<Skel, LeafError> {
+    let holds = atoms.iter().filter(|a| matches!(a, Atom::Hold { .. })).count();
     let mut push = |a: Atom| {
         atoms.push(a);
         Ok(Skel::Atom(atoms.len() - 1))
@@ -172,6 +274,20 @@ fn skeleton(f: &Formula, atoms: &mut Vec<Atom>) -> Result<Skel, LeafError> {
         Formula::Until(i, l, r) if l.is_propositional() && r.is_propositional() => {
             push(Atom::Until(*i, (**l).clone(), (**r).clone()))
         }
+        Formula::Eventually(i, x) => match &**x {
+            Formula::Always(j, p) if j.lo() == 0.0 && p.is_propositional() => {
+                push(Atom::Hold { outer: *i, d: j.hi(), p: (**p).clone(), clock: holds })
+            }
+            _ => unsupported(),
+        },
+        Formula::Always(i, x) => match &**x {
+            // `always[a,b] eventually[0,d] p` is `!eventually[a,b] always[0,d] !p`.
+            Formula::Eventually(j, p) if j.lo() == 0.0 && p.is_propositional() => {
+                let atom = push(Atom::Hold { outer: *i, d: j.hi(), p: (**p).clone().not(), clock: holds })?;
+                Ok(Skel::Not(Box::new(atom)))
+            }
+            _ => unsupported(),
+        },
         _ => unsupported(),
     }
 }
@@ -195,7 +311,11 @@ pub(crate) fn time_constants(f: &Formula) -> Vec<f64> {
     out
 }
 
-type IndexOf<'a> = dyn FnMut(Vec<Ternary>, &mut Vec<Vec<Ternary>>) -> usize + 'a;
+/// What one observation does to the leaf: the outcome, and the hold clocks
+/// reset (a bit per hold atom; none when the leaf decides).
+type Act = (Outcome, u32);
+
+type IndexOf<'a> = dyn FnMut(Vec<St>, &mut Vec<Vec<St>>) -> usize + 'a;
 
 /// A clock region over the sorted constants `c_0 = 0 < c_1 < ... < c_m`:
 /// `2j` is the point `x = c_j`, `2j + 1` the open interval `(c_j, c_{j+1})`
@@ -205,27 +325,64 @@ fn region_cmp(region: usize, consts: &[f64], c: f64) -> Ordering {
     region.cmp(&(2 * j))
 }
 
+/// The supremum of a region of `x` (`r >= 1`): the bound and whether it is
+/// attained, or `None` for the last, unbounded region.
+fn region_sup(region: usize, consts: &[f64]) -> Option<(f64, bool)> {
+    if region.is_multiple_of(2) {
+        Some((consts[region / 2], true))
+    } else {
+        consts.get((region - 1) / 2 + 1).map(|&c| (c, false))
+    }
+}
+
+/// `false` if no clock values with `x` in `region` have every pending hold
+/// clock `y` in its region (`y <= x`: a hold clock is reset at or after the
+/// leaf's start).
+fn feasible(region: usize, consts: &[f64], ys: &[(usize, f64, Ordering)]) -> bool {
+    let Some((sup, attained)) = region_sup(region, consts) else {
+        return true;
+    };
+    ys.iter().all(|&(_, d, ord)| match ord {
+        Ordering::Less => true,
+        Ordering::Equal => sup > d || (sup == d && attained),
+        Ordering::Greater => sup > d,
+    })
+}
+
 /// The value of an atom still `R` after the last observation, once the trace
 /// is closed (`open` false, SEMANTICS.md 3.1): no observed position of the
 /// window decided it, so the window's contributions are all `F` for
-/// `eventually` and `until` and all `S` for `always` (empty sets included).
-fn close_atom(atom: &Atom, cur: Ternary) -> Ternary {
-    match (atom, cur) {
-        (_, Success | Failure) => cur,
+/// `eventually` and `until` and all `S` for `always` (empty sets included); a
+/// hold atom succeeds exactly when a counted start is pending.
+fn close_atom(atom: &Atom, cur: St) -> Ternary {
+    match (atom, cur.0) {
+        (_, Success | Failure) => cur.0,
         (Atom::Eventually(..) | Atom::Until(..), Running) => Failure,
         (Atom::Always(..), Running) => Success,
+        (Atom::Hold { .. }, Running) => Ternary::from_bool(cur.1),
         (Atom::Now(_), Running) => unreachable!("propositional atoms are decided at the first observation"),
     }
 }
 
-fn step_atom(atom: &Atom, cur: Ternary, region: usize, consts: &[f64], props: &[String], sigma: u32) -> Ternary {
-    if cur != Running {
-        return cur;
+/// One atom at one observation: its next state, and whether its hold clock is
+/// reset. `y` is the region of the atom's hold clock against `d` when a
+/// counted start is pending.
+fn step_atom(
+    atom: &Atom,
+    cur: St,
+    region: usize,
+    consts: &[f64],
+    y: Option<Ordering>,
+    props: &[String],
+    sigma: u32,
+) -> (St, bool) {
+    if cur.0 != Running {
+        return (cur, false);
     }
     let cmp = |c: f64| region_cmp(region, consts, c);
     let in_window = |i: &Interval| cmp(i.lo()) != Ordering::Less && cmp(i.hi()) != Ordering::Greater;
     let closed = |i: &Interval| cmp(i.hi()) != Ordering::Less;
-    match atom {
+    let value = match atom {
         Atom::Now(f) => Ternary::from_bool(eval_prop(f, props, sigma)),
         Atom::Eventually(i, p) => {
             if in_window(i) && eval_prop(p, props, sigma) {
@@ -254,7 +411,40 @@ fn step_atom(atom: &Atom, cur: Ternary, region: usize, consts: &[f64], props: &[
                 Running
             }
         }
+        Atom::Hold { outer, p, .. } => {
+            let now = eval_prop(p, props, sigma);
+            if cur.1 {
+                let y = y.expect("a pending start has a clock region");
+                if y == Ordering::Greater || (y == Ordering::Equal && now) {
+                    return ((Success, false), false);
+                }
+                if now {
+                    return ((Running, true), false);
+                }
+            }
+            if now && in_window(outer) {
+                return ((Running, true), true);
+            }
+            if closed(outer) { Failure } else { Running }
+        }
+    };
+    ((value, false), false)
+}
+
+/// The constants of the leaf clock: `0` and the bounds of every atom's window.
+fn leaf_constants(atoms: &[Atom]) -> Vec<f64> {
+    let mut consts = vec![0.0];
+    for a in atoms {
+        match a {
+            Atom::Now(_) => {}
+            Atom::Eventually(i, _) | Atom::Always(i, _) | Atom::Until(i, _, _) | Atom::Hold { outer: i, .. } => {
+                consts.extend([i.lo(), i.hi()]);
+            }
+        }
     }
+    consts.sort_by(f64::total_cmp);
+    consts.dedup();
+    consts
 }
 
 impl LeafMachine {
@@ -269,43 +459,76 @@ impl LeafMachine {
                 props.len()
             )));
         }
-        let mut consts: Vec<f64> = vec![0.0];
-        consts.extend(time_constants(f));
-        consts.sort_by(f64::total_cmp);
-        consts.dedup();
+        // `(atom index, d)` of every hold atom, by hold index.
+        let holds: Vec<(usize, f64)> = atoms
+            .iter()
+            .enumerate()
+            .filter_map(|(i, a)| match a {
+                Atom::Hold { d, .. } => Some((i, *d)),
+                _ => None,
+            })
+            .collect();
+        if holds.len() > MAX_LEAF_HOLDS {
+            return Err(LeafError::TooLarge(format!(
+                "the leaf `{f}` has {} nested operators (at most {MAX_LEAF_HOLDS} are supported)",
+                holds.len()
+            )));
+        }
+        let consts = leaf_constants(&atoms);
         let timed = atoms.iter().any(|a| !matches!(a, Atom::Now(_)));
         let nval = 1u32 << props.len();
-        let mut vectors: Vec<Vec<Ternary>> = Vec::new();
-        let mut index_of = |v: Vec<Ternary>, vectors: &mut Vec<Vec<Ternary>>| match vectors.iter().position(|w| *w == v)
-        {
+        let mut vectors: Vec<Vec<St>> = Vec::new();
+        let mut index_of = |v: Vec<St>, vectors: &mut Vec<Vec<St>>| match vectors.iter().position(|w| *w == v) {
             Some(i) => i,
             None => {
                 vectors.push(v);
                 vectors.len() - 1
             }
         };
-        // Outcome table of one (state, region): one outcome per valuation.
-        let table = |v: &[Ternary], region: usize, vectors: &mut Vec<Vec<Ternary>>, index_of: &mut IndexOf<'_>| {
+        // Outcome table of one (state, region of x, regions of the pending hold
+        // clocks): one act per valuation.
+        let table = |v: &[St],
+                     region: usize,
+                     ys: &[(usize, f64, Ordering)],
+                     vectors: &mut Vec<Vec<St>>,
+                     index_of: &mut IndexOf<'_>| {
             (0..nval)
                 .map(|sigma| {
-                    let next: Vec<Ternary> = atoms
+                    let mut resets = 0u32;
+                    let next: Vec<St> = atoms
                         .iter()
                         .zip(v)
-                        .map(|(a, &cur)| step_atom(a, cur, region, &consts, &props, sigma))
+                        .map(|(a, &cur)| {
+                            let y = match a {
+                                Atom::Hold { clock, .. } => ys.iter().find(|(h, ..)| h == clock).map(|&(.., ord)| ord),
+                                _ => None,
+                            };
+                            let (st, reset) = step_atom(a, cur, region, &consts, y, &props, sigma);
+                            if let (true, Atom::Hold { clock, .. }) = (reset, a) {
+                                resets |= 1 << clock;
+                            }
+                            st
+                        })
                         .collect();
                     match skel.eval(&next) {
-                        Success => Outcome::Success,
-                        Failure => Outcome::Failure,
-                        Running => Outcome::Stay(index_of(next, vectors)),
+                        Success => (Outcome::Success, 0),
+                        Failure => (Outcome::Failure, 0),
+                        Running => (Outcome::Stay(index_of(next, vectors)), resets),
                     }
                 })
-                .collect::<Vec<_>>()
+                .collect::<Vec<Act>>()
         };
-        let start = vec![Running; atoms.len()];
-        let t0 = table(&start, 0, &mut vectors, &mut index_of);
+        let start = vec![(Running, false); atoms.len()];
+        let t0 = table(&start, 0, &[], &mut vectors, &mut index_of);
         let entry = cubes(&t0, props.len())
             .into_iter()
-            .map(|(cube, outcome)| LeafEdge { clock: vec![], cube, outcome })
+            .map(|(cube, (outcome, resets))| LeafEdge {
+                clock: vec![],
+                holds: vec![],
+                cube,
+                resets: bits(resets),
+                outcome,
+            })
             .collect();
         let mut states = Vec::new();
         let last = 2 * (consts.len() - 1) + 1;
@@ -314,26 +537,67 @@ impl LeafMachine {
                 return Err(LeafError::TooLarge(format!("the leaf `{f}` needs more than {MAX_LEAF_STATES} locations")));
             }
             let v = vectors[states.len()].clone();
-            let tables: Vec<Vec<Outcome>> = (1..=last).map(|r| table(&v, r, &mut vectors, &mut index_of)).collect();
+            // The hold atoms with a pending start, whose clock regions matter.
+            let pending: Vec<(usize, f64)> =
+                holds.iter().enumerate().filter(|(_, (a, _))| v[*a].1).map(|(h, &(_, d))| (h, d)).collect();
             let mut edges = Vec::new();
-            let mut r = 0;
-            while r < tables.len() {
-                let mut s = r;
-                while s + 1 < tables.len() && tables[s + 1] == tables[r] {
-                    s += 1;
+            let ords = [Ordering::Less, Ordering::Equal, Ordering::Greater];
+            for combo in 0..3usize.pow(pending.len() as u32) {
+                let ys: Vec<(usize, f64, Ordering)> = pending
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(h, d))| (h, d, ords[combo / 3usize.pow(i as u32) % 3]))
+                    .collect();
+                let tables: Vec<Option<Vec<Act>>> = (1..=last)
+                    .map(|r| feasible(r, &consts, &ys).then(|| table(&v, r, &ys, &mut vectors, &mut index_of)))
+                    .collect();
+                let holds_guard: Vec<(usize, XBound)> = ys
+                    .iter()
+                    .map(|&(h, d, ord)| {
+                        let op = match ord {
+                            Ordering::Less => crate::automata::CmpOp::Lt,
+                            Ordering::Equal => crate::automata::CmpOp::Eq,
+                            Ordering::Greater => crate::automata::CmpOp::Gt,
+                        };
+                        (h, XBound { op, bound: d })
+                    })
+                    .collect();
+                // Groups of adjacent regions with the same table; impossible
+                // regions join any group.
+                let mut r = 0;
+                while r < tables.len() {
+                    let mut s = r;
+                    let mut rep = tables[r].as_ref();
+                    while s + 1 < tables.len() {
+                        match (rep, tables[s + 1].as_ref()) {
+                            (_, None) => {}
+                            (None, Some(t)) => rep = Some(t),
+                            (Some(a), Some(b)) if a == b => {}
+                            _ => break,
+                        }
+                        s += 1;
+                    }
+                    if let Some(t) = rep {
+                        let clock = interval(r + 1, s + 1, &consts);
+                        for (cube, (outcome, resets)) in cubes(t, props.len()) {
+                            edges.push(LeafEdge {
+                                clock: clock.clone(),
+                                holds: holds_guard.clone(),
+                                cube,
+                                resets: bits(resets),
+                                outcome,
+                            });
+                        }
+                    }
+                    r = s + 1;
                 }
-                let clock = interval(r + 1, s + 1, &consts);
-                for (cube, outcome) in cubes(&tables[r], props.len()) {
-                    edges.push(LeafEdge { clock: clock.clone(), cube, outcome });
-                }
-                r = s + 1;
             }
             states.push(edges);
         }
         let closed = vectors
             .iter()
             .map(|v| {
-                let end: Vec<Ternary> = atoms.iter().zip(v).map(|(a, &cur)| close_atom(a, cur)).collect();
+                let end: Vec<St> = atoms.iter().zip(v).map(|(a, &cur)| (close_atom(a, cur), false)).collect();
                 match skel.eval(&end) {
                     Success => Outcome::Success,
                     Failure => Outcome::Failure,
@@ -341,8 +605,13 @@ impl LeafMachine {
                 }
             })
             .collect();
-        Ok(LeafMachine { props, timed, entry, states, closed })
+        Ok(LeafMachine { props, timed, holds: holds.len(), entry, states, closed })
     }
+}
+
+/// The indices of the set bits of `mask`, in increasing order.
+fn bits(mask: u32) -> Vec<usize> {
+    (0..32).filter(|i| mask >> i & 1 == 1).collect()
 }
 
 /// The clock constraints of the regions `r1..=r2` (with `r1 >= 1`: the clock
@@ -371,18 +640,18 @@ fn interval(r1: usize, r2: usize, consts: &[f64]) -> Vec<XBound> {
 /// proposition `i`) into disjoint cubes that cover every valuation, splitting
 /// on propositions in order (value `true` first) and skipping those the
 /// outcome does not depend on.
-fn cubes(table: &[Outcome], n: usize) -> Vec<(Vec<(usize, bool)>, Outcome)> {
-    fn go(
-        table: &[Outcome],
+fn cubes<T: Copy + PartialEq>(table: &[T], n: usize) -> Vec<(Vec<(usize, bool)>, T)> {
+    fn go<T: Copy + PartialEq>(
+        table: &[T],
         n: usize,
         var: usize,
         fixed: &mut Vec<(usize, bool)>,
-        out: &mut Vec<(Vec<(usize, bool)>, Outcome)>,
+        out: &mut Vec<(Vec<(usize, bool)>, T)>,
     ) {
         let base: usize = fixed.iter().filter(|l| l.1).map(|l| 1 << l.0).sum();
         // The outcomes over the propositions `var..n` (bit 0 of `r` is `var`);
         // propositions below `var` that are not fixed do not matter here.
-        let sub: Vec<Outcome> = (0usize..1 << (n - var)).map(|r| table[base | r << var]).collect();
+        let sub: Vec<T> = (0usize..1 << (n - var)).map(|r| table[base | r << var]).collect();
         if sub.iter().all(|o| *o == sub[0]) {
             out.push((fixed.clone(), sub[0]));
             return;
@@ -419,8 +688,9 @@ mod tests {
         assert_eq!(m.states.len(), 1);
         // entry: p -> S, !p -> wait
         assert_eq!(m.entry.len(), 2);
-        assert_eq!(m.entry[0], LeafEdge { clock: vec![], cube: vec![(0, true)], outcome: Outcome::Success });
-        assert_eq!(m.entry[1], LeafEdge { clock: vec![], cube: vec![(0, false)], outcome: Outcome::Stay(0) });
+        let edge = |cube, outcome| LeafEdge { clock: vec![], holds: vec![], cube, resets: vec![], outcome };
+        assert_eq!(m.entry[0], edge(vec![(0, true)], Outcome::Success));
+        assert_eq!(m.entry[1], edge(vec![(0, false)], Outcome::Stay(0)));
         // x < 3: p -> S, !p -> wait; x == 3: p -> S, !p -> F; x > 3: F
         assert_eq!(m.states[0].len(), 5);
     }
@@ -463,12 +733,109 @@ mod tests {
     }
 
     #[test]
-    fn nested_operators_are_refused_by_name() {
-        let inner = Formula::always(0.0, 2.0, p("p")).unwrap();
-        let f = p("q").or(Formula::eventually(0.0, 10.0, inner).unwrap());
+    fn nested_operators_outside_the_fragment_are_refused_by_name() {
+        let refused = [
+            // The inner window does not start at 0.
+            Formula::eventually(0.0, 10.0, Formula::always(1.0, 2.0, p("p")).unwrap()).unwrap(),
+            Formula::always(0.0, 10.0, Formula::eventually(0.5, 2.0, p("p")).unwrap()).unwrap(),
+            // Same operator twice, until inside, Boolean combination inside.
+            Formula::eventually(0.0, 10.0, Formula::eventually(0.0, 2.0, p("p")).unwrap()).unwrap(),
+            Formula::eventually(0.0, 10.0, Formula::until(p("p"), 0.0, 2.0, p("q")).unwrap()).unwrap(),
+            Formula::eventually(0.0, 10.0, Formula::always(0.0, 2.0, p("p")).unwrap().and(p("q"))).unwrap(),
+            Formula::until(p("q"), 0.0, 10.0, Formula::always(0.0, 2.0, p("p")).unwrap()).unwrap(),
+        ];
+        for f in refused {
+            let g = p("q").or(f.clone());
+            assert_eq!(LeafMachine::new(&g).unwrap_err(), LeafError::Unsupported(f.to_string()), "{g}");
+        }
+        // Three deep: the outer operator is named.
+        let deep = Formula::eventually(
+            0.0,
+            10.0,
+            Formula::always(0.0, 2.0, Formula::eventually(0.0, 1.0, p("p")).unwrap()).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(LeafMachine::new(&deep).unwrap_err(), LeafError::Unsupported(deep.to_string()));
+    }
+
+    fn hold(a: f64, b: f64, d: f64) -> Formula {
+        Formula::eventually(a, b, Formula::always(0.0, d, p("p")).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_hold_has_a_waiting_and_a_pending_state() {
+        let m = LeafMachine::new(&hold(0.0, 50.0, 2.0)).unwrap();
+        assert_eq!((m.holds, m.states.len()), (1, 2));
+        // Entry: p starts a run (the hold clock is reset), !p waits with none.
+        let e: Vec<_> = m.entry.iter().map(|e| (e.cube.clone(), e.resets.clone(), e.outcome)).collect();
+        // (State 0 waits with no run, state 1 has one pending.)
+        assert_eq!(e, [(vec![(0, true)], vec![0], Outcome::Stay(1)), (vec![(0, false)], vec![], Outcome::Stay(0))]);
+        // Closing: a pending run succeeds, none pending fails.
+        assert_eq!(m.closed, [Outcome::Failure, Outcome::Success]);
+        // The pending state: y > 2 succeeds whatever p; y == 2 succeeds with p.
+        use crate::automata::CmpOp::*;
+        let pending = &m.states[1];
+        let past: Vec<_> = pending.iter().filter(|e| e.holds == [(0, XBound { op: Gt, bound: 2.0 })]).collect();
+        assert_eq!(past.len(), 1);
+        assert_eq!((past[0].clock.clone(), past[0].cube.clone(), past[0].outcome), (vec![], vec![], Outcome::Success));
+        let edge: Vec<_> = pending
+            .iter()
+            .filter(|e| e.holds == [(0, XBound { op: Eq, bound: 2.0 })])
+            .map(|e| (e.clock.clone(), e.cube.clone(), e.outcome))
+            .collect();
+        let (lt, ge) = (XBound { op: Lt, bound: 50.0 }, XBound { op: Ge, bound: 50.0 });
         assert_eq!(
-            LeafMachine::new(&f).unwrap_err(),
-            LeafError::Unsupported("eventually[0, 10] always[0, 2] p".into())
+            edge,
+            [
+                (vec![lt], vec![(0, true)], Outcome::Success),
+                (vec![lt], vec![(0, false)], Outcome::Stay(0)),
+                (vec![ge], vec![(0, true)], Outcome::Success),
+                (vec![ge], vec![(0, false)], Outcome::Failure),
+            ]
         );
+        // Waiting with no run: p at x <= 50 starts one; x > 50 fails.
+        let waiting: Vec<_> =
+            m.states[0].iter().map(|e| (e.clock.clone(), e.cube.clone(), e.resets.clone(), e.outcome)).collect();
+        assert_eq!(
+            waiting,
+            [
+                (vec![lt], vec![(0, true)], vec![0], Outcome::Stay(1)),
+                (vec![lt], vec![(0, false)], vec![], Outcome::Stay(0)),
+                (vec![XBound { op: Eq, bound: 50.0 }], vec![(0, true)], vec![0], Outcome::Stay(1)),
+                (vec![XBound { op: Eq, bound: 50.0 }], vec![(0, false)], vec![], Outcome::Failure),
+                (vec![XBound { op: Gt, bound: 50.0 }], vec![], vec![], Outcome::Failure),
+            ]
+        );
+    }
+
+    #[test]
+    fn impossible_hold_regions_are_left_out() {
+        // b < d: a pending run cannot have y >= d while x < b.
+        let m = LeafMachine::new(&hold(0.0, 1.0, 3.0)).unwrap();
+        use crate::automata::CmpOp::*;
+        assert_eq!(m.closed, [Outcome::Failure, Outcome::Success]);
+        for e in &m.states[1] {
+            if e.holds[0].1.op != Lt {
+                assert!(!e.clock.iter().any(|c| c.op == Lt || c.op == Le || c.op == Eq), "{e:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_dual_is_the_negated_hold_of_the_negation() {
+        let f = Formula::always(0.0, 5.0, Formula::eventually(0.0, 2.0, p("p")).unwrap()).unwrap();
+        let m = LeafMachine::new(&f).unwrap();
+        assert_eq!((m.holds, m.states.len()), (1, 2));
+        // Entry: !p starts a run of `!p` (the pending state); closing it fails.
+        assert_eq!(m.entry[1].cube, [(0, false)]);
+        assert_eq!(m.entry[1].resets, [0]);
+        let Outcome::Stay(j) = m.entry[1].outcome else { panic!("waits") };
+        assert_eq!(m.closed[j], Outcome::Failure);
+    }
+
+    #[test]
+    fn too_many_holds_are_refused() {
+        let f = Formula::Or((0..=MAX_LEAF_HOLDS).map(|i| hold(0.0, 5.0 + i as f64, 1.0)).collect());
+        assert!(matches!(LeafMachine::new(&f), Err(LeafError::TooLarge(_))));
     }
 }

@@ -16,24 +16,31 @@
 //!
 //! # Supported leaves
 //!
-//! A leaf's temporal operators must apply to propositional formulas; Boolean
-//! combinations of such operators and of propositional formulas are fine
-//! (`eventually[0,5] a && !(b until[1,3] c)`), nested operators
-//! (`eventually[0,10] always[0,2] p`) are refused with
-//! [`AutomataError::Unsupported`] naming the operator. All operators of a leaf
-//! are evaluated at the leaf's start, so one clock per leaf suffices.
+//! A leaf's temporal operators must apply to propositional formulas, or be
+//! one of the nested patterns `eventually[a,b] always[0,d] p` ("within
+//! `[a,b]`, `p` starts to hold for `d`", the reach leaf of the paper's
+//! pick-and-place task) and `always[a,b] eventually[0,d] p` (its dual) with `p`
+//! propositional; Boolean combinations of such operators and of propositional
+//! formulas are fine (`eventually[0,5] a && !(b until[1,3] c)`). All operators
+//! of a leaf are evaluated at the leaf's start, so one clock per leaf measures
+//! their windows; each nested pattern has one more clock, reset at the start
+//! of the current run of `p` inside its window. The construction and why it
+//! decides exactly where and how the monitor does are in the `leaf` module
+//! (see its source documentation); in short, of all positions of one run of
+//! `p` inside the window, the first decides the outer operator alone, and runs
+//! come one after the other.
 //!
-//! Why the fragment stops there: in `eventually[a,b] always[c,d] p` the inner
-//! formula must be evaluated at *every* observed position `l` of the outer
-//! window, each evaluation with its own time origin `t_l`. The number of
+//! Other nested operators are refused with [`AutomataError::Unsupported`]
+//! naming the operator. Why the fragment stops there: in
+//! `eventually[a,b] always[c,d] p` with `c > 0` (and in deeper nestings) the
+//! inner formula must be evaluated at *every* observed position `l` of the
+//! outer window, each evaluation with its own time origin `t_l`, and no
+//! position dominates the others: a violation of `p` can kill the obligation
+//! of an earlier position and spare that of a later one. The number of
 //! positions in a window is not bounded by the formula (time stamps are any
 //! increasing doubles), so a deterministic automaton would need an unbounded
-//! number of clocks, or a bound on the sampling rate that the semantics does not
-//! have: each pending obligation (a start `l` whose inner value is still `R`)
-//! needs its own clock, and arbitrarily many may be pending at once. Exact
-//! constructions exist for subclasses (for instance when a known minimal gap
-//! between time stamps bounds the number of positions in a window), but they
-//! are not attempted here: such leaves are left to the monitor.
+//! number of clocks, or a bound on the sampling rate that the semantics does
+//! not have. Such leaves are left to the monitor.
 //!
 //! # Node statuses
 //!
@@ -92,7 +99,7 @@ pub use build::{
     add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
     build, exact_time_unit, identifier, to_ticks,
 };
-pub use leaf::{MAX_LEAF_PROPS, MAX_LEAF_STATES};
+pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
 
 use crate::tree::NodeId;
@@ -101,10 +108,11 @@ use crate::tree::NodeId;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AutomataError {
     /// A leaf formula outside the supported fragment (temporal operators must
-    /// apply to propositional formulas; Boolean combinations of such operators
-    /// are fine).
+    /// apply to propositional formulas, or be `eventually[a,b] always[0,d] p` or
+    /// `always[a,b] eventually[0,d] p` with `p` propositional; Boolean
+    /// combinations of such operators are fine).
     #[error(
-        "{node}: the subformula `{subformula}` is outside the supported fragment: temporal operators must apply to propositional formulas"
+        "{node}: the subformula `{subformula}` is outside the supported fragment: temporal operators must apply to propositional formulas, except `eventually[a, b] always[0, d] p` and `always[a, b] eventually[0, d] p` with `p` propositional"
     )]
     Unsupported {
         /// The leaf.
