@@ -339,6 +339,14 @@ const KEYWORDS: &[&str] = &[
     "xor",
 ];
 
+/// `true` for a word no generated name may be: a keyword of UPPAAL's parser
+/// (UTAP) or of TChecker, in any of their syntaxes. The printers of other
+/// crates use the same list, so that the model and its printed forms agree
+/// on what a safe name is.
+pub fn is_reserved(word: &str) -> bool {
+    KEYWORDS.contains(&word)
+}
+
 /// Turns any text into an identifier: letters, digits and `_`, not starting
 /// with a digit, never empty.
 pub fn identifier(s: &str) -> String {
