@@ -277,6 +277,9 @@ fn rust_mode_specs_and_errors() {
         ]
     );
     assert!(matches!(r.specs[0].props[0].body, ast::PropBody::Rust(_)));
+    let tokens: TokenStream = "spec A for u8 { prop automaton = |_| true; automaton; }".parse().unwrap();
+    let msgs: Vec<String> = parse_rust(tokens).errors.iter().map(|e| e.to_string()).collect();
+    assert_eq!(msgs, ["prop name `automaton` is taken by a method of the spec type: choose another name"]);
     let tokens: TokenStream = "spec M { prop a = |r| true; a; }".parse().unwrap();
     let r = parse_rust(tokens);
     assert_eq!(r.errors[0].to_string(), "expected `for STATE` after the spec name: `spec M for STATE { … }`");
