@@ -304,7 +304,7 @@ fn automata_engine_agrees_with_the_monitor() {
 
 #[test]
 fn automata_engine_names_a_leaf_outside_its_fragment() {
-    let nested = json!({"action": {"ev": {"a": 0, "b": 5, "f": {"alw": {"a": 0, "b": 1, "f": {"p": "p"}}}}}});
+    let nested = json!({"action": {"ev": {"a": 0, "b": 5, "f": {"alw": {"a": 1, "b": 2, "f": {"p": "p"}}}}}});
     let input = case(json!("nested"), nested, trace(2, |_| vec![("p", true)]));
     let out = tbt(&["replay", "--engine", "automata"], &input);
     assert_eq!(out.status.code(), Some(0));
