@@ -23,7 +23,13 @@
 //! * [`automata`]: networks of timed automata built from a tree, and their
 //!   simulation over a trace.
 //! * [`interchange`]: the JSON formats of trees, traces and results, and
-//!   replaying a trace ([`interchange::replay_monitor`]).
+//!   replaying a trace ([`interchange::replay_monitor`],
+//!   [`interchange::replay_automata`]).
+//! * [`spec`]: a tree with its propositions over a state type ([`Spec`]),
+//!   what `tbt!` generates.
+//! * `syntax` (feature `syntax`): the one parser and validator of the
+//!   grammar, used by `tbt!` at compile time and by the command line at run
+//!   time.
 //!
 //! ## Example
 //!
