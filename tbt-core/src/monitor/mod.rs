@@ -3,7 +3,8 @@
 //!
 //! Both see a trace one observation at a time, refuse bad time stamps without
 //! changing anything, and keep only the observations inside the horizon.
-//! [`engine`] evaluates formulas incrementally; [`executor`] runs the tree.
+//! Inside, `engine` evaluates formulas incrementally (its module docs explain
+//! the algorithms) and `executor` runs the tree greedily.
 
 mod engine;
 mod executor;

@@ -1,6 +1,6 @@
 //! The syntax tree of grammar v1, as written, with the span of every part.
 //!
-//! The parser ([`super::parse`]) builds it; the validator ([`super::valid`])
+//! The parser (module `parse`) builds it; the validator (module `valid`)
 //! checks it and turns it into [`crate::Node`] and [`crate::Formula`] values.
 //! The `tbt!` macro expands the validated syntax tree into Rust.
 
