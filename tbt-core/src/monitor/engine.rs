@@ -830,66 +830,47 @@ fn window_fast(
 }
 
 /// `eventually[0, b]` (`hit = Success`) or `always[0, b]` (`hit = Failure`)
-/// over a propositional operand, for the undecided positions
-/// `*pending .. end`; `now`: whether the new observation is a hit (`None`
-/// when closing); `decide(i, v)` receives each decision, in position order.
-///
-/// Every undecided position has seen no hit yet, so no witness needs
-/// remembering: the new observation first closes the windows it lies beyond
-/// (or on the edge of, without being a hit), then, if it is a hit, decides
-/// every position still open. Closing decides every open window `!hit`.
+/// over a propositional operand; `now`: whether the new observation is a hit
+/// (`None` when closing). Every undecided position has seen no hit yet, so no
+/// witness needs remembering: the new observation first closes the windows it
+/// lies beyond (or on the edge of, without being a hit), then, if it is a hit,
+/// decides every position still open.
 #[inline(always)]
-fn from_now(
-    pending: &mut usize,
-    end: usize,
-    now: Option<bool>,
-    b: f64,
-    hit: Ternary,
-    ctx: &Ctx<'_>,
-    mut decide: impl FnMut(usize, Ternary),
-) {
+fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: Ternary, ctx: &Ctx<'_>) {
+    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
     let Some(is_hit) = now else {
-        while *pending < end {
-            decide(*pending, !hit);
-            *pending += 1;
+        // Closing: no hit in any open window.
+        while node.pending < end {
+            node.set(node.pending, !hit);
+            node.pending += 1;
         }
         return;
     };
-    let tk = ctx.t(ctx.last());
-    while *pending < end {
-        let i = *pending;
+    let k = ctx.last();
+    node.open_position(k);
+    let tk = ctx.t(k);
+    while node.pending < end {
+        let i = node.pending;
         match cmp_diff(tk, ctx.t(i), b) {
             Ordering::Greater => {}
             Ordering::Equal if !is_hit => {}
             _ => break,
         }
-        decide(i, !hit);
-        *pending += 1;
+        node.set(i, !hit);
+        node.pending += 1;
     }
     if is_hit {
-        while *pending < end {
-            decide(*pending, hit);
-            *pending += 1;
+        while node.pending < end {
+            node.set(node.pending, hit);
+            node.pending += 1;
         }
     }
 }
 
-/// [`from_now`] as a node of its own.
-#[inline(always)]
-fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: Ternary, ctx: &Ctx<'_>) {
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
-    if now.is_some() {
-        node.open_position(ctx.last());
-    }
-    let mut pending = node.pending;
-    from_now(&mut pending, end, now, b, hit, ctx, |i, v| node.set(i, v));
-    node.pending = pending;
-}
-
 /// A conjunction or disjunction of `eventually[0, b]` / `always[0, b]` over
-/// propositional operands: each operand runs [`from_now`] in place and hands
-/// its decisions straight to the junction's count, as [`pointwise`] would
-/// receive them as events.
+/// propositional operands: each operand runs [`window_from_now`]'s
+/// algorithm in place and hands its decisions straight to the junction's
+/// count, as [`pointwise`] would receive them as events.
 fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
     let k = ctx.last();
     let new = !ctx.closing && (!node.single || k == ctx.start);
@@ -907,18 +888,40 @@ fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
     let n = parts.len() as u32;
     // Taken out of `op` while the node's values are updated.
     let mut parts = std::mem::take(parts);
+    let tk = ctx.t(k);
     for part in &mut parts {
         let FromNow { prop, b, hit } = part.params;
-        let now = (!ctx.closing).then(|| {
-            let v = match prop {
-                Some(p) => ctx.valuation[p],
-                None => part.expr.eval(ctx.valuation),
-            };
-            v == (hit == Success)
-        });
-        from_now(&mut part.pending, end, now, b, hit, ctx, |i, v| {
-            count_event(node, i, v == absorbing, absorbing, other, n)
-        });
+        let decide = |node: &mut ENode, i: usize, v: Ternary| {
+            count_event(node, i, v == absorbing, absorbing, other, n);
+        };
+        if ctx.closing {
+            while part.pending < end {
+                decide(node, part.pending, !hit);
+                part.pending += 1;
+            }
+            continue;
+        }
+        let v = match prop {
+            Some(p) => ctx.valuation[p],
+            None => part.expr.eval(ctx.valuation),
+        };
+        let is_hit = v == (hit == Success);
+        while part.pending < end {
+            let i = part.pending;
+            match cmp_diff(tk, ctx.t(i), b) {
+                Ordering::Greater => {}
+                Ordering::Equal if !is_hit => {}
+                _ => break,
+            }
+            decide(node, i, !hit);
+            part.pending += 1;
+        }
+        if is_hit {
+            while part.pending < end {
+                decide(node, part.pending, hit);
+                part.pending += 1;
+            }
+        }
     }
     if let Op::JunctionOf { parts: slot, .. } = &mut node.op {
         *slot = parts;
