@@ -870,7 +870,10 @@ fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: Ternary, ct
 /// A conjunction or disjunction of `eventually[0, b]` / `always[0, b]` over
 /// propositional operands: each operand runs [`window_from_now`]'s
 /// algorithm in place and hands its decisions straight to the junction's
-/// count, as [`pointwise`] would receive them as events.
+/// count, as [`pointwise`] would receive them as events. (The loop is
+/// written out again rather than shared with `window_from_now` through a
+/// closure: sharing it measured 10 % slower on the benchmark's conjunction
+/// of ten windows.)
 fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
     let k = ctx.last();
     let new = !ctx.closing && (!node.single || k == ctx.start);
