@@ -278,6 +278,8 @@ fn signal_expected(phi: &Formula, tr: &Trace) -> (Vec<Handed>, Handed) {
 }
 
 fn cfg(cases: u32) -> Config {
+    // PROPTEST_CASES, when set, overrides the default number of cases.
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(cases);
     Config { cases, failure_persistence: None, max_shrink_iters: 20_000, ..Config::default() }
 }
 
