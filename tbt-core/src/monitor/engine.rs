@@ -21,8 +21,15 @@
 //!   `[t_i + a, t_i + b]` moving right as `i` grows; with `a > 0` over a
 //!   temporal operand an *empty* window can close before an earlier,
 //!   non-empty one is decided, so that case is general.
-//! * **pointwise**: `!`, `&&`, `||`, `->` above temporal operators: O(1) per
-//!   child event (a count of agreeing children per position).
+//!   The most common of them, `eventually[0, b]` / `always[0, b]` over a
+//!   propositional operand, needs no witness queue at all
+//!   ([`window_from_now`]): its undecided positions have seen no hit yet.
+//! * **junction**: `&&` / `||` whose operands are all such `[0, b]` windows,
+//!   evaluated in one node ([`junction`]): an absorbing decision of an operand
+//!   decides the junction, and a position every operand has passed otherwise
+//!   takes the other value.
+//! * **pointwise**: `!`, `&&`, `||`, `->` above other temporal operators:
+//!   O(1) per child event (a count of agreeing children per position).
 //! * **general**: a temporal operator over operands whose decisions may come
 //!   out of order (for example `eventually` over a conjunction of temporal
 //!   formulas). These re-evaluate their undecided positions from the
@@ -37,10 +44,10 @@
 //! only the observations inside the formula's horizon (at most twice that,
 //! because the rings grow by doubling).
 
-use crate::formula::{Formula, Interval};
-use crate::ternary::Ternary::{self, Failure, Running, Success};
 use std::cmp::Ordering;
 
+use crate::formula::{Formula, Interval};
+use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 
 /// A propositional formula compiled for evaluation on one valuation.
