@@ -47,7 +47,7 @@ pub use valid::variant_name;
 use valid::{Ctxt, Scope};
 
 /// The deepest nesting of nodes, and of formulas, that the parser accepts.
-pub const NEST_LIMIT: usize = 128;
+pub const NEST_LIMIT: usize = 64;
 
 /// Where an error is in a source text.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]

@@ -249,7 +249,8 @@ fn nesting_is_limited_not_overflowing() {
     assert!(errs(&bangs).iter().any(|l| l.contains("operators in a row")));
     let parens = format!("spec S {{ prop p = {}x{}; p; }}", "(".repeat(100_000), ")".repeat(100_000));
     assert!(errs(&parens).iter().any(|l| l.contains("nested too deeply")));
-    let ok = format!("spec S {{ prop p = x; {}p;{} }}", "sequence { ".repeat(100), " }".repeat(100));
+    let depth = super::NEST_LIMIT - 1;
+    let ok = format!("spec S {{ prop p = x; {}p;{} }}", "sequence { ".repeat(depth), " }".repeat(depth));
     assert_eq!(errs(&ok), Vec::<String>::new());
 }
 
