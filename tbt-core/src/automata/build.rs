@@ -741,24 +741,14 @@ impl Builder<'_> {
             }
             NodeKind::Parallel { success, failure } if node.children().len() >= 2 => {
                 let entry = tpl.loc(format!("{base}_entry"), LocationKind::Committed, Some(id), LocationRole::Entry);
-                let calls = (0..node.children().len())
-                    .map(|i| {
-                        let c =
-                            tpl.loc(format!("{base}_call{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
-                        let r =
-                            tpl.loc(format!("{base}_ret{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
-                        (c, r)
-                    })
-                    .collect();
-                let drains = (1..node.children().len())
-                    .map(|i| {
-                        let c =
-                            tpl.loc(format!("{base}_drain{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
-                        let r =
-                            tpl.loc(format!("{base}_dret{i}"), LocationKind::Committed, Some(id), LocationRole::Step);
-                        (c, r)
-                    })
-                    .collect();
+                // A committed location pair per child: ask it, take its answer.
+                let mut step_pair = |ask: &str, answer: &str, i: usize| {
+                    let mut step = |name: String| tpl.loc(name, LocationKind::Committed, Some(id), LocationRole::Step);
+                    let c = step(format!("{base}_{ask}{i}"));
+                    (c, step(format!("{base}_{answer}{i}")))
+                };
+                let calls = (0..node.children().len()).map(|i| step_pair("call", "ret", i)).collect();
+                let drains = (1..node.children().len()).map(|i| step_pair("drain", "dret", i)).collect();
                 let wait = tpl.loc(format!("{base}_wait"), LocationKind::Normal, Some(id), LocationRole::Wait);
                 let m = self.var(&format!("m_{base}"), VarKind::Int { min: 0, max: *success as i64, init: 0 });
                 let k = self.var(&format!("k_{base}"), VarKind::Int { min: 0, max: *failure as i64, init: 0 });
