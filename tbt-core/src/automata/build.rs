@@ -89,7 +89,8 @@ use crate::tree::{NodeId, NodeKind, Tree};
 /// What taking an edge means for the statuses of the tree's nodes
 /// (SEMANTICS.md 4): kept beside the network, never read by its semantics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Event {
+#[non_exhaustive]
+pub enum EdgeEvent {
     /// The node starts (its subtree is reset to idle first: a restart reports
     /// the current attempt).
     Start(NodeId),
@@ -97,8 +98,9 @@ pub(crate) enum Event {
     Decide(NodeId, Ternary),
 }
 
-/// The events of every edge, per template, in the order of [`Template::edges`].
-pub(crate) type EdgeEvents = Vec<Vec<Vec<Event>>>;
+/// The events of every edge: `events[template][edge]` lists, in order, what
+/// taking edge `edge` of [`Nta::templates`]`[template]` means for the tree.
+pub type EdgeEvents = Vec<Vec<Vec<EdgeEvent>>>;
 
 /// Converts a time bound to ticks of `unit`: `round(b / unit)` if
 /// `|b - n·unit| <= 1e-9 · max(|b|, unit)` (SEMANTICS.md 5), else an error naming `what`.
@@ -382,7 +384,7 @@ impl Names {
 /// a test that chooses between two continuations.
 #[derive(Clone, Debug)]
 enum Cont {
-    Go { loc: LocationId, updates: Vec<Update>, reply: Option<ChannelId>, events: Vec<Event> },
+    Go { loc: LocationId, updates: Vec<Update>, reply: Option<ChannelId>, events: Vec<EdgeEvent> },
     Split { cond: Constraint, yes: Rc<Cont>, no: Rc<Cont> },
 }
 
@@ -392,7 +394,7 @@ impl Cont {
     }
 
     /// The same continuation, with `events` happening first on every branch.
-    fn tagged(&self, events: &[Event]) -> Cont {
+    fn tagged(&self, events: &[EdgeEvent]) -> Cont {
         match self {
             Cont::Go { loc, updates, reply, events: more } => Cont::Go {
                 loc: *loc,
@@ -499,8 +501,8 @@ impl Ctx {
     /// The exits of a child whose decision `v` makes `id` decide `v` too.
     fn deciding(&self, id: NodeId) -> Ctx {
         Ctx {
-            success: self.success.tagged(&[Event::Decide(id, Ternary::Success)]),
-            failure: self.failure.tagged(&[Event::Decide(id, Ternary::Failure)]),
+            success: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
+            failure: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
             ..self.clone()
         }
     }
@@ -508,8 +510,8 @@ impl Ctx {
     /// The exits of the child of `Not` node `id`.
     fn swapped(&self, id: NodeId) -> Ctx {
         Ctx {
-            success: self.failure.tagged(&[Event::Decide(id, Ternary::Failure)]),
-            failure: self.success.tagged(&[Event::Decide(id, Ternary::Success)]),
+            success: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
+            failure: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
             ..self.clone()
         }
     }
@@ -564,7 +566,7 @@ struct Tpl {
     node: NodeId,
     locations: Vec<Location>,
     edges: Vec<Edge>,
-    events: Vec<Vec<Event>>,
+    events: Vec<Vec<EdgeEvent>>,
     trigger: ChannelId,
     /// The broadcast `close` channel, in the root template (children of a
     /// Parallel are closed by their parent's `tick`).
@@ -601,7 +603,7 @@ impl Tpl {
         guard: Guard,
         sync: Option<Sync>,
         updates: Vec<Update>,
-        events: Vec<Event>,
+        events: Vec<EdgeEvent>,
     ) {
         self.edges.push(Edge { source, target, guard, sync, updates });
         self.events.push(events);
@@ -672,7 +674,7 @@ struct Builder<'a> {
     finished: VarId,
     /// The broadcast channel on which the environment ends the trace.
     close: ChannelId,
-    events: Vec<Option<Vec<Vec<Event>>>>,
+    events: Vec<Option<Vec<Vec<EdgeEvent>>>>,
 }
 
 impl Builder<'_> {
@@ -782,7 +784,7 @@ impl Builder<'_> {
     /// Where `id` starts: its entry location, the updates of its start, and
     /// the nodes started in this template (in pre-order; the children of a
     /// multi-child Parallel start in their own templates).
-    fn start(&self, id: NodeId) -> (LocationId, Vec<Update>, Vec<Event>) {
+    fn start(&self, id: NodeId) -> (LocationId, Vec<Update>, Vec<EdgeEvent>) {
         let node = self.tree.node(id);
         let (l, u, mut e) = match &self.alloc[id.index()] {
             Alloc::Leaf { entry, .. } | Alloc::Parallel { entry, .. } => (*entry, vec![], vec![]),
@@ -798,7 +800,7 @@ impl Builder<'_> {
             }
             Alloc::None => self.start(node.children()[0]),
         };
-        e.insert(0, Event::Start(id));
+        e.insert(0, EdgeEvent::Start(id));
         (l, u, e)
     }
 
@@ -830,8 +832,8 @@ impl Builder<'_> {
                 };
                 let decided = |o: Outcome| -> Cont {
                     match o {
-                        Outcome::Success => ctx.success.tagged(&[Event::Decide(id, Success)]),
-                        Outcome::Failure => ctx.failure.tagged(&[Event::Decide(id, Failure)]),
+                        Outcome::Success => ctx.success.tagged(&[EdgeEvent::Decide(id, Success)]),
+                        Outcome::Failure => ctx.failure.tagged(&[EdgeEvent::Decide(id, Failure)]),
                         Outcome::Stay(_) => unreachable!("a closed leaf decides"),
                     }
                 };
@@ -1102,8 +1104,10 @@ pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
     build_with_events(tree, time_unit).map(|(nta, _)| nta)
 }
 
-/// [`build`], and the events of every edge (for the statuses a simulation reports).
-pub(crate) fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents), AutomataError> {
+/// [`build`], and the events of every edge: which nodes an edge starts and
+/// decides (for the statuses a simulation reports, and for checks that ask
+/// about single nodes).
+pub fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents), AutomataError> {
     if !(time_unit > 0.0 && time_unit.is_finite()) {
         return Err(AutomataError::BadUnit(time_unit));
     }

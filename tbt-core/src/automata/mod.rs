@@ -96,8 +96,8 @@ pub use model::{
 };
 
 pub use build::{
-    add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
-    build, exact_time_unit, identifier, is_reserved, to_ticks,
+    EdgeEvent, EdgeEvents, add_free_environment, add_free_environment_with_finish, add_trace_environment,
+    add_trace_environment_with_finish, build, build_with_events, exact_time_unit, identifier, is_reserved, to_ticks,
 };
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};

@@ -20,7 +20,7 @@
 
 use std::sync::Arc;
 
-use super::build::{EdgeEvents, Event, build_with_events};
+use super::build::{EdgeEvent, EdgeEvents, build_with_events};
 use super::model::*;
 use super::{AutomataError, exact_time_unit};
 use crate::monitor::{NodeStatus, Verdict};
@@ -59,14 +59,14 @@ struct Statuses {
 }
 
 impl Statuses {
-    fn apply(&mut self, e: Event, k: usize) -> Result<(), AutomataError> {
+    fn apply(&mut self, e: EdgeEvent, k: usize) -> Result<(), AutomataError> {
         match e {
-            Event::Start(id) => {
+            EdgeEvent::Start(id) => {
                 let end = self.tree.node(id).subtree_end().index();
                 self.nodes[id.index()..end].fill(NodeStatus::Idle);
                 self.nodes[id.index()] = NodeStatus::Running { since: k };
             }
-            Event::Decide(id, value) => {
+            EdgeEvent::Decide(id, value) => {
                 let NodeStatus::Running { since } = self.nodes[id.index()] else {
                     return Err(AutomataError::Simulation(format!("observation {k}: {id} decides but is not running")));
                 };
