@@ -3,6 +3,7 @@
 use tbt::automata::{self, AutomataError};
 use tbt::tbt;
 
+/// The robot's state.
 pub struct Robot {
     cell: (i32, i32),
     battery: f64,

@@ -6,6 +6,7 @@ use proptest::prelude::*;
 use tbt::syntax::parse_text;
 use tbt::{Formula as F, Monitor, Node, Spec, Tree};
 
+/// The state: one Boolean per proposition.
 #[derive(Clone, Debug)]
 pub struct St {
     a: bool,
