@@ -9,8 +9,9 @@
 //! timed-automata simulation, which must all give exactly those results.
 
 use serde_json::Value;
-use tbt::interchange::{ReplayCase, ReplayOutcome, ReplayRecord, ReplayRun, Snapshot, replay_automata, replay_monitor};
-use tbt::{Props, Verdict, offline};
+use tbt::interchange::{ReplayCase, ReplayOutcome, ReplayRecord};
+use tbt::replay::{Engine, replay};
+use tbt::{Props, Run, offline};
 
 fn cases() -> Vec<Value> {
     include_str!("conformance/cases.jsonl")
@@ -19,25 +20,16 @@ fn cases() -> Vec<Value> {
         .collect()
 }
 
-/// The offline evaluator's results, in the replay form.
-fn replay_offline(case: &ReplayCase) -> ReplayRun {
+/// The offline evaluator's results.
+fn replay_offline(case: &ReplayCase) -> Run {
     let names = case.tree.props();
     let valuations: Vec<Vec<bool>> = case.trace.iter().map(|o| names.iter().map(|n| o.props[n]).collect()).collect();
     let trace = case.trace.iter().zip(&valuations).map(|(o, v)| (o.t, v.as_slice()));
-    let run = offline::run(case.tree.clone(), &Props::indexed(names), trace).expect("the table's traces are valid");
-    ReplayRun {
-        verdicts: run.verdicts.iter().map(|v| v.value).collect(),
-        decided_at: run.verdicts.iter().map(|v| v.at).collect(),
-        last: Snapshot {
-            verdict: run.verdicts.last().copied().unwrap_or(Verdict::RUNNING),
-            status: Some(run.statuses),
-        },
-        finish: Snapshot { verdict: run.finish_verdict, status: Some(run.finish_statuses) },
-    }
+    offline::run(case.tree.clone(), &Props::indexed(names), trace).expect("the table's traces are valid")
 }
 
 /// The results of one engine as the JSON object the table expects.
-fn as_expected(id: &Value, run: ReplayRun) -> Value {
+fn as_expected(id: &Value, run: Run) -> Value {
     let record = ReplayRecord { id: id.clone(), outcome: ReplayOutcome::Run(run) };
     let mut v = serde_json::to_value(&record).expect("records serialize");
     v.as_object_mut().expect("an object").remove("id");
@@ -52,11 +44,12 @@ fn every_engine_gives_the_results_derived_from_the_semantics() {
         let case = ReplayCase::from_json(&line).expect("every case of the table is valid");
         let expected = &line["expect"];
         let id = &case.id;
-        let monitor = replay_monitor(&case.tree, &case.trace).expect("the monitor runs every case");
+        let monitor = replay(Engine::Monitor, &case.tree, &case.trace).expect("the monitor runs every case");
         assert_eq!(&as_expected(id, monitor), expected, "monitor, case {id}: {}", line["description"]);
         let offline = replay_offline(&case);
         assert_eq!(&as_expected(id, offline), expected, "offline, case {id}: {}", line["description"]);
-        let automata = replay_automata(&case.tree, &case.trace).expect("every case is in the automata's fragment");
+        let automata =
+            replay(Engine::Automata, &case.tree, &case.trace).expect("every case is in the automata's fragment");
         assert_eq!(&as_expected(id, automata), expected, "automata, case {id}: {}", line["description"]);
     }
 }

@@ -7,29 +7,35 @@
 //!
 //! ## Layers
 //!
-//! Each layer can be used without the ones above it:
+//! Each layer can be used without the ones above it, and imports only the
+//! layers below it (a test, `tests/layers.rs`, fails when a module imports a
+//! higher one):
 //!
-//! * [`ternary`]: the three-valued logic (Table 1 of the paper).
-//! * [`time`]: exact comparisons of time differences (no rounding errors at
-//!   window edges).
-//! * [`formula`]: bounded MITL formulas; intervals are checked on construction.
-//! * [`tree`]: the tree as written ([`Node`]) and validated ([`Tree`], nodes
-//!   numbered in pre-order by [`NodeId`]).
-//! * [`props`]: how propositions are computed from the user's state.
-//! * [`monitor`]: the tree monitor ([`Monitor`]) and the signal monitor of one
-//!   formula ([`SignalMonitor`]).
-//! * [`offline`]: the same semantics computed over a whole trace at once.
-//! * [`trace`]: observations and the errors of bad input.
-//! * [`automata`]: networks of timed automata built from a tree, and their
-//!   simulation over a trace.
-//! * [`interchange`]: the JSON formats of trees, traces and results, and
-//!   replaying a trace ([`interchange::replay_monitor`],
-//!   [`interchange::replay_automata`]).
-//! * [`spec`]: a tree with its propositions over a state type ([`Spec`]),
-//!   what `tbt!` generates.
-//! * `syntax` (feature `syntax`): the one parser and validator of the
-//!   grammar, used by `tbt!` at compile time and by the command line at run
-//!   time.
+//! 1. [`ternary`], [`time`]: the three-valued logic (Table 1 of the paper) and
+//!    exact comparisons of time differences (no rounding errors at window
+//!    edges).
+//! 2. [`formula`], [`tree`]: bounded MITL formulas (intervals checked on
+//!    construction) and the tree as written ([`Node`]) and validated
+//!    ([`Tree`], nodes numbered in pre-order by [`NodeId`]).
+//! 3. [`props`], [`trace`], [`status`]: how propositions are computed from the
+//!    user's state; observations and the errors of bad input; what engines
+//!    report ([`Verdict`], [`NodeStatus`], [`Snapshot`], and [`Run`], the one
+//!    result type of a whole trace).
+//! 4. The formula engine and the greedy tree executor (private): the
+//!    executor runs a tree over leaves evaluated online or from whole-trace
+//!    tables, so it sits below both engines that use it.
+//! 5. Engines: [`monitor`] (the online [`Monitor`] and [`SignalMonitor`]),
+//!    [`offline`] (the same semantics over a whole trace at once), and
+//!    [`automata`] (networks of timed automata built from a tree, and their
+//!    simulation). Every engine takes a whole trace in one shape: an iterator
+//!    of `(time, &state)` with [`Props`] over the state type.
+//! 6. Formats: [`interchange`] (the JSON formats of trees, traces and
+//!    results); formats parse and print, they never run an engine.
+//! 7. Applications: [`replay`] (choosing an engine and running a case of
+//!    `tbt replay`), [`spec`] (a tree with its propositions over a state type,
+//!    what `tbt!` generates), and `syntax` (feature `syntax`: the one parser
+//!    and validator of the grammar, used by `tbt!` at compile time and by the
+//!    command line at run time).
 //!
 //! ## Example
 //!
@@ -65,12 +71,15 @@
 #![warn(missing_docs)]
 
 pub mod automata;
+mod execute;
 pub mod formula;
 pub mod interchange;
 pub mod monitor;
 pub mod offline;
 pub mod props;
+pub mod replay;
 pub mod spec;
+pub mod status;
 #[cfg(feature = "syntax")]
 pub mod syntax;
 pub mod ternary;
@@ -80,9 +89,11 @@ pub mod tree;
 
 pub use formula::{Formula, Interval, IntervalError};
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
-pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};
+pub use monitor::{BuildError, Decided, Monitor, SignalMonitor};
 pub use props::{MissingProp, Props};
+pub use replay::ReplayError;
 pub use spec::{Spec, SpecError};
+pub use status::{NodeStatus, Run, Snapshot, Verdict};
 pub use ternary::Ternary;
 pub use trace::{Observation, ObservationError};
 pub use tree::{Node, NodeId, NodeKind, Tree, TreeError, TreeErrorKind, TreeNode};

@@ -28,9 +28,11 @@
 
 use std::sync::Arc;
 
+use crate::execute::{Executor, NEVER, Table};
 use crate::formula::{Formula, Interval};
-use crate::monitor::{BuildError, NodeStatus, Verdict};
+use crate::monitor::BuildError;
 use crate::props::Props;
+use crate::status::{NodeStatus, Run, Snapshot};
 use crate::ternary::Ternary::{self, Failure, Success};
 use crate::time::{diff_ge, diff_gt, diff_lt};
 use crate::trace::{ObservationError, check_time};
@@ -56,25 +58,6 @@ pub enum OfflineError {
     #[error(transparent)]
     Observation(#[from] ObservationError),
 }
-
-/// The result of running a tree over a whole trace.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Run {
-    /// The root's verdict after each prefix `x^0 … x^k`.
-    pub verdicts: Vec<Verdict>,
-    /// Every node's status after the last observation, in pre-order.
-    pub statuses: Vec<NodeStatus>,
-    /// The root's verdict after `finish()`.
-    pub finish_verdict: Verdict,
-    /// Every node's status after `finish()`, in pre-order.
-    pub finish_statuses: Vec<NodeStatus>,
-}
-
-/// Decided only by closing.
-const NEVER: usize = usize::MAX;
-
-/// A table of (value, decision position) for every position.
-pub(crate) type Table = Vec<(Ternary, usize)>;
 
 fn collect<'a, S: ?Sized + 'a>(
     names: &[String],
@@ -125,15 +108,16 @@ pub fn run<'a, S: ?Sized + 'a>(
             _ => None,
         })
         .collect();
-    let mut exec = crate::monitor::Executor::with_tables(Arc::clone(&tree), tables);
+    let mut exec = Executor::with_tables(Arc::clone(&tree), tables);
     let mut verdicts = Vec::with_capacity(times.len());
     for (t, v) in times.iter().zip(&vals) {
         verdicts.push(exec.step_checked(*t, v));
     }
     let statuses: Vec<NodeStatus> = tree.ids().map(|id| exec.status(id)).collect();
+    let last = Snapshot::new(exec.verdict(), statuses);
     let finish_verdict = exec.finish();
-    let finish_statuses = tree.ids().map(|id| exec.status(id)).collect();
-    Ok(Run { verdicts, statuses, finish_verdict, finish_statuses })
+    let finish = Snapshot::new(finish_verdict, tree.ids().map(|id| exec.status(id)).collect());
+    Ok(Run { verdicts, last, finish })
 }
 
 /// The table of `f` over the whole trace.

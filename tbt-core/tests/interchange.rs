@@ -3,12 +3,11 @@
 
 use proptest::prelude::*;
 use serde_json::{Value, json};
-use tbt_core::interchange::{
-    self, JsonError, JsonErrorKind, ReplayCase, ReplayError, ReplayOutcome, ReplayRecord, Snapshot, StatusEntry,
-};
+use tbt_core::interchange::{self, JsonError, JsonErrorKind, ReplayCase, ReplayOutcome, StatusEntry};
+use tbt_core::replay::{Engine, ReplayError, record, replay};
 use tbt_core::{
-    Formula, IntervalError, Node, NodeId, NodeStatus, Observation, ObservationError, Ternary, Tree, TreeErrorKind,
-    Verdict,
+    Formula, IntervalError, Node, NodeId, NodeStatus, Observation, ObservationError, Snapshot, Ternary, Tree,
+    TreeErrorKind, Verdict,
 };
 
 fn p(n: &str) -> Formula {
@@ -392,10 +391,12 @@ fn replay_leaf_example() {
     let t = Tree::new(Node::action(ev(0.0, 3.0, "p"))).unwrap();
     let trace: Vec<_> =
         [false, false, true, false].iter().enumerate().map(|(i, &b)| obs(i as f64, &[("p", b)])).collect();
-    let run = interchange::replay_monitor(&t, &trace).unwrap();
+    let run = replay(Engine::Monitor, &t, &trace).unwrap();
     use Ternary::*;
-    assert_eq!(run.verdicts, [Running, Running, Success, Success]);
-    assert_eq!(run.decided_at, [None, None, Some(2), Some(2)]);
+    let values: Vec<Ternary> = run.verdicts.iter().map(|v| v.value).collect();
+    assert_eq!(values, [Running, Running, Success, Success]);
+    let decided_at: Vec<Option<usize>> = run.verdicts.iter().map(|v| v.at).collect();
+    assert_eq!(decided_at, [None, None, Some(2), Some(2)]);
     let done = NodeStatus::Done { value: Success, start: 0, at: 2 };
     assert_eq!(run.last, Snapshot { verdict: Verdict { value: Success, at: Some(2) }, status: Some(vec![done]) });
     assert_eq!(run.finish, run.last);
@@ -404,13 +405,13 @@ fn replay_leaf_example() {
 #[test]
 fn replay_errors() {
     let t = Tree::new(Node::action(ev(0.0, 3.0, "p"))).unwrap();
-    let e = interchange::replay_monitor(&t, &[obs(0.0, &[("p", false)]), obs(0.0, &[("p", true)])]).unwrap_err();
+    let e = replay(Engine::Monitor, &t, &[obs(0.0, &[("p", false)]), obs(0.0, &[("p", true)])]).unwrap_err();
     assert_eq!(e, ReplayError::Refused(ObservationError::NotIncreasing { position: 1, time: 0.0, previous: 0.0 }));
-    let e = interchange::replay_monitor(&t, &[obs(0.0, &[("q", false)])]).unwrap_err();
+    let e = replay(Engine::Monitor, &t, &[obs(0.0, &[("q", false)])]).unwrap_err();
     assert_eq!(e, ReplayError::MissingProp { position: 0, prop: "p".into() });
 
     let line = json!({"id": [1, "a"], "tree": {"action": {"p": "p"}}, "trace": [{"t": 0, "props": {}}]});
-    let r = ReplayRecord::monitor(&line);
+    let r = record(Engine::Monitor, &line);
     assert_eq!(r.id, json!([1, "a"]));
     assert_eq!(
         r.outcome,
@@ -426,7 +427,7 @@ fn replay_errors() {
 
 #[test]
 fn replay_empty_trace_is_running_and_idle() {
-    let r = ReplayRecord::monitor(&json!({"id": "e", "tree": {"seq": [{"cond": true}]}, "trace": []}));
+    let r = record(Engine::Monitor, &json!({"id": "e", "tree": {"seq": [{"cond": true}]}, "trace": []}));
     let idle = json!({"verdict": "R", "at": null, "status": [
         {"node": 0, "state": "idle"}, {"node": 1, "state": "idle"}
     ]});

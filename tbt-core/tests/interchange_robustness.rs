@@ -3,7 +3,8 @@
 
 use proptest::prelude::*;
 use serde_json::{Value, json};
-use tbt_core::interchange::{ReplayOutcome, ReplayRecord};
+use tbt_core::interchange::ReplayOutcome;
+use tbt_core::replay::{Engine, record};
 
 /// Any JSON value, with the interchange format's keys over-represented so
 /// that generated values reach deep into the readers.
@@ -35,10 +36,15 @@ fn any_case() -> impl Strategy<Value = Value> {
 }
 
 fn check(case: &Value) {
-    for record in [ReplayRecord::monitor(case), ReplayRecord::automata(case)] {
+    for record in [record(Engine::Monitor, case), record(Engine::Automata, case)] {
         let line = serde_json::to_value(&record).expect("records serialize");
         match &record.outcome {
-            ReplayOutcome::Run(run) => assert_eq!(run.verdicts.len(), run.decided_at.len()),
+            ReplayOutcome::Run(run) => {
+                // A case that runs has a trace: one verdict per observation.
+                let observations = case["trace"].as_array().map(Vec::len);
+                assert_eq!(Some(run.verdicts.len()), observations, "{line}");
+                assert_eq!(line["decided_at"].as_array().map(Vec::len), observations, "{line}");
+            }
             ReplayOutcome::Invalid(e) | ReplayOutcome::Refused { error: e, .. } => {
                 assert!(!e.is_empty(), "an error without a message: {line}")
             }
@@ -64,9 +70,11 @@ proptest! {
 fn a_valid_case_runs_on_both_engines() {
     let case = json!({"id": "ok", "tree": {"action": {"ev": {"a": 0, "b": 2, "f": {"p": "p"}}}},
                       "trace": [{"t": 0, "props": {"p": false}}, {"t": 1, "props": {"p": true}}]});
-    for record in [ReplayRecord::monitor(&case), ReplayRecord::automata(&case)] {
+    for record in [record(Engine::Monitor, &case), record(Engine::Automata, &case)] {
         match record.outcome {
-            ReplayOutcome::Run(run) => assert_eq!(run.decided_at, [None, Some(1)]),
+            ReplayOutcome::Run(run) => {
+                assert_eq!(run.verdicts.iter().map(|v| v.at).collect::<Vec<_>>(), [None, Some(1)])
+            }
             other => panic!("expected a run, got {other:?}"),
         }
     }

@@ -224,8 +224,8 @@ fn run_through(node: &Node, tr: &Trace) -> (Shown, Shown) {
 fn offline(node: &Node, tr: &Trace) -> (Vec<Verdict>, Shown, Shown) {
     let tree = Tree::new(node.clone()).unwrap();
     let run = offline::run(tree, &props_for(NAMES), tr.times.iter().copied().zip(&tr.states)).unwrap();
-    let last = run.verdicts.last().copied().unwrap_or(Verdict::RUNNING);
-    (run.verdicts, (last, run.statuses), (run.finish_verdict, run.finish_statuses))
+    let shown = |s: tbt_core::Snapshot| (s.verdict, s.status.expect("offline runs report statuses"));
+    (run.verdicts, shown(run.last), shown(run.finish))
 }
 
 /// The tree in the grammar and the trace, for failure messages.

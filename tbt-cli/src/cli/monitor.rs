@@ -10,7 +10,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use tbt_core::interchange::Snapshot;
+use tbt_core::Snapshot;
 use tbt_core::syntax::{Diagnostics, TextSpec, parse_text};
 use tbt_core::{Monitor, NodeId, NodeStatus, Tree};
 

@@ -10,6 +10,7 @@ use std::process::ExitCode;
 
 use serde_json::Value;
 use tbt_core::interchange::{ReplayOutcome, ReplayRecord};
+use tbt_core::replay;
 
 /// Arguments of `tbt replay`.
 #[derive(clap::Args)]
@@ -31,13 +32,13 @@ enum Engine {
 /// Runs `tbt replay`: reads cases from standard input, writes results to
 /// standard output.
 pub fn run(args: Args) -> ExitCode {
-    let runner = match args.engine {
-        Engine::Monitor => ReplayRecord::monitor,
-        Engine::Automata => ReplayRecord::automata,
+    let engine = match args.engine {
+        Engine::Monitor => replay::Engine::Monitor,
+        Engine::Automata => replay::Engine::Automata,
     };
     let stdin = io::stdin();
     let stdout = io::stdout();
-    match replay_lines(stdin.lock(), stdout.lock(), runner) {
+    match replay_lines(stdin.lock(), stdout.lock(), engine) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("tbt replay: {e}");
@@ -45,9 +46,6 @@ pub fn run(args: Args) -> ExitCode {
         }
     }
 }
-
-/// Runs one case value (a parsed input line) and reports its output line.
-type CaseRunner = fn(&Value) -> ReplayRecord;
 
 /// An I/O failure that stops the run.
 #[derive(Debug, thiserror::Error)]
@@ -59,7 +57,7 @@ enum RunError {
 }
 
 /// Replays every line of `input`, writing one line per input line to `output`.
-fn replay_lines(mut input: impl BufRead, mut output: impl Write, runner: CaseRunner) -> Result<(), RunError> {
+fn replay_lines(mut input: impl BufRead, mut output: impl Write, engine: replay::Engine) -> Result<(), RunError> {
     let mut buf = Vec::new();
     let mut line_no = 0usize;
     loop {
@@ -71,7 +69,7 @@ fn replay_lines(mut input: impl BufRead, mut output: impl Write, runner: CaseRun
             Err(e) => return Err(RunError::Read(e)),
         }
         line_no += 1;
-        let record = replay_line(line_no, &buf, runner);
+        let record = replay_line(line_no, &buf, engine);
         // Serializing a record cannot fail: every map key is a string and no
         // number is NaN.
         let text = serde_json::to_string(&record)
@@ -81,7 +79,7 @@ fn replay_lines(mut input: impl BufRead, mut output: impl Write, runner: CaseRun
 }
 
 /// Replays one raw input line.
-fn replay_line(line_no: usize, raw: &[u8], runner: CaseRunner) -> ReplayRecord {
+fn replay_line(line_no: usize, raw: &[u8], engine: replay::Engine) -> ReplayRecord {
     let invalid = |msg: String| ReplayRecord { id: Value::Null, outcome: ReplayOutcome::Invalid(msg) };
     let Ok(text) = std::str::from_utf8(raw) else {
         return invalid(format!("line {line_no}: not valid UTF-8"));
@@ -93,7 +91,7 @@ fn replay_line(line_no: usize, raw: &[u8], runner: CaseRunner) -> ReplayRecord {
         Ok(v) => v,
         Err(e) => return invalid(format!("line {line_no}: {}", json_message(&e))),
     };
-    let record = runner(&value);
+    let record = replay::record(engine, &value);
     if value.get("id").is_none() {
         // Without an id the line number is the only way to find the case.
         if let ReplayOutcome::Invalid(msg) = &record.outcome {
@@ -119,7 +117,7 @@ mod tests {
 
     fn run_on(input: &str) -> Vec<Value> {
         let mut out = Vec::new();
-        replay_lines(input.as_bytes(), &mut out, ReplayRecord::monitor).unwrap();
+        replay_lines(input.as_bytes(), &mut out, replay::Engine::Monitor).unwrap();
         String::from_utf8(out).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect()
     }
 
@@ -140,7 +138,7 @@ mod tests {
         let mut input = b"\xff\xfe\n".to_vec();
         input.extend_from_slice(br#"{"id": 1, "tree": {"cond": true}, "trace": [{"t": 0, "props": {}}]}"#);
         let mut out = Vec::new();
-        replay_lines(&input[..], &mut out, ReplayRecord::monitor).unwrap();
+        replay_lines(&input[..], &mut out, replay::Engine::Monitor).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
         assert_eq!(lines[0]["error"], "line 1: not valid UTF-8");

@@ -7,7 +7,6 @@
 //! the algorithms) and `executor` runs the tree greedily.
 
 mod engine;
-mod executor;
 
 use std::fmt;
 use std::sync::Arc;
@@ -18,75 +17,10 @@ use crate::ternary::Ternary;
 use crate::trace::{ObservationError, check_time};
 use crate::tree::{NodeId, Tree};
 
+use crate::execute::Executor;
+pub use crate::status::{NodeStatus, Verdict};
+use crate::status::{Run, Snapshot};
 pub(crate) use engine::Engine;
-pub(crate) use executor::Executor;
-
-/// The root's verdict: its value, and the position where it was decided.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Verdict {
-    /// `Running` until the root decides, then its decision.
-    pub value: Ternary,
-    /// The decision position; `None` while running.
-    pub at: Option<usize>,
-}
-
-impl Verdict {
-    /// Not decided.
-    pub const RUNNING: Verdict = Verdict { value: Ternary::Running, at: None };
-
-    /// `true` once decided.
-    pub fn is_decided(&self) -> bool {
-        self.at.is_some()
-    }
-}
-
-impl fmt::Display for Verdict {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.at {
-            Some(d) => write!(f, "{} at {d}", self.value),
-            None => write!(f, "{}", self.value),
-        }
-    }
-}
-
-/// The status of one node (SEMANTICS.md 4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum NodeStatus {
-    /// Not started.
-    Idle,
-    /// Started at `since`, not decided yet.
-    Running {
-        /// The start position.
-        since: usize,
-    },
-    /// Decided `value` (`Success` or `Failure`) at `at`, started at `start`.
-    Done {
-        /// The decision.
-        value: Ternary,
-        /// The start position.
-        start: usize,
-        /// The decision position.
-        at: usize,
-    },
-    /// Halted at `at` by an ancestor's decision, started at `start`.
-    Halted {
-        /// The start position.
-        start: usize,
-        /// The position of the ancestor's decision.
-        at: usize,
-    },
-}
-
-impl fmt::Display for NodeStatus {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            NodeStatus::Idle => f.write_str("idle"),
-            NodeStatus::Running { since } => write!(f, "running since {since}"),
-            NodeStatus::Done { value, start, at } => write!(f, "{value} (started {start}, decided {at})"),
-            NodeStatus::Halted { start, at } => write!(f, "halted at {at} (started {start})"),
-        }
-    }
-}
 
 /// An error building a monitor.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -154,6 +88,37 @@ impl<S: ?Sized> Monitor<S> {
     /// changes nothing.
     pub fn finish(&mut self) -> Verdict {
         self.exec.finish()
+    }
+
+    /// Observes every `(time, state)` of `trace`, then calls
+    /// [`Monitor::finish`], and reports the [`Run`]: the verdict after every
+    /// observation and the snapshots after the last one and after `finish()`.
+    ///
+    /// This is the whole-trace shape every engine accepts (as
+    /// [`offline::run`](crate::offline::run) does). The first refused
+    /// observation ends the run with its error; the monitor is then left as
+    /// it was before that observation.
+    ///
+    /// ```
+    /// use tbt_core::{Formula, Monitor, Node, Props, Ternary, Tree};
+    /// let tree = Tree::new(Node::action(Formula::eventually(0.0, 2.0, Formula::prop("p")).unwrap())).unwrap();
+    /// let mut m = Monitor::new(tree, Props::new().with("p", |s: &bool| *s)).unwrap();
+    /// let run = m.run([(0.0, &false), (1.0, &false)]).unwrap();
+    /// assert_eq!(run.last.verdict.value, Ternary::Running);
+    /// // Ended after t = 1, the window [0, 2] saw no `p`.
+    /// assert_eq!((run.finish.verdict.value, run.finish.verdict.at), (Ternary::Failure, Some(1)));
+    /// ```
+    pub fn run<'a>(&mut self, trace: impl IntoIterator<Item = (f64, &'a S)>) -> Result<Run, ObservationError>
+    where
+        S: 'a,
+    {
+        let mut verdicts = Vec::new();
+        for (t, state) in trace {
+            verdicts.push(self.step(t, state)?);
+        }
+        let last = Snapshot::new(self.verdict(), self.statuses());
+        let verdict = self.finish();
+        Ok(Run { verdicts, last, finish: Snapshot::new(verdict, self.statuses()) })
     }
 
     /// The root's verdict now.

@@ -1,14 +1,25 @@
 //! The greedy tree executor (SEMANTICS.md Section 4) over valuations.
+//!
+//! This layer sits below both engines that run a tree: the online
+//! [`Monitor`](crate::Monitor) evaluates leaves with incremental formula
+//! engines, [`offline::run`](crate::offline::run) with [`Table`]s computed over
+//! the whole trace; the executor runs the tree the same way over either.
 
 use std::sync::Arc;
 
-use super::engine::Engine;
-use super::{NodeStatus, Verdict};
-use crate::offline::Table;
+use crate::monitor::Engine;
+use crate::status::{NodeStatus, Verdict};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_le};
 use crate::trace::{ObservationError, check_time};
 use crate::tree::{NodeId, NodeKind, Tree};
+
+/// The value of a leaf formula at every position of a whole trace, with the
+/// position where it is decided ([`NEVER`]: only `finish()` decides it).
+pub(crate) type Table = Vec<(Ternary, usize)>;
+
+/// The decision position of a value that only `finish()` decides.
+pub(crate) const NEVER: usize = usize::MAX;
 
 /// Per-node execution state.
 #[derive(Clone, Debug)]
