@@ -23,6 +23,7 @@ pub struct Interval {
 
 /// Why an interval was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum IntervalError {
     /// A bound is NaN.
     #[error("interval bound is not a number")]

@@ -30,8 +30,7 @@ use std::sync::Arc;
 
 use crate::execute::{Executor, NEVER, Table};
 use crate::formula::{Formula, Interval};
-use crate::monitor::BuildError;
-use crate::props::Props;
+use crate::props::{BuildError, Props};
 use crate::status::{NodeStatus, Run, Snapshot};
 use crate::ternary::Ternary::{self, Failure, Success};
 use crate::time::{diff_ge, diff_gt, diff_lt};
@@ -50,6 +49,7 @@ pub struct Value {
 
 /// Why an offline evaluation failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OfflineError {
     /// A proposition has no function.
     #[error(transparent)]

@@ -118,3 +118,13 @@ impl<S: ?Sized> BoundProps<S> {
         self.fns.len()
     }
 }
+
+/// An error building a monitor or an offline evaluation from a tree and its
+/// propositions.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BuildError {
+    /// A proposition has no function.
+    #[error(transparent)]
+    MissingProp(#[from] MissingProp),
+}

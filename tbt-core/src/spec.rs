@@ -82,6 +82,7 @@ pub trait Spec {
 /// `tbt!` generates go through this type; for a spec the macro accepted, it
 /// never happens).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SpecError {
     /// An interval was refused.
     #[error(transparent)]

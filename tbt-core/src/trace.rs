@@ -2,6 +2,7 @@
 
 /// Why an observation was refused. The monitor is left exactly as it was.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ObservationError {
     /// The time stamp is NaN or infinite.
     #[error("observation {position}: time stamp {time} is not finite (previous time stamp: {})", fmt_prev(*.previous))]

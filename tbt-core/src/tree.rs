@@ -213,6 +213,7 @@ impl TreeNode {
 
 /// The rule an invalid tree breaks.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum TreeErrorKind {
     /// A sequence, selector or parallel without children.
     #[error("{0} has no children (expected at least one)")]

@@ -48,6 +48,7 @@ fn check(case: &Value) {
             ReplayOutcome::Invalid(e) | ReplayOutcome::Refused { error: e, .. } => {
                 assert!(!e.is_empty(), "an error without a message: {line}")
             }
+            other => panic!("an outcome this test does not know: {other:?}"),
         }
     }
 }

@@ -539,7 +539,7 @@ proptest! {
             ObservationError::NotIncreasing { time, previous, .. } => {
                 prop_assert_eq!((time, Some(previous)), (bad, prev));
             }
-            ObservationError::Finished { .. } => prop_assert!(false, "not finished"),
+            other => prop_assert!(false, "not finished, so not {other}"),
         }
         prop_assert_eq!(shown(&m), before);
         prop_assert_eq!(m.len(), j);

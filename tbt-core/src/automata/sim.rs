@@ -23,7 +23,7 @@ use std::sync::Arc;
 use super::build::{EdgeEvent, EdgeEvents, build_with_events};
 use super::model::*;
 use super::{AutomataError, exact_time_unit};
-use crate::monitor::{NodeStatus, Verdict};
+use crate::status::{NodeStatus, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
 use crate::trace::check_time;

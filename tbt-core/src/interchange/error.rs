@@ -47,6 +47,7 @@ impl fmt::Display for JsonError {
 
 /// The rule a JSON document breaks.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum JsonErrorKind {
     /// The text is not JSON.
     #[error("invalid JSON: {0}")]
@@ -125,6 +126,7 @@ pub enum JsonErrorKind {
 
 /// The kinds of JSON object the formats have, as named in errors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Shape {
     /// A formula object (`{"p": …}`, `{"ev": …}`, …).
     Formula,

@@ -46,6 +46,7 @@ impl ReplayCase {
 
 /// What one line of `tbt replay` reports.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum ReplayOutcome {
     /// The case ran.
     Run(Run),

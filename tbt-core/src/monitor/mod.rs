@@ -12,7 +12,8 @@ use std::fmt;
 use std::sync::Arc;
 
 use crate::formula::Formula;
-use crate::props::{BoundProps, MissingProp, Props};
+pub use crate::props::BuildError;
+use crate::props::{BoundProps, Props};
 use crate::ternary::Ternary;
 use crate::trace::{ObservationError, check_time};
 use crate::tree::{NodeId, Tree};
@@ -21,14 +22,6 @@ use crate::execute::Executor;
 pub use crate::status::{NodeStatus, Verdict};
 use crate::status::{Run, Snapshot};
 pub(crate) use engine::Engine;
-
-/// An error building a monitor.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum BuildError {
-    /// A proposition has no function.
-    #[error(transparent)]
-    MissingProp(#[from] MissingProp),
-}
 
 /// The online monitor of a tree over states of type `S`.
 ///
