@@ -9,7 +9,9 @@
 //!   `PATH`) decides whether the root's success and failure are reachable;
 //! * Graphviz: `dot` (from `$TBT_DOT` or the `PATH`) reads every picture.
 //!
-//! A test whose tool is missing says so and passes without checking.
+//! A test whose tool is missing is skipped with a record (`tbt_testkit`):
+//! a message, a line in `$TBT_SKIPPED`, and a failure under
+//! `TBT_REQUIRE_TOOLS=1`.
 
 mod common;
 
@@ -19,12 +21,10 @@ use std::process::Command;
 use tbt_core::{Formula, Monitor, Node, Props, Ternary, Tree};
 use tbt_uppaal::{Environment, dot, network, network_with, tchecker, uppaal};
 
-/// The tool from the environment variable `var`, else `name` on the `PATH`.
-fn tool(var: &str, name: &str) -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os(var) {
-        return Some(PathBuf::from(p));
-    }
-    std::env::split_paths(&std::env::var_os("PATH")?).map(|d| d.join(name)).find(|p| p.is_file())
+/// The tool from the environment variable `var`, else `name` on the `PATH`;
+/// where it is missing, `test` is skipped with a record.
+fn tool(var: &str, name: &str, test: &str) -> Option<PathBuf> {
+    tbt_testkit::external_tool(var, name, test)
 }
 
 fn scratch_dir() -> PathBuf {
@@ -57,8 +57,7 @@ fn cannot_fail() -> Tree {
 
 #[test]
 fn utap_loads_and_type_checks_every_model() {
-    let Some(check) = tool("TBT_UTAP_CHECK", "syntaxcheck") else {
-        eprintln!("skipping: no UTAP checker (set TBT_UTAP_CHECK or put UTAP's `syntaxcheck` on the PATH)");
+    let Some(check) = tool("TBT_UTAP_CHECK", "syntaxcheck", "utap_loads_and_type_checks_every_model") else {
         return;
     };
     let dir = scratch_dir();
@@ -76,8 +75,7 @@ fn utap_loads_and_type_checks_every_model() {
 
 #[test]
 fn tck_syntax_accepts_every_model() {
-    let Some(syntax) = tool("TBT_TCK_SYNTAX", "tck-syntax") else {
-        eprintln!("skipping: no tck-syntax (set TBT_TCK_SYNTAX or put it on the PATH)");
+    let Some(syntax) = tool("TBT_TCK_SYNTAX", "tck-syntax", "tck_syntax_accepts_every_model") else {
         return;
     };
     let dir = scratch_dir();
@@ -105,8 +103,8 @@ fn reachable(reach: &Path, file: &Path, label: &str) -> bool {
 
 #[test]
 fn tck_reach_finds_the_verdicts_a_free_environment_allows() {
-    let Some(reach) = tool("TBT_TCK_REACH", "tck-reach") else {
-        eprintln!("skipping: no tck-reach (set TBT_TCK_REACH or put it on the PATH)");
+    let Some(reach) = tool("TBT_TCK_REACH", "tck-reach", "tck_reach_finds_the_verdicts_a_free_environment_allows")
+    else {
         return;
     };
     let dir = scratch_dir();
@@ -291,11 +289,11 @@ impl Gen {
 
 #[test]
 fn random_trees_pass_every_tool() {
-    let utap = tool("TBT_UTAP_CHECK", "syntaxcheck");
-    let syntax = tool("TBT_TCK_SYNTAX", "tck-syntax");
-    let reach = tool("TBT_TCK_REACH", "tck-reach");
+    let test = "random_trees_pass_every_tool";
+    let utap = tool("TBT_UTAP_CHECK", "syntaxcheck", test);
+    let syntax = tool("TBT_TCK_SYNTAX", "tck-syntax", test);
+    let reach = tool("TBT_TCK_REACH", "tck-reach", test);
     if utap.is_none() && syntax.is_none() && reach.is_none() {
-        eprintln!("skipping: no UTAP checker, tck-syntax or tck-reach");
         return;
     }
     let dir = scratch_dir();
@@ -345,8 +343,7 @@ fn random_trees_pass_every_tool() {
 
 #[test]
 fn tck_reach_witnesses_are_confirmed_by_the_monitor() {
-    let Some(reach) = tool("TBT_TCK_REACH", "tck-reach") else {
-        eprintln!("skipping: no tck-reach (set TBT_TCK_REACH or put it on the PATH)");
+    let Some(reach) = tool("TBT_TCK_REACH", "tck-reach", "tck_reach_witnesses_are_confirmed_by_the_monitor") else {
         return;
     };
     assert_eq!(confirm_witnesses(&reach, Environment::Free, "free"), 0);
@@ -357,8 +354,7 @@ fn tck_reach_witnesses_are_confirmed_by_the_monitor() {
 
 #[test]
 fn graphviz_reads_every_picture() {
-    let Some(dot_prog) = tool("TBT_DOT", "dot") else {
-        eprintln!("skipping: no Graphviz `dot` (set TBT_DOT or put it on the PATH)");
+    let Some(dot_prog) = tool("TBT_DOT", "dot", "graphviz_reads_every_picture") else {
         return;
     };
     let dir = scratch_dir();

@@ -108,10 +108,10 @@ pub enum JsonErrorKind {
         /// The rule broken.
         error: IntervalError,
     },
-    /// Nested deeper than [`MAX_NESTING`].
+    /// Nested deeper than [`MAX_NESTING`](super::MAX_NESTING).
     #[error("nested deeper than {0} levels")]
     TooDeep(usize),
-    /// The tree was read but is invalid ([`Tree::new`]).
+    /// The tree was read but is invalid ([`Tree::new`](crate::Tree::new)).
     #[error(transparent)]
     Tree(TreeErrorKind),
     /// An observation without a value for one of the tree's propositions.

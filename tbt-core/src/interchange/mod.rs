@@ -1,9 +1,9 @@
 //! The JSON interchange formats of `INTERCHANGE.md`: formulas, trees, traces,
 //! node statuses, verdicts, and the cases and results of `tbt replay`.
 //!
-//! [`Formula`], [`Node`] and [`Tree`] implement `serde::Serialize` and
-//! `serde::Deserialize` in these formats; a [`Tree`] is validated with
-//! [`Tree::new`] when it is read. The `*_from_json` and `parse_*` functions
+//! [`Formula`](crate::Formula), [`Node`](crate::Node) and [`Tree`](crate::Tree) implement `serde::Serialize` and
+//! `serde::Deserialize` in these formats; a tree is validated with
+//! [`Tree::new`](crate::Tree::new) when it is read. The `*_from_json` and `parse_*` functions
 //! return a [`JsonError`] that says where the mistake is: the node in
 //! pre-order (with its label), a JSON Pointer (RFC 6901) to the offending
 //! value, and the rule broken.
@@ -67,8 +67,8 @@ pub use tree::{node_from_json, parse_tree, tree_from_json};
 /// The deepest nesting of JSON values the converters follow.
 ///
 /// Text parsed by `serde_json` is limited to 128 levels already; this limit
-/// protects the converters (which recurse) from deeper [`Value`]s built in
-/// memory. It is above the deepest tree [`Tree::new`] accepts.
+/// protects the converters (which recurse) from deeper [`serde_json::Value`]s built in
+/// memory. It is above the deepest tree [`Tree::new`](crate::Tree::new) accepts.
 pub const MAX_NESTING: usize = 300;
 
 #[cfg(test)]
