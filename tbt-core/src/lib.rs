@@ -65,6 +65,7 @@
 #![warn(missing_docs)]
 
 pub mod automata;
+pub(crate) mod engine;
 pub mod formula;
 pub mod interchange;
 pub mod monitor;

@@ -2,8 +2,8 @@
 
 use std::sync::Arc;
 
-use super::engine::Engine;
 use super::{NodeStatus, Verdict};
+use crate::engine::Engine;
 use crate::offline::Table;
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_le};

@@ -3,22 +3,21 @@
 //!
 //! Both see a trace one observation at a time, refuse bad time stamps without
 //! changing anything, and keep only the observations inside the horizon.
-//! Inside, `engine` evaluates formulas incrementally (its module docs explain
-//! the algorithms) and `executor` runs the tree greedily.
+//! Inside, `crate::engine` evaluates formulas incrementally (its module docs
+//! explain the algorithms) and `executor` runs the tree greedily.
 
-mod engine;
 mod executor;
 
 use std::fmt;
 use std::sync::Arc;
 
+use crate::engine::Engine;
 use crate::formula::Formula;
 use crate::props::{BoundProps, MissingProp, Props};
 use crate::ternary::Ternary;
 use crate::trace::{ObservationError, check_time};
 use crate::tree::{NodeId, Tree};
 
-pub(crate) use engine::Engine;
 pub(crate) use executor::Executor;
 
 /// The root's verdict: its value, and the position where it was decided.
