@@ -50,6 +50,10 @@ use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 
+mod ring;
+
+use ring::{Queue, Ring};
+
 /// A propositional formula compiled for evaluation on one valuation.
 #[derive(Clone, Debug)]
 enum PropExpr {
@@ -155,70 +159,6 @@ struct FromNow {
     b: f64,
     /// `Success` for eventually, `Failure` for always.
     hit: Ternary,
-}
-
-/// A ring of per-position values indexed by absolute position: position `l`
-/// lives in slot `l & mask`. The engine keeps every live span shorter than
-/// the capacity.
-#[derive(Clone, Debug, Default)]
-struct Ring<T> {
-    buf: Vec<T>,
-}
-
-impl<T: Copy + Default> Ring<T> {
-    #[inline]
-    fn get(&self, l: usize) -> T {
-        self.buf[l & (self.buf.len() - 1)]
-    }
-    #[inline]
-    fn set(&mut self, l: usize, v: T) {
-        let m = self.buf.len() - 1;
-        self.buf[l & m] = v;
-    }
-    /// Re-places the live positions `[lo, hi)` into a ring of capacity `cap`.
-    fn resize(&mut self, cap: usize, lo: usize, hi: usize) {
-        let mut buf = vec![T::default(); cap];
-        if !self.buf.is_empty() {
-            for l in lo..hi {
-                buf[l & (cap - 1)] = self.get(l);
-            }
-        }
-        self.buf = buf;
-    }
-}
-
-/// A FIFO of positions: a vector read from `head` on, emptied when drained
-/// (cheaper than a ring for the short queues of witnesses).
-#[derive(Clone, Debug, Default)]
-struct Queue {
-    items: Vec<usize>,
-    head: usize,
-}
-
-impl Queue {
-    #[inline]
-    fn push_back(&mut self, l: usize) {
-        self.items.push(l);
-    }
-    #[inline]
-    fn front(&self) -> Option<usize> {
-        self.items.get(self.head).copied()
-    }
-    #[inline]
-    fn pop_front(&mut self) {
-        self.head += 1;
-        if self.head == self.items.len() {
-            self.items.clear();
-            self.head = 0;
-        } else if self.head >= 1024 && 2 * self.head >= self.items.len() {
-            self.items.drain(..self.head);
-            self.head = 0;
-        }
-    }
-    fn clear(&mut self) {
-        self.items.clear();
-        self.head = 0;
-    }
 }
 
 #[derive(Clone, Debug)]
@@ -420,7 +360,7 @@ impl Engine {
 
     /// Number of observations the rings have room for.
     pub(crate) fn capacity(&self) -> usize {
-        self.times.buf.len()
+        self.times.capacity()
     }
 
     /// Processes observation `self.next` at time `t` with the propositions'
@@ -428,7 +368,7 @@ impl Engine {
     #[inline]
     pub(crate) fn step(&mut self, t: f64, valuation: &[bool]) {
         debug_assert!(!self.closed);
-        if self.next - self.base >= self.times.buf.len() {
+        if self.next - self.base >= self.times.capacity() {
             self.make_room();
         }
         self.times.set(self.next, t);
@@ -468,7 +408,7 @@ impl Engine {
     #[cold]
     fn make_room(&mut self) {
         self.base = self.live_from();
-        let cap = self.times.buf.len();
+        let cap = self.times.capacity();
         if 2 * (self.next - self.base + 1) > cap {
             self.resize(2 * cap);
         }
