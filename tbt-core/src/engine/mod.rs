@@ -50,55 +50,11 @@ use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 
+mod proposition;
 mod ring;
 
+use proposition::PropExpr;
 use ring::{Queue, Ring};
-
-/// A propositional formula compiled for evaluation on one valuation.
-#[derive(Clone, Debug)]
-enum PropExpr {
-    Const(bool),
-    Prop(usize),
-    Not(Box<PropExpr>),
-    And(Vec<PropExpr>),
-    Or(Vec<PropExpr>),
-    Implies(Box<PropExpr>, Box<PropExpr>),
-}
-
-impl PropExpr {
-    fn compile(f: &Formula, prop_index: &dyn Fn(&str) -> usize) -> PropExpr {
-        let c = |g: &Formula| PropExpr::compile(g, prop_index);
-        match f {
-            Formula::True => PropExpr::Const(true),
-            Formula::False => PropExpr::Const(false),
-            Formula::Prop(p) => PropExpr::Prop(prop_index(p)),
-            Formula::Not(g) => PropExpr::Not(Box::new(c(g))),
-            Formula::And(gs) => PropExpr::And(gs.iter().map(c).collect()),
-            Formula::Or(gs) => PropExpr::Or(gs.iter().map(c).collect()),
-            Formula::Implies(a, b) => PropExpr::Implies(Box::new(c(a)), Box::new(c(b))),
-            _ => unreachable!("only propositional formulas are compiled to PropExpr"),
-        }
-    }
-
-    #[inline(always)]
-    fn eval(&self, v: &[bool]) -> bool {
-        if let PropExpr::Prop(p) = self {
-            return v[*p];
-        }
-        self.eval_compound(v)
-    }
-
-    fn eval_compound(&self, v: &[bool]) -> bool {
-        match self {
-            PropExpr::Prop(p) => v[*p],
-            PropExpr::Const(b) => *b,
-            PropExpr::Not(e) => !e.eval(v),
-            PropExpr::And(es) => es.iter().all(|e| e.eval(v)),
-            PropExpr::Or(es) => es.iter().any(|e| e.eval(v)),
-            PropExpr::Implies(a, b) => !a.eval(v) || b.eval(v),
-        }
-    }
-}
 
 #[derive(Clone, Debug)]
 enum Op {
