@@ -50,133 +50,13 @@ use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 
+mod node;
 mod proposition;
 mod ring;
 
+use node::{Algo, ENode, FromNow, Op, Part};
 use proposition::PropExpr;
 use ring::{Queue, Ring};
-
-#[derive(Clone, Debug)]
-enum Op {
-    Immediate(PropExpr),
-    Not(usize),
-    And(Vec<usize>),
-    Or(Vec<usize>),
-    Implies(usize, usize),
-    Eventually(Interval, usize),
-    Always(Interval, usize),
-    Until(Interval, usize, usize),
-    /// `eventually` over a propositional operand, evaluated in place.
-    EventuallyOf(Interval, PropExpr),
-    /// `always` over a propositional operand, evaluated in place.
-    AlwaysOf(Interval, PropExpr),
-    /// `until` over propositional operands, evaluated in place.
-    UntilOf(Interval, PropExpr, PropExpr),
-    /// A conjunction (`and`) or disjunction of `eventually[0, b]` /
-    /// `always[0, b]` over propositional operands, evaluated in place.
-    JunctionOf {
-        and: bool,
-        parts: Vec<Part>,
-    },
-}
-
-/// One `eventually[0, b]` / `always[0, b]` operand of [`Op::JunctionOf`].
-#[derive(Clone, Debug)]
-struct Part {
-    params: FromNow,
-    expr: PropExpr,
-    /// Every position of this operand below `pending` is decided.
-    pending: usize,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Algo {
-    Immediate,
-    Pointwise,
-    /// Sliding window over an ordered child (eventually/always) or immediate
-    /// operands (until).
-    Fast,
-    /// `eventually[0, b]` / `always[0, b]` over a propositional operand
-    /// ([`window_from_now`]); its parameters are in [`FromNow`].
-    FromNow,
-    /// [`Op::JunctionOf`].
-    Junction,
-    /// Re-evaluation from the definition.
-    General,
-}
-
-/// Parameters of [`Algo::FromNow`], kept out of `Op` so that the hot loop
-/// reads them without matching.
-#[derive(Clone, Copy, Debug)]
-struct FromNow {
-    /// The operand when it is a single proposition.
-    prop: Option<usize>,
-    /// The window's upper bound.
-    b: f64,
-    /// `Success` for eventually, `Failure` for always.
-    hit: Ternary,
-}
-
-#[derive(Clone, Debug)]
-struct ENode {
-    op: Op,
-    from_now: FromNow,
-    algo: Algo,
-    ordered: bool,
-    single: bool,
-    /// Whether `vals` is kept (someone reads this node's values by position).
-    keeps_vals: bool,
-    /// Whether `events` is kept (a parent, or the in-order drain of an
-    /// ordered signal root, reads them).
-    emits: bool,
-    /// Values by position (full mode, when `keeps_vals`).
-    vals: Ring<Ternary>,
-    /// The value at `start` (single mode).
-    single_val: Ternary,
-    /// Positions decided during the current step, with their values.
-    events: Vec<(usize, Ternary)>,
-    /// Every position below this one is decided.
-    pending: usize,
-    /// Eventually/always over an ordered operand: the first position of the
-    /// window of `pending` (not before it; advanced lazily).
-    lo: usize,
-    /// Witness positions (eventually: child successes; always: child
-    /// failures; until: right-operand successes).
-    q1: Queue,
-    /// Until: left-operand failures.
-    q2: Queue,
-    /// Conjunction, disjunction, implication: children agreeing on the
-    /// non-absorbing value, by position (full mode) …
-    counts: Ring<u32>,
-    /// … and at `start` (single mode).
-    single_count: u32,
-}
-
-impl ENode {
-    #[inline]
-    fn value_at(&self, l: usize, start: usize) -> Ternary {
-        if self.single { if l == start { self.single_val } else { Running } } else { self.vals.get(l) }
-    }
-
-    #[inline(always)]
-    fn set(&mut self, l: usize, v: Ternary) {
-        if self.single {
-            self.single_val = v;
-        } else if self.keeps_vals {
-            self.vals.set(l, v);
-        }
-        if self.emits {
-            self.events.push((l, v));
-        }
-    }
-
-    #[inline]
-    fn open_position(&mut self, k: usize) {
-        if self.keeps_vals && !self.single {
-            self.vals.set(k, Running);
-        }
-    }
-}
 
 /// Incremental evaluator of one formula from a start position on.
 #[derive(Clone, Debug)]
@@ -620,7 +500,7 @@ fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
         }
         _ => unreachable!("not a pointwise operator"),
     }
-    advance_pending(node, ctx);
+    node.advance_pending(ctx.next);
 }
 
 /// One child decided position `l`: `absorbs` if its value decides the
@@ -646,22 +526,6 @@ fn count_event(node: &mut ENode, l: usize, absorbs: bool, absorbing: Ternary, ot
     };
     if c == n {
         node.set(l, other);
-    }
-}
-
-fn advance_pending(node: &mut ENode, ctx: &Ctx<'_>) {
-    if node.single {
-        if node.single_val != Running {
-            node.pending = ctx.next;
-        }
-        return;
-    }
-    if node.keeps_vals {
-        while node.pending < ctx.next && node.vals.get(node.pending) != Running {
-            node.pending += 1;
-        }
-    } else if node.ordered {
-        node.pending += node.events.len();
     }
 }
 
@@ -850,7 +714,7 @@ fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
             node.set(i, other);
         }
     }
-    advance_pending(node, ctx);
+    node.advance_pending(ctx.next);
 }
 
 /// `phi until[a, b] psi` with propositional operands (`now`: their values at
@@ -913,7 +777,7 @@ fn general(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
             node.set(i, v);
         }
     }
-    advance_pending(node, ctx);
+    node.advance_pending(ctx.next);
 }
 
 /// `V(op, i)` on the current prefix, from the operands' current values.
