@@ -44,23 +44,26 @@
 //! only the observations inside the formula's horizon (at most twice that,
 //! because the rings grow by doubling).
 
-use crate::formula::{Formula, Interval};
+use crate::formula::Formula;
 use crate::ternary::Ternary::{self, Failure, Running, Success};
-use crate::time::{diff_ge, diff_gt, diff_le, diff_lt};
 
 mod compile;
+mod general;
 mod junction;
 mod node;
 mod pointwise;
 mod proposition;
 mod ring;
+mod until;
 mod window;
 
 use compile::compile;
+use general::general;
 use junction::junction;
 use node::{Algo, ENode, FromNow, Op};
 use pointwise::{immediate, pointwise};
 use ring::Ring;
+use until::until_fast;
 use window::{window_fast, window_from_now};
 
 /// Incremental evaluator of one formula from a start position on.
@@ -335,128 +338,5 @@ impl Engine {
                 Algo::General => general(node, done, &ctx),
             }
         }
-    }
-}
-
-/// `phi until[a, b] psi` with propositional operands (`now`: their values at
-/// the new position, `None` when closing): position `i` succeeds at the first
-/// `psi` in its window not after the first failure of `phi` from `i` on, and
-/// fails at that failure or when the window closes.
-#[inline]
-fn until_fast(node: &mut ENode, now: Option<(bool, bool)>, iv: Interval, ctx: &Ctx<'_>) {
-    let (a, b) = (iv.lo(), iv.hi());
-    let k = ctx.last();
-    if let Some((phi, psi)) = now {
-        node.open_position(k);
-        if psi {
-            node.q1.push_back(k);
-        }
-        if !phi {
-            node.q2.push_back(k);
-        }
-    }
-    let tk = ctx.t(k);
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
-    while node.pending < end {
-        let i = node.pending;
-        let ti = ctx.t(i);
-        while node.q2.front().is_some_and(|m| m < i) {
-            node.q2.pop_front();
-        }
-        while let Some(l) = node.q1.front() {
-            if l < i || (a > 0.0 && diff_lt(ctx.t(l), ti, a)) {
-                node.q1.pop_front();
-            } else {
-                break;
-            }
-        }
-        let fail = node.q2.front();
-        let witness = node.q1.front().filter(|&l| diff_le(ctx.t(l), ti, b));
-        let decided = match (witness, fail) {
-            (Some(w), f) if f.is_none_or(|f| w <= f) => Success,
-            (_, Some(_)) => Failure,
-            _ if ctx.closing || diff_ge(tk, ti, b) => Failure,
-            _ => break,
-        };
-        node.set(i, decided);
-        node.pending += 1;
-    }
-}
-
-/// Any temporal operator over any operands, straight from the definition.
-fn general(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
-    if !ctx.closing {
-        node.open_position(ctx.last());
-    }
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
-    for i in node.pending..end {
-        if node.value_at(i, ctx.start) != Running {
-            continue;
-        }
-        let v = evaluate_at(&node.op, done, i, ctx);
-        if v != Running {
-            node.set(i, v);
-        }
-    }
-    node.advance_pending(ctx.next);
-}
-
-/// `V(op, i)` on the current prefix, from the operands' current values.
-fn evaluate_at(op: &Op, done: &[ENode], i: usize, ctx: &Ctx<'_>) -> Ternary {
-    let ti = ctx.t(i);
-    let k = ctx.last();
-    let v = |c: usize, l: usize| done[c].value_at(l, ctx.start);
-    let iv = match op {
-        Op::Eventually(iv, _) | Op::Always(iv, _) | Op::Until(iv, ..) => *iv,
-        _ => unreachable!("only temporal operators are general"),
-    };
-    let (a, b) = (iv.lo(), iv.hi());
-    let open = !ctx.closing && diff_lt(ctx.t(k), ti, b);
-    match *op {
-        Op::Eventually(_, c) | Op::Always(_, c) => {
-            let ev = matches!(op, Op::Eventually(..));
-            let (unit, absorbing) = if ev { (Failure, Success) } else { (Success, Failure) };
-            let mut acc = unit;
-            for l in i..=k {
-                let tl = ctx.t(l);
-                if diff_gt(tl, ti, b) {
-                    break;
-                }
-                if diff_lt(tl, ti, a) {
-                    continue;
-                }
-                acc = if ev { acc.or(v(c, l)) } else { acc.and(v(c, l)) };
-                if acc == absorbing {
-                    return acc;
-                }
-            }
-            if open {
-                acc = if ev { acc.or(Running) } else { acc.and(Running) };
-            }
-            acc
-        }
-        Op::Until(_, l_op, r_op) => {
-            let mut acc = Failure;
-            let mut run = Success; // min of phi over [i, l)
-            for l in i..=k {
-                let tl = ctx.t(l);
-                if diff_gt(tl, ti, b) {
-                    break;
-                }
-                if !diff_lt(tl, ti, a) {
-                    acc = acc.or(v(r_op, l).and(run));
-                    if acc == Success {
-                        return acc;
-                    }
-                }
-                run = run.and(v(l_op, l));
-            }
-            if open {
-                // The window reaches past k, so `run` is the min over [i, k].
-                acc = acc.or(run.and(Running));
-            }
-            acc
-        }
-        _ => unreachable!(),
     }
 }
