@@ -3,85 +3,89 @@
 //! each observation ([`general`], [`evaluate_at`]). Exact, but O(window) per
 //! position.
 
-use super::Ctx;
-use super::node::{ENode, Op};
+use super::Prefix;
+use super::node::{EvalNode, Operator};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_lt};
 
 /// Any temporal operator over any operands, straight from the definition.
-pub(super) fn general(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
-    if !ctx.closing {
-        node.open_position(ctx.last());
+pub(super) fn general(node: &mut EvalNode, done: &[EvalNode], prefix: &Prefix<'_>) {
+    if !prefix.closing {
+        node.open_position(prefix.last());
     }
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+    let end = prefix.end(node.single);
     for i in node.pending..end {
-        if node.value_at(i, ctx.start) != Running {
+        if node.value_at(i, prefix.start) != Running {
             continue;
         }
-        let v = evaluate_at(&node.op, done, i, ctx);
-        if v != Running {
-            node.set(i, v);
+        let value = evaluate_at(&node.operator, done, i, prefix);
+        if value != Running {
+            node.set(i, value);
         }
     }
-    node.advance_pending(ctx.next);
+    node.advance_pending(prefix.next);
 }
 
-/// `V(op, i)` on the current prefix, from the operands' current values.
-fn evaluate_at(op: &Op, done: &[ENode], i: usize, ctx: &Ctx<'_>) -> Ternary {
-    let ti = ctx.t(i);
-    let k = ctx.last();
-    let v = |c: usize, l: usize| done[c].value_at(l, ctx.start);
-    let iv = match op {
-        Op::Eventually(iv, _) | Op::Always(iv, _) | Op::Until(iv, ..) => *iv,
+/// `V(phi, i)` of the node's formula `phi` (its `operator` over operands in
+/// `done`) on the current prefix, from the operands' current values
+/// (SEMANTICS.md 3.1, `R` while the window is open).
+fn evaluate_at(operator: &Operator, done: &[EvalNode], i: usize, prefix: &Prefix<'_>) -> Ternary {
+    let t_i = prefix.time(i);
+    let k = prefix.last();
+    let value = |operand: usize, l: usize| done[operand].value_at(l, prefix.start);
+    let interval = match operator {
+        Operator::Eventually(interval, _) | Operator::Always(interval, _) | Operator::Until(interval, ..) => *interval,
         _ => unreachable!("only temporal operators are general"),
     };
-    let (a, b) = (iv.lo(), iv.hi());
-    let open = !ctx.closing && diff_lt(ctx.t(k), ti, b);
-    match *op {
-        Op::Eventually(_, c) | Op::Always(_, c) => {
-            let ev = matches!(op, Op::Eventually(..));
-            let (unit, absorbing) = if ev { (Failure, Success) } else { (Success, Failure) };
-            let mut acc = unit;
+    let (a, b) = (interval.lo(), interval.hi());
+    let open = !prefix.closing && diff_lt(prefix.time(k), t_i, b);
+    match *operator {
+        Operator::Eventually(_, operand) | Operator::Always(_, operand) => {
+            let eventually = matches!(operator, Operator::Eventually(..));
+            let (unit, absorbing) = if eventually { (Failure, Success) } else { (Success, Failure) };
+            let mut result = unit;
             for l in i..=k {
-                let tl = ctx.t(l);
-                if diff_gt(tl, ti, b) {
+                let t_l = prefix.time(l);
+                if diff_gt(t_l, t_i, b) {
                     break;
                 }
-                if diff_lt(tl, ti, a) {
+                if diff_lt(t_l, t_i, a) {
                     continue;
                 }
-                acc = if ev { acc.or(v(c, l)) } else { acc.and(v(c, l)) };
-                if acc == absorbing {
-                    return acc;
+                let here = value(operand, l);
+                result = if eventually { result.or(here) } else { result.and(here) };
+                if result == absorbing {
+                    return result;
                 }
             }
             if open {
-                acc = if ev { acc.or(Running) } else { acc.and(Running) };
+                result = if eventually { result.or(Running) } else { result.and(Running) };
             }
-            acc
+            result
         }
-        Op::Until(_, l_op, r_op) => {
-            let mut acc = Failure;
-            let mut run = Success; // min of phi over [i, l)
+        Operator::Until(_, phi, psi) => {
+            let mut result = Failure;
+            let mut phi_so_far = Success; // min of phi over [i, l)
             for l in i..=k {
-                let tl = ctx.t(l);
-                if diff_gt(tl, ti, b) {
+                let t_l = prefix.time(l);
+                if diff_gt(t_l, t_i, b) {
                     break;
                 }
-                if !diff_lt(tl, ti, a) {
-                    acc = acc.or(v(r_op, l).and(run));
-                    if acc == Success {
-                        return acc;
+                if !diff_lt(t_l, t_i, a) {
+                    result = result.or(value(psi, l).and(phi_so_far));
+                    if result == Success {
+                        return result;
                     }
                 }
-                run = run.and(v(l_op, l));
+                phi_so_far = phi_so_far.and(value(phi, l));
             }
             if open {
-                // The window reaches past k, so `run` is the min over [i, k].
-                acc = acc.or(run.and(Running));
+                // The window reaches past k, so `phi_so_far` is the min over
+                // [i, k].
+                result = result.or(phi_so_far.and(Running));
             }
-            acc
+            result
         }
-        _ => unreachable!(),
+        _ => unreachable!("only temporal operators are general"),
     }
 }

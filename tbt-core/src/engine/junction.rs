@@ -3,61 +3,61 @@
 
 use std::cmp::Ordering;
 
-use super::Ctx;
-use super::node::{ENode, FromNow, Op};
+use super::Prefix;
+use super::node::{EvalNode, FromNow, Operator};
 use crate::ternary::Ternary::{Failure, Running, Success};
 use crate::time::cmp_diff;
 
 /// A conjunction or disjunction of `eventually[0, b]` / `always[0, b]` over
-/// propositional operands: each operand runs [`window_from_now`]'s
-/// algorithm in place. Its operands decide positions in order, so the
+/// propositional operands: each operand runs
+/// [`window_from_now`](super::window::window_from_now)'s algorithm in place. Its operands decide positions in order, so the
 /// junction needs no counts: an absorbing decision (a failure under `and`, a
 /// success under `or`) decides the junction's position at once, and a
 /// position every operand has passed without absorbing it takes the other
 /// value. (The window loop is written out again rather than shared with
 /// `window_from_now` through a closure: sharing it measured 10 % slower on
 /// the benchmark's conjunction of ten windows.)
-pub(super) fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
-    let k = ctx.last();
-    if !ctx.closing && (!node.single || k == ctx.start) {
+pub(super) fn junction(node: &mut EvalNode, prefix: &Prefix<'_>) {
+    let k = prefix.last();
+    if !prefix.closing && (!node.single || k == prefix.start) {
         node.open_position(k);
     }
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
-    let Op::JunctionOf { and, parts } = &mut node.op else { unreachable!("a junction") };
+    let end = prefix.end(node.single);
+    let Operator::JunctionOf { and, operands } = &mut node.operator else { unreachable!("a junction") };
     let (absorbing, other) = if *and { (Failure, Success) } else { (Success, Failure) };
-    // Taken out of `op` while the node's values are updated.
-    let mut parts = std::mem::take(parts);
+    // Taken out of `operator` while the node's values are updated.
+    let mut operands = std::mem::take(operands);
     // An operand's absorbing decision decides the junction at once; its other
     // decisions only move the operand's frontier.
-    let absorb = |node: &mut ENode, i: usize| {
-        if node.value_at(i, ctx.start) == Running {
+    let absorb = |node: &mut EvalNode, i: usize| {
+        if node.value_at(i, prefix.start) == Running {
             node.set(i, absorbing);
         }
     };
-    // Every operand has decided the positions below `lo`.
-    let mut lo = end;
-    for part in &mut parts {
-        let FromNow { prop, b, hit } = part.params;
+    // Every operand has decided the positions below `passed_by_all`.
+    let mut passed_by_all = end;
+    for operand in &mut operands {
+        let FromNow { prop, b, hit } = operand.window;
         let miss = !hit;
-        if ctx.closing {
+        if prefix.closing {
             // No hit in any open window.
             if miss == absorbing {
-                while part.pending < end {
-                    absorb(node, part.pending);
-                    part.pending += 1;
+                while operand.pending < end {
+                    absorb(node, operand.pending);
+                    operand.pending += 1;
                 }
             }
-            part.pending = part.pending.max(end);
+            operand.pending = operand.pending.max(end);
         } else {
-            let v = match prop {
-                Some(p) => ctx.valuation[p],
-                None => part.expr.eval(ctx.valuation),
+            let value = match prop {
+                Some(p) => prefix.valuation[p],
+                None => operand.expr.eval(prefix.valuation),
             };
-            let is_hit = v == (hit == Success);
-            let tk = ctx.t(k);
-            while part.pending < end {
-                let i = part.pending;
-                match cmp_diff(tk, ctx.t(i), b) {
+            let is_hit = value == (hit == Success);
+            let t_k = prefix.time(k);
+            while operand.pending < end {
+                let i = operand.pending;
+                match cmp_diff(t_k, prefix.time(i), b) {
                     Ordering::Greater => {}
                     Ordering::Equal if !is_hit => {}
                     _ => break,
@@ -65,28 +65,28 @@ pub(super) fn junction(node: &mut ENode, ctx: &Ctx<'_>) {
                 if miss == absorbing {
                     absorb(node, i);
                 }
-                part.pending += 1;
+                operand.pending += 1;
             }
             if is_hit {
                 if hit == absorbing {
-                    while part.pending < end {
-                        absorb(node, part.pending);
-                        part.pending += 1;
+                    while operand.pending < end {
+                        absorb(node, operand.pending);
+                        operand.pending += 1;
                     }
                 }
-                part.pending = part.pending.max(end);
+                operand.pending = operand.pending.max(end);
             }
         }
-        lo = lo.min(part.pending);
+        passed_by_all = passed_by_all.min(operand.pending);
     }
-    if let Op::JunctionOf { parts: slot, .. } = &mut node.op {
-        *slot = parts;
+    if let Operator::JunctionOf { operands: slot, .. } = &mut node.operator {
+        *slot = operands;
     }
     // Decided by every operand and absorbed by none: the other value.
-    for i in node.pending..lo {
-        if node.value_at(i, ctx.start) == Running {
+    for i in node.pending..passed_by_all {
+        if node.value_at(i, prefix.start) == Running {
             node.set(i, other);
         }
     }
-    node.advance_pending(ctx.next);
+    node.advance_pending(prefix.next);
 }

@@ -9,8 +9,8 @@
 //! Nodes are classified when compiled:
 //!
 //! * **immediate**: a maximal propositional subformula, compiled into one
-//!   node that evaluates it on the observation ([`PropExpr`]); position `l` is
-//!   decided at `l`.
+//!   node that evaluates it on the observation
+//!   ([`PropExpr`](proposition::PropExpr)); position `l` is decided at `l`.
 //! * **ordered**: decisions come in position order (the decision positions
 //!   `D(l)` are non-decreasing in `l`). Immediate nodes are ordered, and so are
 //!   `eventually`/`always` over a propositional operand, or over an ordered
@@ -25,7 +25,8 @@
 //!   propositional operand, needs no witness queue at all
 //!   ([`window_from_now`]): its undecided positions have seen no hit yet.
 //! * **junction**: `&&` / `||` whose operands are all such `[0, b]` windows,
-//!   evaluated in one node ([`junction`]): an absorbing decision of an operand
+//!   evaluated in one node ([`junction()`]): an absorbing decision of an
+//!   operand
 //!   decides the junction, and a position every operand has passed otherwise
 //!   takes the other value.
 //! * **pointwise**: `!`, `&&`, `||`, `->` above other temporal operators:
@@ -43,6 +44,24 @@
 //! a position is forgotten once every node has decided it, so the engine keeps
 //! only the observations inside the formula's horizon (at most twice that,
 //! because the rings grow by doubling).
+//!
+//! ## Files
+//!
+//! * this file: the [`Engine`] (new, reset, step, close, drain) and the
+//!   [`Prefix`] it hands to the algorithms at each step;
+//! * [`compile`](mod@compile): formula → post-order node array, each node classified;
+//! * [`node`]: the node ([`EvalNode`]), its operator and its algorithm;
+//! * [`proposition`]: propositional subformulas ([`PropExpr`](proposition::PropExpr));
+//! * [`ring`]: the per-position rings and the witness queues;
+//! * one file per algorithm: [`pointwise`](mod@pointwise) (immediate and
+//!   pointwise), [`window`] (fast and from-now windows),
+//!   [`junction`](mod@junction), [`until`], [`general`](mod@general) (from
+//!   the definition).
+//!
+//! Locals follow SEMANTICS.md's notation: `k` is the last observed position,
+//! `i` the position being decided, `l` a position of its window, `t_i` its
+//! time stamp, `a` and `b` the interval's bounds, `phi` and `psi` the
+//! operands of `until`.
 
 use crate::formula::Formula;
 use crate::ternary::Ternary::{self, Failure, Running, Success};
@@ -60,7 +79,7 @@ mod window;
 use compile::compile;
 use general::general;
 use junction::junction;
-use node::{Algo, ENode, FromNow, Op};
+use node::{Algorithm, EvalNode, FromNow, Operator};
 use pointwise::{immediate, pointwise};
 use ring::Ring;
 use until::until_fast;
@@ -69,7 +88,9 @@ use window::{window_fast, window_from_now};
 /// Incremental evaluator of one formula from a start position on.
 #[derive(Clone, Debug)]
 pub(crate) struct Engine {
-    nodes: Vec<ENode>,
+    /// The compiled formula, operands before operators, the root last.
+    nodes: Vec<EvalNode>,
+    /// Time stamps by position.
     times: Ring<f64>,
     /// First live position.
     base: usize,
@@ -78,33 +99,47 @@ pub(crate) struct Engine {
     /// The first position evaluated.
     start: usize,
     /// Signal mode: next root position to emit.
-    emit: usize,
+    next_emit: usize,
     /// Signal mode: the root's values are handed out in order and must be
     /// kept until then.
     signal: bool,
+    /// `close` has run.
     closed: bool,
 }
 
 /// Initial ring capacity.
 const RING_MIN: usize = 16;
 
-/// Step context handed to the node procedures.
-struct Ctx<'a> {
+/// What the algorithms see of the observed prefix at one step.
+struct Prefix<'a> {
+    /// Time stamps by position.
     times: &'a Ring<f64>,
+    /// One past the last observed position.
     next: usize,
+    /// The first position evaluated.
     start: usize,
+    /// Closing: no observation follows, every window is decided.
     closing: bool,
+    /// The propositions' values at the last position (empty when closing).
     valuation: &'a [bool],
 }
 
-impl Ctx<'_> {
+impl Prefix<'_> {
+    /// The time stamp of position `l`.
     #[inline]
-    fn t(&self, l: usize) -> f64 {
+    fn time(&self, l: usize) -> f64 {
         self.times.get(l)
     }
+    /// The last observed position, `k`.
     #[inline]
     fn last(&self) -> usize {
         self.next - 1
+    }
+    /// One past the last position a node may decide now: a node in single
+    /// mode decides only the start position.
+    #[inline(always)]
+    fn end(&self, single: bool) -> usize {
+        if single { (self.start + 1).min(self.next) } else { self.next }
     }
 }
 
@@ -119,74 +154,79 @@ impl Engine {
         // operands'; pointwise operators with counts and general operators
         // check their own; the signal root is drained from its values.
         for i in 0..nodes.len() {
-            let reads: Vec<usize> = match &nodes[i].op {
-                Op::Eventually(_, c) | Op::Always(_, c) if nodes[i].algo == Algo::General => vec![*c],
-                Op::Until(_, a, b) if nodes[i].algo == Algo::General => vec![*a, *b],
+            let reads: Vec<usize> = match &nodes[i].operator {
+                Operator::Eventually(_, operand) | Operator::Always(_, operand)
+                    if nodes[i].algorithm == Algorithm::General =>
+                {
+                    vec![*operand]
+                }
+                Operator::Until(_, phi, psi) if nodes[i].algorithm == Algorithm::General => vec![*phi, *psi],
                 _ => vec![],
             };
-            for c in reads {
-                nodes[c].keeps_vals = true;
+            for operand in reads {
+                nodes[operand].keeps_values = true;
             }
-            if matches!(nodes[i].algo, Algo::General | Algo::Junction)
-                || matches!(nodes[i].op, Op::And(_) | Op::Or(_) | Op::Implies(..))
+            if matches!(nodes[i].algorithm, Algorithm::General | Algorithm::Junction)
+                || matches!(nodes[i].operator, Operator::And(_) | Operator::Or(_) | Operator::Implies(..))
             {
-                nodes[i].keeps_vals = true;
+                nodes[i].keeps_values = true;
             }
         }
         let root = nodes.last_mut().expect("a formula has a root");
         if !single {
-            root.keeps_vals = true;
+            root.keeps_values = true;
         }
         // The root's events are read only by the in-order drain of an
         // ordered signal root; a single root is read by its value.
         root.emits = !single && root.ordered;
-        let mut e = Engine {
+        let mut engine = Engine {
             nodes,
             times: Ring::default(),
             base: 0,
             next: 0,
             start: 0,
-            emit: 0,
+            next_emit: 0,
             signal: !single,
             closed: false,
         };
-        e.resize(RING_MIN);
-        e
+        engine.resize(RING_MIN);
+        engine
     }
 
-    fn resize(&mut self, cap: usize) {
+    /// Gives every ring `capacity` slots, keeping the live positions.
+    fn resize(&mut self, capacity: usize) {
         let (lo, hi) = (self.base, self.next);
-        self.times.resize(cap, lo, hi);
-        for n in &mut self.nodes {
-            if n.keeps_vals && !n.single {
-                n.vals.resize(cap, lo, hi);
+        self.times.resize(capacity, lo, hi);
+        for node in &mut self.nodes {
+            if node.keeps_values && !node.single {
+                node.values.resize(capacity, lo, hi);
             }
-            if matches!(n.op, Op::And(_) | Op::Or(_) | Op::Implies(..)) && !n.single {
-                n.counts.resize(cap, lo, hi);
+            if matches!(node.operator, Operator::And(_) | Operator::Or(_) | Operator::Implies(..)) && !node.single {
+                node.counts.resize(capacity, lo, hi);
             }
         }
     }
 
     /// Forgets everything; the next observation is position `start`.
     pub(crate) fn reset(&mut self, start: usize) {
-        for n in &mut self.nodes {
-            n.single_val = Running;
-            n.events.clear();
-            n.pending = start;
-            n.lo = start;
-            n.q1.clear();
-            n.q2.clear();
-            n.single_count = 0;
-            if let Op::JunctionOf { parts, .. } = &mut n.op {
-                for p in parts {
-                    p.pending = start;
+        for node in &mut self.nodes {
+            node.start_value = Running;
+            node.events.clear();
+            node.pending = start;
+            node.window_start = start;
+            node.witnesses.clear();
+            node.phi_failures.clear();
+            node.start_count = 0;
+            if let Operator::JunctionOf { operands, .. } = &mut node.operator {
+                for operand in operands {
+                    operand.pending = start;
                 }
             }
         }
         self.base = start;
         self.next = start;
         self.start = start;
-        self.emit = start;
+        self.next_emit = start;
         self.closed = false;
     }
 
@@ -222,25 +262,25 @@ impl Engine {
 
     /// The first position some node may still read.
     fn live_from(&self) -> usize {
-        let mut keep = if self.signal { self.emit } else { self.next };
-        for n in &self.nodes {
+        let mut keep = if self.signal { self.next_emit } else { self.next };
+        for node in &self.nodes {
             // Positions a node may still read: from its first undecided one
             // (operators read times and their own values from there, and
             // general operators their operands' values too).
-            if !n.single && (n.keeps_vals || matches!(n.algo, Algo::Fast | Algo::FromNow)) {
-                keep = keep.min(n.pending);
+            if !node.single && (node.keeps_values || matches!(node.algorithm, Algorithm::Fast | Algorithm::FromNow)) {
+                keep = keep.min(node.pending);
             }
             // The operands of a junction read the times of their own
             // undecided positions.
-            if let Op::JunctionOf { parts, .. } = &n.op {
-                for p in parts {
-                    keep = keep.min(p.pending);
+            if let Operator::JunctionOf { operands, .. } = &node.operator {
+                for operand in operands {
+                    keep = keep.min(operand.pending);
                 }
             }
         }
         // A single root needs the start position until it decides.
         let root = self.nodes.last().expect("a formula has a root");
-        if root.single && root.single_val == Running {
+        if root.single && root.start_value == Running {
             keep = keep.min(self.start);
         }
         // Keep the last observation: closing and new windows read it.
@@ -252,9 +292,9 @@ impl Engine {
     #[cold]
     fn make_room(&mut self) {
         self.base = self.live_from();
-        let cap = self.times.capacity();
-        if 2 * (self.next - self.base + 1) > cap {
-            self.resize(2 * cap);
+        let capacity = self.times.capacity();
+        if 2 * (self.next - self.base + 1) > capacity {
+            self.resize(2 * capacity);
         }
     }
 
@@ -273,69 +313,78 @@ impl Engine {
     /// order, since the last call; returns the position of the first one.
     #[inline]
     pub(crate) fn drain_in_order(&mut self, out: &mut Vec<Ternary>) -> usize {
-        let first = self.emit;
+        let first = self.next_emit;
         let root = self.nodes.last().expect("a formula has a root");
         if root.ordered {
-            // Ordered roots decide consecutive positions from `emit` on.
-            out.extend(root.events.iter().map(|&(_, v)| v));
-            self.emit += root.events.len();
+            // Ordered roots decide consecutive positions from `next_emit` on.
+            out.extend(root.events.iter().map(|&(_, value)| value));
+            self.next_emit += root.events.len();
         } else {
-            while self.emit < self.next {
-                let v = root.vals.get(self.emit);
-                if v == Running {
+            while self.next_emit < self.next {
+                let value = root.values.get(self.next_emit);
+                if value == Running {
                     break;
                 }
-                out.push(v);
-                self.emit += 1;
+                out.push(value);
+                self.next_emit += 1;
             }
         }
         first
     }
 
+    /// Steps every node in post-order, so that each node's operands have
+    /// stepped (and left their events) before it.
     fn run(&mut self, closing: bool, valuation: &[bool]) {
-        let ctx = Ctx { times: &self.times, next: self.next, start: self.start, closing, valuation };
+        let prefix = Prefix { times: &self.times, next: self.next, start: self.start, closing, valuation };
         for i in 0..self.nodes.len() {
+            // `done`: the nodes stepped already, among them every operand.
             let (done, rest) = self.nodes.split_at_mut(i);
             let node = &mut rest[0];
             node.events.clear();
-            match node.algo {
-                Algo::FromNow => {
+            match node.algorithm {
+                Algorithm::FromNow => {
                     let FromNow { prop, b, hit } = node.from_now;
                     let now = (!closing).then(|| {
-                        let v = match (prop, &node.op) {
-                            (Some(p), _) => ctx.valuation[p],
-                            (None, Op::EventuallyOf(_, e) | Op::AlwaysOf(_, e)) => e.eval(ctx.valuation),
+                        let value = match (prop, &node.operator) {
+                            (Some(p), _) => prefix.valuation[p],
+                            (None, Operator::EventuallyOf(_, expr) | Operator::AlwaysOf(_, expr)) => {
+                                expr.eval(prefix.valuation)
+                            }
                             _ => unreachable!("from-now nodes have a propositional operand"),
                         };
-                        v == (hit == Success)
+                        value == (hit == Success)
                     });
-                    window_from_now(node, now, b, hit, &ctx)
+                    window_from_now(node, now, b, hit, &prefix)
                 }
-                Algo::Junction => junction(node, &ctx),
-                Algo::Immediate => immediate(node, &ctx),
-                Algo::Pointwise => pointwise(node, done, &ctx),
-                Algo::Fast => match node.op {
-                    Op::Eventually(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Success, &ctx),
-                    Op::Always(iv, c) => window_fast(node, &done[c].events, done[c].pending, iv, Failure, &ctx),
-                    Op::EventuallyOf(iv, ref e) => {
-                        if !closing && e.eval(ctx.valuation) {
-                            node.q1.push_back(ctx.last());
-                        }
-                        window_fast(node, &[], ctx.next, iv, Success, &ctx)
+                Algorithm::Junction => junction(node, &prefix),
+                Algorithm::Immediate => immediate(node, &prefix),
+                Algorithm::Pointwise => pointwise(node, done, &prefix),
+                Algorithm::Fast => match node.operator {
+                    Operator::Eventually(interval, operand) => {
+                        window_fast(node, &done[operand].events, done[operand].pending, interval, Success, &prefix)
                     }
-                    Op::AlwaysOf(iv, ref e) => {
-                        if !closing && !e.eval(ctx.valuation) {
-                            node.q1.push_back(ctx.last());
-                        }
-                        window_fast(node, &[], ctx.next, iv, Failure, &ctx)
+                    Operator::Always(interval, operand) => {
+                        window_fast(node, &done[operand].events, done[operand].pending, interval, Failure, &prefix)
                     }
-                    Op::UntilOf(iv, ref l, ref r) => {
-                        let now = (!closing).then(|| (l.eval(ctx.valuation), r.eval(ctx.valuation)));
-                        until_fast(node, now, iv, &ctx)
+                    Operator::EventuallyOf(interval, ref expr) => {
+                        if !closing && expr.eval(prefix.valuation) {
+                            node.witnesses.push_back(prefix.last());
+                        }
+                        window_fast(node, &[], prefix.next, interval, Success, &prefix)
+                    }
+                    Operator::AlwaysOf(interval, ref expr) => {
+                        if !closing && !expr.eval(prefix.valuation) {
+                            node.witnesses.push_back(prefix.last());
+                        }
+                        window_fast(node, &[], prefix.next, interval, Failure, &prefix)
+                    }
+                    Operator::UntilOf(interval, ref phi, ref psi) => {
+                        let now = (!closing).then(|| (phi.eval(prefix.valuation), psi.eval(prefix.valuation)));
+                        until_fast(node, now, interval, &prefix)
                     }
                     _ => unreachable!("only temporal nodes are fast"),
                 },
-                Algo::General => general(node, done, &ctx),
+                Algorithm::General => general(node, done, &prefix),
             }
         }
     }

@@ -1,21 +1,31 @@
-//! The compiled formula: a post-order array of [`ENode`]s, each with its
-//! operator ([`Op`]) and the algorithm that evaluates it ([`Algo`]), and the
-//! per-position state the algorithms share.
+//! The compiled formula's nodes: each [`EvalNode`] has its operator
+//! ([`Operator`], whose operands are indices of earlier nodes), the
+//! algorithm that evaluates it ([`Algorithm`]), and the per-position state
+//! the algorithms share.
 
 use super::proposition::PropExpr;
 use super::ring::{Queue, Ring};
 use crate::formula::Interval;
 use crate::ternary::Ternary::{self, Running};
 
+/// What a node computes; `usize` operands are indices of earlier nodes.
 #[derive(Clone, Debug)]
-pub(super) enum Op {
+pub(super) enum Operator {
+    /// A maximal propositional subformula.
     Immediate(PropExpr),
+    /// `!phi`.
     Not(usize),
+    /// `phi && psi && …`.
     And(Vec<usize>),
+    /// `phi || psi || …`.
     Or(Vec<usize>),
+    /// `phi -> psi`.
     Implies(usize, usize),
+    /// `eventually[a, b] phi` over a temporal operand.
     Eventually(Interval, usize),
+    /// `always[a, b] phi` over a temporal operand.
     Always(Interval, usize),
+    /// `phi until[a, b] psi`, one operand at least temporal.
     Until(Interval, usize, usize),
     /// `eventually` over a propositional operand, evaluated in place.
     EventuallyOf(Interval, PropExpr),
@@ -26,38 +36,50 @@ pub(super) enum Op {
     /// A conjunction (`and`) or disjunction of `eventually[0, b]` /
     /// `always[0, b]` over propositional operands, evaluated in place.
     JunctionOf {
+        /// Conjunction (`true`) or disjunction.
         and: bool,
-        parts: Vec<Part>,
+        /// The windows.
+        operands: Vec<JunctionOperand>,
     },
 }
 
-/// One `eventually[0, b]` / `always[0, b]` operand of [`Op::JunctionOf`].
+/// One `eventually[0, b]` / `always[0, b]` operand of [`Operator::JunctionOf`].
 #[derive(Clone, Debug)]
-pub(super) struct Part {
-    pub(super) params: FromNow,
+pub(super) struct JunctionOperand {
+    /// The window.
+    pub(super) window: FromNow,
+    /// Its propositional operand.
     pub(super) expr: PropExpr,
     /// Every position of this operand below `pending` is decided.
     pub(super) pending: usize,
 }
 
+/// How a node is evaluated (the classes of the engine's module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Algo {
+pub(super) enum Algorithm {
+    /// [`Operator::Immediate`], on the new observation
+    /// ([`immediate`](super::pointwise::immediate)).
     Immediate,
+    /// `!`, `&&`, `||`, `->` driven by the operands' events
+    /// ([`pointwise`](super::pointwise::pointwise)).
     Pointwise,
-    /// Sliding window over an ordered child (eventually/always) or immediate
-    /// operands (until).
+    /// Sliding window over an ordered child (eventually/always,
+    /// [`window_fast`](super::window::window_fast)) or immediate operands
+    /// (until, [`until_fast`](super::until::until_fast)).
     Fast,
     /// `eventually[0, b]` / `always[0, b]` over a propositional operand
-    /// ([`window_from_now`]); its parameters are in [`FromNow`].
+    /// ([`window_from_now`](super::window::window_from_now)); its parameters
+    /// are in [`FromNow`].
     FromNow,
-    /// [`Op::JunctionOf`].
+    /// [`Operator::JunctionOf`] ([`junction`](super::junction::junction)).
     Junction,
-    /// Re-evaluation from the definition.
+    /// Re-evaluation from the definition
+    /// ([`general`](super::general::general)).
     General,
 }
 
-/// Parameters of [`Algo::FromNow`], kept out of `Op` so that the hot loop
-/// reads them without matching.
+/// Parameters of [`Algorithm::FromNow`], kept out of [`Operator`] so that the
+/// hot loop reads them without matching.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct FromNow {
     /// The operand when it is a single proposition.
@@ -68,63 +90,74 @@ pub(super) struct FromNow {
     pub(super) hit: Ternary,
 }
 
+/// One node of the compiled formula and its evaluation state.
 #[derive(Clone, Debug)]
-pub(super) struct ENode {
-    pub(super) op: Op,
+pub(super) struct EvalNode {
+    /// What it computes.
+    pub(super) operator: Operator,
+    /// The window of [`Algorithm::FromNow`] (unused otherwise).
     pub(super) from_now: FromNow,
-    pub(super) algo: Algo,
+    /// How it is evaluated.
+    pub(super) algorithm: Algorithm,
+    /// Its positions are decided in position order.
     pub(super) ordered: bool,
+    /// Single mode: only the start position is evaluated.
     pub(super) single: bool,
-    /// Whether `vals` is kept (someone reads this node's values by position).
-    pub(super) keeps_vals: bool,
+    /// Whether `values` is kept (someone reads this node's values by position).
+    pub(super) keeps_values: bool,
     /// Whether `events` is kept (a parent, or the in-order drain of an
     /// ordered signal root, reads them).
     pub(super) emits: bool,
-    /// Values by position (full mode, when `keeps_vals`).
-    pub(super) vals: Ring<Ternary>,
+    /// Values by position (full mode, when `keeps_values`).
+    pub(super) values: Ring<Ternary>,
     /// The value at `start` (single mode).
-    pub(super) single_val: Ternary,
+    pub(super) start_value: Ternary,
     /// Positions decided during the current step, with their values.
     pub(super) events: Vec<(usize, Ternary)>,
     /// Every position below this one is decided.
     pub(super) pending: usize,
     /// Eventually/always over an ordered operand: the first position of the
     /// window of `pending` (not before it; advanced lazily).
-    pub(super) lo: usize,
+    pub(super) window_start: usize,
     /// Witness positions (eventually: child successes; always: child
-    /// failures; until: right-operand successes).
-    pub(super) q1: Queue,
-    /// Until: left-operand failures.
-    pub(super) q2: Queue,
+    /// failures; until: successes of `psi`).
+    pub(super) witnesses: Queue,
+    /// Until: the positions where `phi` fails.
+    pub(super) phi_failures: Queue,
     /// Conjunction, disjunction, implication: children agreeing on the
     /// non-absorbing value, by position (full mode) …
     pub(super) counts: Ring<u32>,
     /// … and at `start` (single mode).
-    pub(super) single_count: u32,
+    pub(super) start_count: u32,
 }
 
-impl ENode {
+impl EvalNode {
+    /// The current value at position `l` (`start`: the engine's start
+    /// position, the only one of a single node).
     #[inline]
     pub(super) fn value_at(&self, l: usize, start: usize) -> Ternary {
-        if self.single { if l == start { self.single_val } else { Running } } else { self.vals.get(l) }
+        if self.single { if l == start { self.start_value } else { Running } } else { self.values.get(l) }
     }
 
+    /// Decides position `l` with `value`: stores it where it is read and
+    /// records the event.
     #[inline(always)]
-    pub(super) fn set(&mut self, l: usize, v: Ternary) {
+    pub(super) fn set(&mut self, l: usize, value: Ternary) {
         if self.single {
-            self.single_val = v;
-        } else if self.keeps_vals {
-            self.vals.set(l, v);
+            self.start_value = value;
+        } else if self.keeps_values {
+            self.values.set(l, value);
         }
         if self.emits {
-            self.events.push((l, v));
+            self.events.push((l, value));
         }
     }
 
+    /// Marks the new position `k` undecided.
     #[inline]
     pub(super) fn open_position(&mut self, k: usize) {
-        if self.keeps_vals && !self.single {
-            self.vals.set(k, Running);
+        if self.keeps_values && !self.single {
+            self.values.set(k, Running);
         }
     }
 
@@ -132,13 +165,13 @@ impl ENode {
     /// observed).
     pub(super) fn advance_pending(&mut self, next: usize) {
         if self.single {
-            if self.single_val != Running {
+            if self.start_value != Running {
                 self.pending = next;
             }
             return;
         }
-        if self.keeps_vals {
-            while self.pending < next && self.vals.get(self.pending) != Running {
+        if self.keeps_values {
+            while self.pending < next && self.values.get(self.pending) != Running {
                 self.pending += 1;
             }
         } else if self.ordered {

@@ -2,88 +2,89 @@
 //! observation ([`immediate`]), and `!`, `&&`, `||`, `->` above temporal
 //! operators, driven by their operands' events ([`pointwise`]).
 
-use super::Ctx;
-use super::node::{ENode, Op};
+use super::Prefix;
+use super::node::{EvalNode, Operator};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 
 /// A propositional subformula: decided at every new position.
 #[inline]
-pub(super) fn immediate(node: &mut ENode, ctx: &Ctx<'_>) {
-    let k = ctx.last();
-    if ctx.closing || (node.single && k != ctx.start) {
+pub(super) fn immediate(node: &mut EvalNode, prefix: &Prefix<'_>) {
+    let k = prefix.last();
+    if prefix.closing || (node.single && k != prefix.start) {
         return;
     }
-    let Op::Immediate(e) = &node.op else { unreachable!() };
-    let v = Ternary::from_bool(e.eval(ctx.valuation));
-    node.set(k, v);
-    node.pending = ctx.next;
+    let Operator::Immediate(expr) = &node.operator else { unreachable!("an immediate node") };
+    let value = Ternary::from_bool(expr.eval(prefix.valuation));
+    node.set(k, value);
+    node.pending = prefix.next;
 }
 
 /// Pointwise operators, driven by their children's events: every child
 /// decides each position once, so a conjunction is `Failure` at the first
 /// failing child and `Success` when the count of succeeding children reaches
 /// their number (dually for disjunction and implication). O(1) per event.
-pub(super) fn pointwise(node: &mut ENode, done: &[ENode], ctx: &Ctx<'_>) {
-    let k = ctx.last();
-    let new = !ctx.closing && (!node.single || k == ctx.start);
-    if new {
+pub(super) fn pointwise(node: &mut EvalNode, done: &[EvalNode], prefix: &Prefix<'_>) {
+    let k = prefix.last();
+    // Whether the new position `k` is one this node evaluates.
+    let evaluates_k = !prefix.closing && (!node.single || k == prefix.start);
+    if evaluates_k {
         node.open_position(k);
         if node.single {
-            node.single_count = 0;
-        } else if matches!(node.op, Op::And(_) | Op::Or(_) | Op::Implies(..)) {
+            node.start_count = 0;
+        } else if matches!(node.operator, Operator::And(_) | Operator::Or(_) | Operator::Implies(..)) {
             node.counts.set(k, 0);
         }
     }
-    match node.op {
-        Op::Not(c) => {
-            for &(l, v) in &done[c].events {
-                node.set(l, !v);
+    match node.operator {
+        Operator::Not(operand) => {
+            for &(l, value) in &done[operand].events {
+                node.set(l, !value);
             }
         }
-        Op::And(ref cs) | Op::Or(ref cs) => {
+        Operator::And(ref operands) | Operator::Or(ref operands) => {
             let (absorbing, other) =
-                if matches!(node.op, Op::And(_)) { (Failure, Success) } else { (Success, Failure) };
-            let n = cs.len() as u32;
-            if n == 0 {
-                if new {
+                if matches!(node.operator, Operator::And(_)) { (Failure, Success) } else { (Success, Failure) };
+            let all = operands.len() as u32;
+            if all == 0 {
+                if evaluates_k {
                     node.set(k, other);
                 }
             } else {
-                // Borrow the operand list out of `op` while `node` is updated.
-                let cs = match &mut node.op {
-                    Op::And(cs) | Op::Or(cs) => std::mem::take(cs),
-                    _ => unreachable!(),
+                // Borrow the operand list out of `operator` while `node` is updated.
+                let operands = match &mut node.operator {
+                    Operator::And(operands) | Operator::Or(operands) => std::mem::take(operands),
+                    _ => unreachable!("a conjunction or disjunction"),
                 };
-                for &c in &cs {
-                    for &(l, v) in &done[c].events {
-                        count_event(node, l, v == absorbing, absorbing, other, n);
+                for &operand in &operands {
+                    for &(l, value) in &done[operand].events {
+                        count_event(node, l, value == absorbing, absorbing, other, all);
                     }
                 }
-                if let Op::And(slot) | Op::Or(slot) = &mut node.op {
-                    *slot = cs;
+                if let Operator::And(slot) | Operator::Or(slot) = &mut node.operator {
+                    *slot = operands;
                 }
             }
         }
-        Op::Implies(a, b) => {
-            // a -> b is !a || b.
-            for &(l, v) in &done[a].events {
-                count_event(node, l, v == Failure, Success, Failure, 2);
+        Operator::Implies(phi, psi) => {
+            // phi -> psi is !phi || psi.
+            for &(l, value) in &done[phi].events {
+                count_event(node, l, value == Failure, Success, Failure, 2);
             }
-            for &(l, v) in &done[b].events {
-                count_event(node, l, v == Success, Success, Failure, 2);
+            for &(l, value) in &done[psi].events {
+                count_event(node, l, value == Success, Success, Failure, 2);
             }
         }
         _ => unreachable!("not a pointwise operator"),
     }
-    node.advance_pending(ctx.next);
+    node.advance_pending(prefix.next);
 }
 
 /// One child decided position `l`: `absorbs` if its value decides the
 /// operator (`absorbing`); otherwise it counts towards `other`, reached when
-/// all `n` children agree.
+/// `all` children agree.
 #[inline(always)]
-fn count_event(node: &mut ENode, l: usize, absorbs: bool, absorbing: Ternary, other: Ternary, n: u32) {
-    let decided = if node.single { node.single_val != Running } else { node.vals.get(l) != Running };
+fn count_event(node: &mut EvalNode, l: usize, absorbs: bool, absorbing: Ternary, other: Ternary, all: u32) {
+    let decided = if node.single { node.start_value != Running } else { node.values.get(l) != Running };
     if decided {
         return;
     }
@@ -91,15 +92,15 @@ fn count_event(node: &mut ENode, l: usize, absorbs: bool, absorbing: Ternary, ot
         node.set(l, absorbing);
         return;
     }
-    let c = if node.single {
-        node.single_count += 1;
-        node.single_count
+    let agreeing = if node.single {
+        node.start_count += 1;
+        node.start_count
     } else {
-        let c = node.counts.get(l) + 1;
-        node.counts.set(l, c);
-        c
+        let agreeing = node.counts.get(l) + 1;
+        node.counts.set(l, agreeing);
+        agreeing
     };
-    if c == n {
+    if agreeing == all {
         node.set(l, other);
     }
 }

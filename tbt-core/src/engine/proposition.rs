@@ -32,7 +32,7 @@ impl PropExpr {
             Formula::Not(g) => PropExpr::Not(Box::new(compile(g))),
             Formula::And(gs) => PropExpr::And(gs.iter().map(compile).collect()),
             Formula::Or(gs) => PropExpr::Or(gs.iter().map(compile).collect()),
-            Formula::Implies(a, b) => PropExpr::Implies(Box::new(compile(a)), Box::new(compile(b))),
+            Formula::Implies(phi, psi) => PropExpr::Implies(Box::new(compile(phi)), Box::new(compile(psi))),
             _ => unreachable!("only propositional formulas are compiled to PropExpr"),
         }
     }
@@ -42,20 +42,20 @@ impl PropExpr {
     /// expressions recurse in `eval_compound`.
     #[inline(always)]
     pub(super) fn eval(&self, valuation: &[bool]) -> bool {
-        if let PropExpr::Prop(p) = self {
-            return valuation[*p];
+        if let PropExpr::Prop(prop) = self {
+            return valuation[*prop];
         }
         self.eval_compound(valuation)
     }
 
     fn eval_compound(&self, valuation: &[bool]) -> bool {
         match self {
-            PropExpr::Prop(p) => valuation[*p],
-            PropExpr::Const(b) => *b,
-            PropExpr::Not(e) => !e.eval(valuation),
-            PropExpr::And(es) => es.iter().all(|e| e.eval(valuation)),
-            PropExpr::Or(es) => es.iter().any(|e| e.eval(valuation)),
-            PropExpr::Implies(a, b) => !a.eval(valuation) || b.eval(valuation),
+            PropExpr::Prop(prop) => valuation[*prop],
+            PropExpr::Const(value) => *value,
+            PropExpr::Not(operand) => !operand.eval(valuation),
+            PropExpr::And(operands) => operands.iter().all(|operand| operand.eval(valuation)),
+            PropExpr::Or(operands) => operands.iter().any(|operand| operand.eval(valuation)),
+            PropExpr::Implies(phi, psi) => !phi.eval(valuation) || psi.eval(valuation),
         }
     }
 }

@@ -1,8 +1,8 @@
 //! `until` over propositional operands, in amortized O(1) per observation
 //! with two queues of witness positions ([`until_fast`]).
 
-use super::Ctx;
-use super::node::ENode;
+use super::Prefix;
+use super::node::EvalNode;
 use crate::formula::Interval;
 use crate::ternary::Ternary::{Failure, Success};
 use crate::time::{diff_ge, diff_le, diff_lt};
@@ -12,39 +12,39 @@ use crate::time::{diff_ge, diff_le, diff_lt};
 /// `psi` in its window not after the first failure of `phi` from `i` on, and
 /// fails at that failure or when the window closes.
 #[inline]
-pub(super) fn until_fast(node: &mut ENode, now: Option<(bool, bool)>, iv: Interval, ctx: &Ctx<'_>) {
-    let (a, b) = (iv.lo(), iv.hi());
-    let k = ctx.last();
+pub(super) fn until_fast(node: &mut EvalNode, now: Option<(bool, bool)>, interval: Interval, prefix: &Prefix<'_>) {
+    let (a, b) = (interval.lo(), interval.hi());
+    let k = prefix.last();
     if let Some((phi, psi)) = now {
         node.open_position(k);
         if psi {
-            node.q1.push_back(k);
+            node.witnesses.push_back(k);
         }
         if !phi {
-            node.q2.push_back(k);
+            node.phi_failures.push_back(k);
         }
     }
-    let tk = ctx.t(k);
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+    let t_k = prefix.time(k);
+    let end = prefix.end(node.single);
     while node.pending < end {
         let i = node.pending;
-        let ti = ctx.t(i);
-        while node.q2.front().is_some_and(|m| m < i) {
-            node.q2.pop_front();
+        let t_i = prefix.time(i);
+        while node.phi_failures.front().is_some_and(|failure| failure < i) {
+            node.phi_failures.pop_front();
         }
-        while let Some(l) = node.q1.front() {
-            if l < i || (a > 0.0 && diff_lt(ctx.t(l), ti, a)) {
-                node.q1.pop_front();
+        while let Some(l) = node.witnesses.front() {
+            if l < i || (a > 0.0 && diff_lt(prefix.time(l), t_i, a)) {
+                node.witnesses.pop_front();
             } else {
                 break;
             }
         }
-        let fail = node.q2.front();
-        let witness = node.q1.front().filter(|&l| diff_le(ctx.t(l), ti, b));
-        let decided = match (witness, fail) {
-            (Some(w), f) if f.is_none_or(|f| w <= f) => Success,
+        let first_failure = node.phi_failures.front();
+        let witness = node.witnesses.front().filter(|&l| diff_le(prefix.time(l), t_i, b));
+        let decided = match (witness, first_failure) {
+            (Some(witness), failure) if failure.is_none_or(|failure| witness <= failure) => Success,
             (_, Some(_)) => Failure,
-            _ if ctx.closing || diff_ge(tk, ti, b) => Failure,
+            _ if prefix.closing || diff_ge(t_k, t_i, b) => Failure,
             _ => break,
         };
         node.set(i, decided);

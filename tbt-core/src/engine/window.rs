@@ -5,8 +5,8 @@
 
 use std::cmp::Ordering;
 
-use super::Ctx;
-use super::node::ENode;
+use super::Prefix;
+use super::node::EvalNode;
 use crate::formula::Interval;
 use crate::ternary::Ternary;
 use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
@@ -19,53 +19,53 @@ use crate::time::{cmp_diff, diff_ge, diff_gt, diff_le, diff_lt};
 /// passes no events.
 #[inline(always)]
 pub(super) fn window_fast(
-    node: &mut ENode,
+    node: &mut EvalNode,
     child_events: &[(usize, Ternary)],
     frontier: usize,
-    iv: Interval,
+    interval: Interval,
     hit: Ternary,
-    ctx: &Ctx<'_>,
+    prefix: &Prefix<'_>,
 ) {
-    let (a, b) = (iv.lo(), iv.hi());
-    let k = ctx.last();
-    if !ctx.closing {
+    let (a, b) = (interval.lo(), interval.hi());
+    let k = prefix.last();
+    if !prefix.closing {
         node.open_position(k);
     }
-    for &(l, v) in child_events {
-        if v == hit {
-            node.q1.push_back(l);
+    for &(l, value) in child_events {
+        if value == hit {
+            node.witnesses.push_back(l);
         }
     }
-    let tk = ctx.t(k);
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+    let t_k = prefix.time(k);
+    let end = prefix.end(node.single);
     while node.pending < end {
         let i = node.pending;
-        let ti = ctx.t(i);
+        let t_i = prefix.time(i);
         // Drop witnesses before the window (they are before every later
         // window too). With a = 0 the window starts at i itself.
-        while let Some(l) = node.q1.front() {
-            if l < i || (a > 0.0 && diff_lt(ctx.t(l), ti, a)) {
-                node.q1.pop_front();
+        while let Some(l) = node.witnesses.front() {
+            if l < i || (a > 0.0 && diff_lt(prefix.time(l), t_i, a)) {
+                node.witnesses.pop_front();
             } else {
                 break;
             }
         }
-        let decided = match node.q1.front() {
-            Some(l) if diff_le(ctx.t(l), ti, b) => hit,
-            _ if ctx.closing || diff_ge(tk, ti, b) => {
+        let decided = match node.witnesses.front() {
+            Some(l) if diff_le(prefix.time(l), t_i, b) => hit,
+            _ if prefix.closing || diff_ge(t_k, t_i, b) => {
                 // Closed: decided once no child position of the window is
                 // undecided. The child's undecided positions are `frontier..`
-                // (it is ordered); the window starts at `lo`.
+                // (it is ordered); the window starts at `window_start`.
                 if a > 0.0 {
-                    node.lo = node.lo.max(i);
-                    while node.lo < ctx.next && diff_lt(ctx.t(node.lo), ti, a) {
-                        node.lo += 1;
+                    node.window_start = node.window_start.max(i);
+                    while node.window_start < prefix.next && diff_lt(prefix.time(node.window_start), t_i, a) {
+                        node.window_start += 1;
                     }
                 } else {
-                    node.lo = i;
+                    node.window_start = i;
                 }
-                let first_open = frontier.max(node.lo);
-                if first_open >= ctx.next || diff_gt(ctx.t(first_open), ti, b) {
+                let first_open = frontier.max(node.window_start);
+                if first_open >= prefix.next || diff_gt(prefix.time(first_open), t_i, b) {
                     !hit
                 } else {
                     break;
@@ -85,8 +85,8 @@ pub(super) fn window_fast(
 /// lies beyond (or on the edge of, without being a hit), then, if it is a hit,
 /// decides every position still open.
 #[inline(always)]
-pub(super) fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: Ternary, ctx: &Ctx<'_>) {
-    let end = if node.single { (ctx.start + 1).min(ctx.next) } else { ctx.next };
+pub(super) fn window_from_now(node: &mut EvalNode, now: Option<bool>, b: f64, hit: Ternary, prefix: &Prefix<'_>) {
+    let end = prefix.end(node.single);
     let Some(is_hit) = now else {
         // Closing: no hit in any open window.
         while node.pending < end {
@@ -95,12 +95,12 @@ pub(super) fn window_from_now(node: &mut ENode, now: Option<bool>, b: f64, hit: 
         }
         return;
     };
-    let k = ctx.last();
+    let k = prefix.last();
     node.open_position(k);
-    let tk = ctx.t(k);
+    let t_k = prefix.time(k);
     while node.pending < end {
         let i = node.pending;
-        match cmp_diff(tk, ctx.t(i), b) {
+        match cmp_diff(t_k, prefix.time(i), b) {
             Ordering::Greater => {}
             Ordering::Equal if !is_hit => {}
             _ => break,
