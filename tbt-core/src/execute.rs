@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use crate::monitor::Engine;
+use crate::engine::Engine;
 use crate::status::{NodeStatus, Verdict};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
 use crate::time::{diff_gt, diff_le};

@@ -71,6 +71,7 @@
 #![warn(missing_docs)]
 
 pub mod automata;
+mod engine;
 mod execute;
 pub mod formula;
 pub mod interchange;

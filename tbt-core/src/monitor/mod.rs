@@ -3,14 +3,13 @@
 //!
 //! Both see a trace one observation at a time, refuse bad time stamps without
 //! changing anything, and keep only the observations inside the horizon.
-//! Inside, `engine` evaluates formulas incrementally (its module docs explain
-//! the algorithms) and `executor` runs the tree greedily.
-
-mod engine;
+//! Inside, `crate::engine` evaluates formulas incrementally (its module docs
+//! explain the algorithms) and `crate::execute` runs the tree greedily.
 
 use std::fmt;
 use std::sync::Arc;
 
+use crate::engine::Engine;
 use crate::formula::Formula;
 pub use crate::props::BuildError;
 use crate::props::{BoundProps, Props};
@@ -21,7 +20,6 @@ use crate::tree::{NodeId, Tree};
 use crate::execute::Executor;
 pub use crate::status::{NodeStatus, Verdict};
 use crate::status::{Run, Snapshot};
-pub(crate) use engine::Engine;
 
 /// The online monitor of a tree over states of type `S`.
 ///
