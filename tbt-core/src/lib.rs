@@ -20,6 +20,7 @@
 //!   formula ([`SignalMonitor`]).
 //! * [`offline`]: the same semantics computed over a whole trace at once.
 //! * [`trace`]: observations and the errors of bad input.
+//! * [`csv`]: the CSV traces of `.tbt` specs, read as a stream of rows.
 //! * [`automata`]: networks of timed automata built from a tree, and their
 //!   simulation over a trace.
 //! * [`interchange`]: the JSON formats of trees, traces and results, and
@@ -65,6 +66,7 @@
 #![warn(missing_docs)]
 
 pub mod automata;
+pub mod csv;
 pub mod formula;
 pub mod interchange;
 pub mod monitor;
