@@ -140,3 +140,29 @@ fn spec_errors_have_file_line_column_and_caret() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A fresh directory for one test's files.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("tbt-monitor-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn spec_errors_look_the_same_in_monitor_and_export() {
+    let dir = scratch("shape");
+    let spec = dir.join("bad.tbt");
+    let trace = dir.join("t.csv");
+    std::fs::write(&spec, "spec S {\n    prop p = x;\n    eventually[5, 1] p;\n}\n").unwrap();
+    std::fs::write(&trace, "t,x\n0,1\n").unwrap();
+    let (code, out, monitor) = tbt(&["monitor", spec.to_str().unwrap(), trace.to_str().unwrap()]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    let (code, out, export) = tbt(&["export", spec.to_str().unwrap(), "--format", "uppaal"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert_eq!(monitor, export);
+    assert!(export.contains("interval is reversed: a > b"), "{export}");
+    assert!(export.contains("bad.tbt:3:15]"), "{export}");
+    assert!(export.contains(" 3 |     eventually[5, 1] p;"), "{export}");
+    assert!(export.contains("              ^^^^^^"), "{export}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,7 +4,8 @@
 //! JSON form of INTERCHANGE.md). The exported network is the tree's automata
 //! with a free environment (any valuation at any time), so that a model
 //! checker can ask whether the spec can succeed or fail at all. Errors go to
-//! standard error with the file they come from; the exit status is then 2.
+//! standard error with the file they come from (errors in a `.tbt` spec with
+//! line, column and a caret, as in `tbt monitor`); the exit status is then 2.
 
 use std::fs;
 use std::io::{self, Write};
@@ -12,6 +13,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use tbt_core::Tree;
+
+use super::error::Error;
 
 /// Arguments of `tbt export`.
 #[derive(clap::Args)]
@@ -62,24 +65,16 @@ enum Format {
 
 /// Runs `tbt export`.
 pub fn run(args: Args) -> ExitCode {
-    match export(&args) {
-        Ok(text) => match write_output(args.output.as_deref(), &text) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(msg) => fail(&msg),
-        },
-        Err(msg) => fail(&msg),
+    match export(&args).and_then(|text| write_output(args.output.as_deref(), &text)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => e.report(),
     }
 }
 
-fn fail(msg: &str) -> ExitCode {
-    eprintln!("tbt export: {msg}");
-    ExitCode::from(2)
-}
-
-/// The exported text, or the error message (with the file it concerns).
-fn export(args: &Args) -> Result<String, String> {
+/// The exported text, or the error (with the file it concerns).
+fn export(args: &Args) -> Result<String, Error> {
     let (tree, name, source) = read_tree(args)?;
-    let context = |e: tbt_uppaal::ExportError| format!("{}: {e}", source.display());
+    let context = |e: tbt_uppaal::ExportError| Error::Export { path: source.clone(), source: e };
     if args.format == Format::DotTree {
         return Ok(tbt_uppaal::dot::tree_to_dot(&tree));
     }
@@ -101,28 +96,17 @@ fn export(args: &Args) -> Result<String, String> {
 }
 
 /// The tree, a system name for it, and the file it came from.
-fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), String> {
+fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), Error> {
     if let Some(path) = &args.json {
-        let text = read(path)?;
-        let tree = tbt_core::interchange::parse_tree(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = Error::read(path)?;
+        let tree = tbt_core::interchange::parse_tree(&text)
+            .map_err(|e| Error::Json { path: path.clone(), source: Box::new(e) })?;
         return Ok((tree, system_name(file_stem(path)), path.clone()));
     }
-    let path = args.spec.as_ref().ok_or_else(|| "no spec given (SPEC.tbt or --json TREE.json)".to_string())?;
-    let text = read(path)?;
-    let (tree, name) = parse_spec(&text)
-        .map_err(|lines| lines.lines().map(|l| format!("{}:{l}", path.display())).collect::<Vec<_>>().join("\n"))?;
-    Ok((tree, system_name(&name), path.clone()))
-}
-
-/// Parses a `.tbt` file into its tree and spec name; the error is one
-/// `LINE:COLUMN: MESSAGE` per line.
-fn parse_spec(text: &str) -> Result<(Tree, String), String> {
-    let spec = tbt_core::syntax::parse_text(text).map_err(|d| d.to_string())?;
-    Ok((spec.tree().clone(), spec.name().to_string()))
-}
-
-fn read(path: &Path) -> Result<String, String> {
-    fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+    let path = args.spec.as_ref().ok_or(Error::NoInput)?;
+    let text = Error::read(path)?;
+    let spec = tbt_core::syntax::parse_text(&text).map_err(|d| Error::spec(path, &text, d))?;
+    Ok((spec.tree().clone(), system_name(spec.name()), path.clone()))
 }
 
 fn file_stem(path: &Path) -> &str {
@@ -141,14 +125,12 @@ fn system_name(name: &str) -> String {
     s
 }
 
-fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
+fn write_output(output: Option<&Path>, text: &str) -> Result<(), Error> {
     match output {
-        Some(path) => fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display())),
+        Some(path) => fs::write(path, text).map_err(|source| Error::Write { what: path.display().to_string(), source }),
         None => {
             let mut out = io::stdout().lock();
-            out.write_all(text.as_bytes())
-                .and_then(|()| out.flush())
-                .map_err(|e| format!("cannot write the output: {e}"))
+            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(Error::output)
         }
     }
 }
@@ -198,7 +180,7 @@ mod tests {
     #[test]
     fn a_bound_off_the_time_unit_is_an_error_naming_it() {
         let p = temp("reach2.tbt", SPEC);
-        let e = export(&args(Some(&p), None, Format::Uppaal, Some(1.0))).unwrap_err();
+        let e = export(&args(Some(&p), None, Format::Uppaal, Some(1.0))).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}: ", p.display())), "{e}");
         assert!(e.contains("2.5") && e.contains("time unit 1"), "{e}");
     }
@@ -206,16 +188,18 @@ mod tests {
     #[test]
     fn parse_errors_name_the_file_and_position() {
         let p = temp("bad.tbt", "spec S { prop p = x; eventually[5, 1] p; }");
-        let e = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap_err();
+        let e = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}:1:", p.display())) && e.contains(": interval is reversed"), "{e}");
         let missing = Path::new("/nonexistent/spec.tbt");
-        assert!(export(&args(Some(missing), None, Format::Uppaal, None)).unwrap_err().contains("cannot read"));
+        assert!(
+            export(&args(Some(missing), None, Format::Uppaal, None)).unwrap_err().to_string().contains("cannot read")
+        );
     }
 
     #[test]
     fn trees_outside_the_fragment_still_draw() {
         let p = temp("fg.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0.5, 1] p; }");
-        let e = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err();
+        let e = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err().to_string();
         assert!(e.contains("eventually[0, 5] always[0.5, 1] p"), "{e}");
         let dot = export(&args(Some(&p), None, Format::DotTree, None)).unwrap();
         assert!(dot.contains("eventually[0, 5] always[0.5, 1] p"), "{dot}");
@@ -232,7 +216,7 @@ mod tests {
         assert!(tck.contains("system:two_step\n"), "{tck}");
         assert!(tck.contains("location:both:success{labels:success}"), "{tck}");
         let bad = temp("bad.json", r#"{"seq": []}"#);
-        let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err();
+        let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}: ", bad.display())), "{e}");
     }
 

@@ -6,13 +6,15 @@
 //! line, column and a caret under the offending text; every error in the input
 //! gives exit status 2.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use tbt_core::interchange::Snapshot;
-use tbt_core::syntax::{Diagnostics, TextSpec, parse_text};
+use tbt_core::syntax::{TextSpec, parse_text};
 use tbt_core::{Monitor, NodeId, NodeStatus, Tree};
+
+use super::error::render_spec_errors;
 
 /// Arguments of `tbt monitor`.
 #[derive(clap::Args)]
@@ -50,10 +52,10 @@ fn read(path: &Path) -> Result<String, String> {
 
 fn monitor(args: &Args) -> Result<(), String> {
     let spec_src = read(&args.spec)?;
-    let spec = parse_text(&spec_src).map_err(|d| render(&args.spec, &spec_src, &d))?;
+    let spec = parse_text(&spec_src).map_err(|d| render_spec_errors(&args.spec, &spec_src, &d))?;
     let trace_src = read(&args.trace)?;
     let trace = Csv::parse(&trace_src).map_err(|e| format!("error: {}:{e}", args.trace.display()))?;
-    let props = spec.bind(&trace.signals).map_err(|d| render(&args.spec, &spec_src, &d))?;
+    let props = spec.bind(&trace.signals).map_err(|d| render_spec_errors(&args.spec, &spec_src, &d))?;
     let mut m = Monitor::new(spec.tree().clone(), props).map_err(|e| format!("error: {e}"))?;
 
     let stdout = std::io::stdout();
@@ -103,27 +105,6 @@ struct FinalLine<'a> {
     last: &'a Snapshot,
     #[serde(skip_serializing_if = "Option::is_none")]
     finish: Option<&'a Snapshot>,
-}
-
-/// Renders the errors of a spec with miette: file, line, column, and a caret
-/// under the offending text.
-pub(crate) fn render(path: &Path, src: &str, diags: &Diagnostics) -> String {
-    use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report};
-    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
-    let theme = if color { GraphicalTheme::ascii() } else { GraphicalTheme::none() };
-    let handler = GraphicalReportHandler::new_themed(theme).with_links(false);
-    let name = path.display().to_string();
-    let mut out = String::new();
-    for d in diags.iter() {
-        let l = &d.location;
-        let diag = MietteDiagnostic::new(d.message.clone()).with_label(LabeledSpan::underline(l.range.clone()));
-        let report = Report::new(diag).with_source_code(NamedSource::new(name.clone(), src.to_string()));
-        let _ = handler.render_report(&mut out, report.as_ref());
-        if !out.ends_with('\n') {
-            out.push('\n');
-        }
-    }
-    out
 }
 
 /// The human timeline: after each observation, the root's verdict and the
