@@ -149,6 +149,117 @@ fn scratch(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
+fn standard_input_is_read_row_by_row_while_the_pipe_stays_open() {
+    use std::io::{BufRead, BufReader, Write};
+    use std::process::Stdio;
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    let dir = scratch("stdin");
+    let spec = dir.join("s.tbt");
+    std::fs::write(&spec, "spec S { prop p = x > 0; g: eventually[0, 10] p; }").unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tbt"))
+        .args(["monitor", spec.to_str().unwrap(), "-", "--json"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    // Lines of standard output arrive through a channel, so that a monitor
+    // that waits for more input before writing fails the test instead of
+    // hanging it.
+    let (send, lines) = mpsc::channel();
+    let stdout = BufReader::new(child.stdout.take().unwrap());
+    let reading = std::thread::spawn(move || {
+        for line in stdout.lines() {
+            if send.send(line.unwrap()).is_err() {
+                break;
+            }
+        }
+    });
+    let next = || {
+        let line = lines.recv_timeout(Duration::from_secs(60)).expect("the row's verdict while the pipe is open");
+        serde_json::from_str::<Value>(&line).unwrap()
+    };
+    stdin.write_all(b"t,x\n").unwrap();
+    stdin.flush().unwrap();
+    for (k, x) in [0, 0, 0].iter().enumerate() {
+        writeln!(stdin, "{k},{x}").unwrap();
+        stdin.flush().unwrap();
+        assert_eq!(next(), json!({"k": k, "t": k as f64, "verdict": "R", "decided_at": null}));
+    }
+    stdin.write_all(b"3,1\n").unwrap();
+    stdin.flush().unwrap();
+    assert_eq!(next(), json!({"k": 3, "t": 3.0, "verdict": "S", "decided_at": 3}));
+    drop(stdin);
+    assert_eq!(next()["final"]["verdict"], "S");
+    assert!(child.wait().unwrap().success());
+    reading.join().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_rows_are_errors_with_line_and_column() {
+    let dir = scratch("rows");
+    let spec = dir.join("s.tbt");
+    let trace = dir.join("t.csv");
+    std::fs::write(&spec, "spec S { prop p = x > 0 && ok; p; }").unwrap();
+    let cases = [
+        ("t,x,ok\n0,1,true\n1,NaN,true\n", "t.csv:3:3: column `x`: `NaN` is not a finite number"),
+        ("t,x,ok\n0, inf,true\n", "t.csv:2:4: column `x`: `inf` is not a finite number"),
+        ("t,x,ok\n0,1,true\n1,2\n", "t.csv:3:4: expected 3 fields (as in the header), found 2"),
+        ("t,x,ok\n0,1,true,4\n", "t.csv:2:10: expected 3 fields (as in the header), found 4"),
+        ("t,x,ok\n0,1,yes\n", "t.csv:2:5: column `ok`: expected a number or `true`/`false`, found `yes`"),
+        ("t,x,ok\nnow,1,true\n", "t.csv:2:1: column `t`: expected a time stamp (a number), found `now`"),
+        ("x,t\n", "t.csv:1:1: the first column must be `t`, found `x`"),
+    ];
+    for (json, args) in [(true, vec!["--json"]), (false, vec![])] {
+        for (text, message) in cases {
+            std::fs::write(&trace, text).unwrap();
+            let mut all = vec!["monitor", spec.to_str().unwrap(), trace.to_str().unwrap()];
+            all.extend(&args);
+            let (code, out, err) = tbt(&all);
+            assert_eq!(code, 2, "{text:?}: {out}{err}");
+            assert_eq!(err, format!("error: {}/{message}\n", dir.display()), "{text:?}");
+            // The rows before the bad one have been reported.
+            let good = text.lines().count().saturating_sub(2);
+            if json {
+                assert_eq!(out.lines().count(), good, "{text:?}: {out}");
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_timeline_shows_only_changes() {
+    let dir = scratch("timeline");
+    let spec = dir.join("s.tbt");
+    let trace = dir.join("t.csv");
+    // A sequence with two leaves: `hold` runs from 0 and succeeds when its
+    // window closes at 50, `reach` starts then and succeeds when x > 5.
+    std::fs::write(
+        &spec,
+        "spec S { prop p = x > 0; prop q = x > 5; sequence { hold: always[0, 50] p; reach: eventually[0, 80] q; } }",
+    )
+    .unwrap();
+    let mut text = String::from("t,x\n");
+    for k in 0..100 {
+        text.push_str(&format!("{k},{}\n", if k == 70 { 9 } else { 1 }));
+    }
+    std::fs::write(&trace, &text).unwrap();
+    let (code, out, err) = tbt(&["monitor", spec.to_str().unwrap(), trace.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let steps: Vec<&str> = out.lines().filter(|l| l.starts_with("k=")).collect();
+    assert_eq!(steps, ["k=0 t=0: Running", "k=50 t=50: Running", "k=70 t=70: Success at 70"], "{out}");
+    assert!(out.contains("\n    #1 hold: Success (started 0, decided 50)\n"), "{out}");
+    assert!(out.contains("\n    #2 reach: Success (started 50, decided 70)\n"), "{out}");
+    assert!(out.ends_with("100 observations read, 3 with a change\nfinal: Success at 70\n"), "{out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn spec_errors_look_the_same_in_monitor_and_export() {
     let dir = scratch("shape");
     let spec = dir.join("bad.tbt");

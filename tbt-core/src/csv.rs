@@ -233,6 +233,13 @@ impl<R: BufRead> Reader<R> {
         self.line
     }
 
+    /// The source, e.g. to see what it holds in its buffer: a
+    /// [`std::io::BufReader`] whose buffer holds no line break will wait for
+    /// input at the next row.
+    pub fn get_ref(&self) -> &R {
+        &self.source
+    }
+
     /// Reads the next row into `row` (reusing its allocation): `Ok(true)` for
     /// a row, `Ok(false)` at the end of the input.
     ///
@@ -251,9 +258,10 @@ impl<R: BufRead> Reader<R> {
         let mut count = 0;
         for (column, field) in fields(text) {
             if count == 0 {
-                row.t = match field {
-                    "true" | "false" => Err(CsvErrorKind::NotATime { found: field.to_string() }),
-                    _ => value(field, "t"),
+                row.t = match value(field, "t") {
+                    Ok(t) if field != "true" && field != "false" => Ok(t),
+                    Err(kind @ CsvErrorKind::NotFinite { .. }) => Err(kind),
+                    _ => Err(CsvErrorKind::NotATime { found: field.to_string() }),
                 }
                 .map_err(|kind| error(column, kind))?;
             } else if count < expected {
@@ -379,6 +387,7 @@ mod tests {
         assert_eq!(error("t,x\n0,1e400\n"), "2:3: column `x`: `1e400` is not a finite number");
         assert_eq!(error("t,x\ninf,1\n"), "2:1: column `t`: `inf` is not a finite number");
         assert_eq!(error("t,x\ntrue,1\n"), "2:1: column `t`: expected a time stamp (a number), found `true`");
+        assert_eq!(error("t,x\n 1s,1\n"), "2:2: column `t`: expected a time stamp (a number), found `1s`");
         assert_eq!(error("t,x\n0\n"), "2:2: expected 2 fields (as in the header), found 1");
         assert_eq!(error("t,x\n0,1,2,3\n"), "2:5: expected 2 fields (as in the header), found 4");
         assert_eq!(error("t,x\n0,\n"), "2:3: column `x`: expected a number or `true`/`false`, found ``");

@@ -12,8 +12,9 @@ use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use tbt_core::JsonError;
+use tbt_core::csv::CsvError;
 use tbt_core::syntax::Diagnostics;
+use tbt_core::{BuildError, JsonError, ObservationError};
 
 /// An error that stops a subcommand.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +48,24 @@ pub enum Error {
         /// The errors, in source order.
         diagnostics: Diagnostics,
     },
+    /// A CSV trace that cannot be read.
+    #[error("{name}:{source}")]
+    Trace {
+        /// The trace's name (its path, or `<stdin>`).
+        name: String,
+        /// What is wrong, with line and column.
+        source: CsvError,
+    },
+    /// A row of a trace that the monitor refuses (time stamps not increasing).
+    #[error("{name}:{line}: {source}")]
+    Observation {
+        /// The trace's name (its path, or `<stdin>`).
+        name: String,
+        /// The row's line.
+        line: usize,
+        /// What is wrong.
+        source: ObservationError,
+    },
     /// A JSON tree that is not valid.
     #[error("{}: {source}", path.display())]
     Json {
@@ -62,6 +81,14 @@ pub enum Error {
         path: PathBuf,
         /// Why.
         source: tbt_uppaal::ExportError,
+    },
+    /// A tree the monitor cannot be built for.
+    #[error("{}: {source}", path.display())]
+    Build {
+        /// The spec's file.
+        path: PathBuf,
+        /// Why.
+        source: BuildError,
     },
 }
 

@@ -1,27 +1,39 @@
 //! `tbt monitor SPEC.tbt TRACE.csv [--json] [--finish]`: a `.tbt` spec over a
 //! CSV trace (INTERCHANGE.md).
 //!
-//! The trace's header is `t,SIGNAL,…`; each row is one observation, its
-//! values numbers or `true`/`false`. Errors in the spec are printed with file,
-//! line, column and a caret under the offending text; every error in the input
-//! gives exit status 2.
+//! The trace is read as a stream ([`tbt_core::csv::Reader`]): one row at a
+//! time, from a file or, for `-`, from standard input, so memory does not grow
+//! with the trace's length. Each row's output is written as soon as the row
+//! has been monitored and flushed whenever the next row has not arrived yet,
+//! so `tail -f run.csv | tbt monitor spec.tbt - --json` shows each verdict as
+//! its row comes in. Errors in the spec are printed with file, line, column
+//! and a caret under the offending text; errors in the trace with file, line
+//! and column; every error gives exit status 2 (the rows before a bad row
+//! have been reported).
+//!
+//! The human timeline prints a line only at an observation that changed
+//! something (the root's verdict or a node's status), and ends with the
+//! number of observations read.
 
-use std::io::Write;
+use std::fs::File;
+use std::io::{self, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use tbt_core::csv::{Reader, Row};
 use tbt_core::interchange::Snapshot;
 use tbt_core::syntax::{TextSpec, parse_text};
-use tbt_core::{Monitor, NodeId, NodeStatus, Tree};
+use tbt_core::{Monitor, NodeId, NodeStatus, Tree, Verdict};
 
-use super::error::render_spec_errors;
+use super::error::Error;
 
 /// Arguments of `tbt monitor`.
 #[derive(clap::Args)]
 pub struct Args {
     /// The spec: a `.tbt` file holding one `spec NAME { … }`.
     pub spec: PathBuf,
-    /// The trace: CSV with the header `t,SIGNAL,…`, values numbers or `true`/`false`.
+    /// The trace: CSV with the header `t,SIGNAL,…`, values numbers or `true`/`false`;
+    /// `-` reads standard input.
     pub trace: PathBuf,
     /// Print JSON lines (one per observation, then the final state) instead of a timeline.
     #[arg(long)]
@@ -35,60 +47,79 @@ pub struct Args {
 pub fn run(args: Args) -> ExitCode {
     match monitor(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            let mut err = std::io::stderr().lock();
-            let _ = err.write_all(msg.as_bytes());
-            if !msg.ends_with('\n') {
-                let _ = err.write_all(b"\n");
-            }
-            ExitCode::from(2)
-        }
+        // The reader of the output has gone (`| head`): nothing more to say.
+        Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => e.report(),
     }
 }
 
-fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("error: cannot read {}: {e}", path.display()))
-}
+/// The input buffer: large enough that a file is read in few system calls.
+const INPUT_BUFFER: usize = 64 << 10;
 
-fn monitor(args: &Args) -> Result<(), String> {
-    let spec_src = read(&args.spec)?;
-    let spec = parse_text(&spec_src).map_err(|d| render_spec_errors(&args.spec, &spec_src, &d))?;
-    let trace_src = read(&args.trace)?;
-    let trace = Csv::parse(&trace_src).map_err(|e| format!("error: {}:{e}", args.trace.display()))?;
-    let props = spec.bind(&trace.signals).map_err(|d| render_spec_errors(&args.spec, &spec_src, &d))?;
-    let mut m = Monitor::new(spec.tree().clone(), props).map_err(|e| format!("error: {e}"))?;
+fn monitor(args: &Args) -> Result<(), Error> {
+    let spec_text = Error::read(&args.spec)?;
+    let spec = parse_text(&spec_text).map_err(|d| Error::spec(&args.spec, &spec_text, d))?;
+    let stdin = args.trace == Path::new("-");
+    let name = if stdin { "<stdin>".to_string() } else { args.trace.display().to_string() };
+    let source: Box<dyn Read> = if stdin {
+        Box::new(io::stdin())
+    } else {
+        Box::new(File::open(&args.trace).map_err(|source| Error::Read { path: args.trace.clone(), source })?)
+    };
+    let trace_error = |source| Error::Trace { name: name.clone(), source };
+    let mut reader = Reader::new(BufReader::with_capacity(INPUT_BUFFER, source)).map_err(trace_error)?;
+    let props = spec.bind(reader.signals()).map_err(|d| Error::spec(&args.spec, &spec_text, d))?;
+    let mut m =
+        Monitor::new(spec.tree().clone(), props).map_err(|source| Error::Build { path: args.spec.clone(), source })?;
 
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    let mut timeline = Timeline::new(&spec, &args.trace);
+    let stdout = io::stdout();
+    let mut out = io::BufWriter::new(stdout.lock());
+    let mut timeline = Timeline::new(&spec, &m);
     if !args.json {
-        timeline.header(&mut out);
+        timeline.header(&mut out, &spec, &name).map_err(Error::output)?;
     }
-    for (k, row) in trace.rows.iter().enumerate() {
-        let v = m.step(row.t, &row.values).map_err(|e| format!("error: {}:{}: {e}", args.trace.display(), row.line))?;
+    let mut row = Row::default();
+    while reader.read_row(&mut row).map_err(trace_error)? {
+        let k = m.len();
+        let v = m.step(row.t, &row.values).map_err(|source| Error::Observation {
+            name: name.clone(),
+            line: row.line,
+            source,
+        })?;
         if args.json {
             let line = StepLine { k, t: row.t, verdict: v.value, decided_at: v.at };
-            let _ = writeln!(out, "{}", serde_json::to_string(&line).expect("serializable"));
+            json_line(&mut out, &line)?;
         } else {
-            timeline.step(&mut out, &format!("k={k} t={}", row.t), &m);
+            timeline.step(&mut out, format_args!("k={k} t={}", row.t), &m).map_err(Error::output)?;
+        }
+        // Flush before the next read could wait for input: a row whose
+        // whole line is already buffered is monitored first.
+        if !reader.get_ref().buffer().contains(&b'\n') {
+            out.flush().map_err(Error::output)?;
         }
     }
     let last = Snapshot { verdict: m.verdict(), status: Some(m.statuses()) };
+    let observations = m.len();
     let finish = args.finish.then(|| {
         m.finish();
         Snapshot { verdict: m.verdict(), status: Some(m.statuses()) }
     });
     if args.json {
-        let line = FinalLine { last: &last, finish: finish.as_ref() };
-        let _ = writeln!(out, "{}", serde_json::to_string(&line).expect("serializable"));
+        json_line(&mut out, &FinalLine { last: &last, finish: finish.as_ref() })?;
     } else {
-        let _ = writeln!(out, "final: {}", last.verdict);
+        timeline.footer(&mut out, observations, &last.verdict).map_err(Error::output)?;
         if finish.is_some() {
-            timeline.step(&mut out, "finish", &m);
-            let _ = writeln!(out, "after finish: {}", m.verdict());
+            timeline.step(&mut out, format_args!("finish"), &m).map_err(Error::output)?;
+            writeln!(out, "after finish: {}", m.verdict()).map_err(Error::output)?;
         }
     }
-    out.flush().map_err(|e| format!("error: cannot write the output: {e}"))
+    out.flush().map_err(Error::output)
+}
+
+/// Writes one JSON line.
+fn json_line(out: &mut impl Write, value: &impl serde::Serialize) -> Result<(), Error> {
+    serde_json::to_writer(&mut *out, value).map_err(|e| Error::output(e.into()))?;
+    out.write_all(b"\n").map_err(Error::output)
 }
 
 #[derive(serde::Serialize)]
@@ -107,13 +138,18 @@ struct FinalLine<'a> {
     finish: Option<&'a Snapshot>,
 }
 
-/// The human timeline: after each observation, the root's verdict and the
-/// statuses that changed.
+/// The human timeline: at each observation that changed the root's verdict
+/// or a node's status, the verdict and the statuses that changed.
 struct Timeline {
     names: Vec<String>,
+    /// The statuses as last printed.
     previous: Vec<NodeStatus>,
-    spec: String,
-    trace: String,
+    /// The verdict as last printed.
+    verdict: Verdict,
+    /// Lines printed for observations.
+    changes: usize,
+    /// The nodes whose status changed at this step (reused).
+    changed: Vec<NodeId>,
 }
 
 fn node_name(tree: &Tree, id: NodeId) -> String {
@@ -125,130 +161,57 @@ fn node_name(tree: &Tree, id: NodeId) -> String {
 }
 
 impl Timeline {
-    fn new(spec: &TextSpec, trace: &Path) -> Timeline {
+    fn new<S: ?Sized>(spec: &TextSpec, m: &Monitor<S>) -> Timeline {
         let tree = spec.tree();
         Timeline {
             names: tree.ids().map(|id| node_name(tree, id)).collect(),
-            previous: vec![NodeStatus::Idle; tree.len()],
-            spec: spec.name().to_string(),
-            trace: trace.display().to_string(),
+            previous: m.statuses(),
+            verdict: m.verdict(),
+            changes: 0,
+            changed: Vec::new(),
         }
     }
 
-    fn header(&self, out: &mut impl Write) {
-        let _ = writeln!(out, "spec {} over {} ({} nodes)", self.spec, self.trace, self.names.len());
+    fn header(&self, out: &mut impl Write, spec: &TextSpec, trace: &str) -> io::Result<()> {
+        writeln!(
+            out,
+            "spec {} over {trace} ({} nodes); a line for each observation that changes a status",
+            spec.name(),
+            self.names.len()
+        )
     }
 
-    fn step<S: ?Sized>(&mut self, out: &mut impl Write, what: &str, m: &Monitor<S>) {
-        let _ = writeln!(out, "{what}: {}", m.verdict());
-        for (i, s) in m.statuses().into_iter().enumerate() {
-            if s != self.previous[i] {
-                let _ = writeln!(out, "    {}: {s}", self.names[i]);
-                self.previous[i] = s;
+    /// Prints `what`, the verdict and the changed statuses, if anything changed.
+    fn step<S: ?Sized>(
+        &mut self,
+        out: &mut impl Write,
+        what: std::fmt::Arguments<'_>,
+        m: &Monitor<S>,
+    ) -> io::Result<()> {
+        self.changed.clear();
+        for id in m.tree().ids() {
+            if m.status(id) != self.previous[id.index()] {
+                self.changed.push(id);
             }
         }
-    }
-}
-
-/// One row of the trace.
-struct Row {
-    line: usize,
-    t: f64,
-    values: Vec<f64>,
-}
-
-/// A CSV trace: `t,SIGNAL,…`, then one row per observation.
-struct Csv {
-    signals: Vec<String>,
-    rows: Vec<Row>,
-}
-
-/// Splits a line into trimmed fields with their 1-based character columns
-/// (a field may be wrapped in double quotes).
-fn fields(line: &str) -> Vec<(usize, &str)> {
-    let mut out = Vec::new();
-    let mut col = 1;
-    for f in line.split(',') {
-        let lead = f.chars().take_while(|c| c.is_whitespace()).count();
-        let v = f.trim();
-        let v = v.strip_prefix('"').and_then(|v| v.strip_suffix('"')).unwrap_or(v);
-        out.push((col + lead, v));
-        col += f.chars().count() + 1;
-    }
-    out
-}
-
-impl Csv {
-    fn parse(src: &str) -> Result<Csv, String> {
-        let mut lines = src.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty());
-        let Some((hline, header)) = lines.next() else {
-            return Err("1:1: empty trace: expected a header `t,SIGNAL,…`".into());
-        };
-        let header = fields(header);
-        match header.first() {
-            Some((_, "t")) => {}
-            Some((c, other)) => return Err(format!("{hline}:{c}: the first column must be `t`, found `{other}`")),
-            None => unreachable!("split yields at least one field"),
+        let verdict = m.verdict();
+        if self.changed.is_empty() && verdict == self.verdict {
+            return Ok(());
         }
-        let mut signals: Vec<String> = Vec::new();
-        for &(c, name) in &header[1..] {
-            if name.is_empty() {
-                return Err(format!("{hline}:{c}: empty column name"));
-            }
-            if name == "t" || signals.iter().any(|s| s == name) {
-                return Err(format!("{hline}:{c}: duplicate column `{name}`"));
-            }
-            signals.push(name.to_string());
+        self.verdict = verdict;
+        self.changes += 1;
+        writeln!(out, "{what}: {verdict}")?;
+        for &id in &self.changed {
+            let s = m.status(id);
+            writeln!(out, "    {}: {s}", self.names[id.index()])?;
+            self.previous[id.index()] = s;
         }
-        let mut rows = Vec::new();
-        for (n, line) in lines {
-            let fs = fields(line);
-            if fs.len() != header.len() {
-                return Err(format!("{n}:1: expected {} fields (as in the header), found {}", header.len(), fs.len()));
-            }
-            let value = |(c, v): (usize, &str), name: &str| -> Result<f64, String> {
-                match v {
-                    "true" => Ok(1.0),
-                    "false" => Ok(0.0),
-                    _ => v.parse::<f64>().map_err(|_| {
-                        format!("{n}:{c}: column `{name}`: expected a number or `true`/`false`, found `{v}`")
-                    }),
-                }
-            };
-            let t = match fs[0].1 {
-                "true" | "false" => {
-                    return Err(format!(
-                        "{n}:{}: column `t`: expected a time stamp (a number), found `{}`",
-                        fs[0].0, fs[0].1
-                    ));
-                }
-                _ => value(fs[0], "t")?,
-            };
-            let values =
-                fs[1..].iter().zip(&signals).map(|(&f, name)| value(f, name)).collect::<Result<Vec<_>, _>>()?;
-            rows.push(Row { line: n, t, values });
-        }
-        Ok(Csv { signals, rows })
+        Ok(())
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn csv_rows_and_errors() {
-        let c = Csv::parse("t, x ,ok\n0,1.5,true\n\n1,-2,false\n").unwrap();
-        assert_eq!(c.signals, ["x", "ok"]);
-        assert_eq!(c.rows.len(), 2);
-        assert_eq!((c.rows[1].line, c.rows[1].t), (4, 1.0));
-        assert_eq!(c.rows[0].values, [1.5, 1.0]);
-        assert_eq!(
-            Csv::parse("t,x\n0,abc\n").err().unwrap(),
-            "2:3: column `x`: expected a number or `true`/`false`, found `abc`"
-        );
-        assert_eq!(Csv::parse("x,t\n").err().unwrap(), "1:1: the first column must be `t`, found `x`");
-        assert_eq!(Csv::parse("t,x\n0\n").err().unwrap(), "2:1: expected 2 fields (as in the header), found 1");
-        assert_eq!(Csv::parse("t,x,x\n").err().unwrap(), "1:5: duplicate column `x`");
+    fn footer(&self, out: &mut impl Write, observations: usize, verdict: &Verdict) -> io::Result<()> {
+        let lines = self.changes;
+        writeln!(out, "{observations} observations read, {lines} with a change")?;
+        writeln!(out, "final: {verdict}")
     }
 }
