@@ -16,7 +16,7 @@
 //! number of observations read.
 
 use std::fs::File;
-use std::io::{self, BufReader, Read, Write};
+use std::io::{self, BufReader, IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -26,6 +26,7 @@ use tbt_core::syntax::{TextSpec, parse_text};
 use tbt_core::{Monitor, NodeId, NodeStatus, Tree, Verdict};
 
 use super::error::Error;
+use super::progress::Progress;
 
 /// Arguments of `tbt monitor`.
 #[derive(clap::Args)]
@@ -73,6 +74,8 @@ fn monitor(args: &Args) -> Result<(), Error> {
         Monitor::new(spec.tree().clone(), props).map_err(|source| Error::Build { path: args.spec.clone(), source })?;
 
     let stdout = io::stdout();
+    // A counter only where it does not mix with the output.
+    let mut progress = if stdout.is_terminal() { Progress::hidden() } else { Progress::new("rows read", "rows/s") };
     let mut out = io::BufWriter::new(stdout.lock());
     let mut timeline = Timeline::new(&spec, &m);
     if !args.json {
@@ -92,12 +95,14 @@ fn monitor(args: &Args) -> Result<(), Error> {
         } else {
             timeline.step(&mut out, format_args!("k={k} t={}", row.t), &m).map_err(Error::output)?;
         }
+        progress.inc(1);
         // Flush before the next read could wait for input: a row whose
         // whole line is already buffered is monitored first.
         if !reader.get_ref().buffer().contains(&b'\n') {
             out.flush().map_err(Error::output)?;
         }
     }
+    progress.finish();
     let last = Snapshot { verdict: m.verdict(), status: Some(m.statuses()) };
     let observations = m.len();
     let finish = args.finish.then(|| {
