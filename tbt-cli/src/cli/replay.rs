@@ -83,8 +83,12 @@ fn replay_lines(mut input: impl BufRead, mut output: impl Write, runner: CaseRun
 /// Replays one raw input line.
 fn replay_line(line_no: usize, raw: &[u8], runner: CaseRunner) -> ReplayRecord {
     let invalid = |msg: String| ReplayRecord { id: Value::Null, outcome: ReplayOutcome::Invalid(msg) };
-    let Ok(text) = std::str::from_utf8(raw) else {
-        return invalid(format!("line {line_no}: not valid UTF-8"));
+    let text = match std::str::from_utf8(raw) {
+        Ok(text) => text,
+        Err(e) => {
+            let column = String::from_utf8_lossy(&raw[..e.valid_up_to()]).chars().count() + 1;
+            return invalid(format!("line {line_no}: not valid UTF-8 (column {column})"));
+        }
     };
     let text = text.strip_suffix('\n').unwrap_or(text);
     let text = text.strip_suffix('\r').unwrap_or(text);
@@ -143,7 +147,12 @@ mod tests {
         replay_lines(&input[..], &mut out, ReplayRecord::monitor).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-        assert_eq!(lines[0]["error"], "line 1: not valid UTF-8");
+        assert_eq!(lines[0]["error"], "line 1: not valid UTF-8 (column 1)");
+        let mut out = Vec::new();
+        // Columns count characters: `é` is two bytes, one column.
+        replay_lines(&b"{\"id\": \"\xc3\xa9\xff\n"[..], &mut out, ReplayRecord::monitor).unwrap();
+        let line: Value = serde_json::from_slice(&out).unwrap();
+        assert_eq!(line["error"], "line 1: not valid UTF-8 (column 10)");
         assert_eq!(lines[1]["verdicts"], serde_json::json!(["S"]));
     }
 }
