@@ -9,8 +9,8 @@
 //! columns in characters) what is wrong; no input makes the reader panic.
 //!
 //! The values of a row are `f64`s, in the order of the header's signals, ready
-//! for a spec's props ([`crate::syntax::TextSpec::bind`] binds them to these
-//! columns): a number is parsed correctly rounded (the nearest double),
+//! for a spec's props (`syntax::TextSpec::bind`, feature `syntax`, binds them
+//! to these columns): a number is parsed correctly rounded (the nearest double),
 //! `true` is `1` and `false` is `0`. NaN, infinities and numbers too large
 //! for a double are refused, because a comparison with NaN would silently be
 //! false. The time stamp `t` must be a finite number; that time stamps
