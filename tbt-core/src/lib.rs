@@ -30,7 +30,8 @@
 //!    simulation). Every engine takes a whole trace in one shape: an iterator
 //!    of `(time, &state)` with [`Props`] over the state type.
 //! 6. Formats: [`interchange`] (the JSON formats of trees, traces and
-//!    results); formats parse and print, they never run an engine.
+//!    results) and [`csv`] (streaming CSV traces); formats parse and print,
+//!    they never run an engine.
 //! 7. Applications: [`replay`] (choosing an engine and running a case of
 //!    `tbt replay`), [`spec`] (a tree with its propositions over a state type,
 //!    what `tbt!` generates), and `syntax` (feature `syntax`: the one parser
@@ -71,6 +72,7 @@
 #![warn(missing_docs)]
 
 pub mod automata;
+pub mod csv;
 mod engine;
 mod execute;
 pub mod formula;
