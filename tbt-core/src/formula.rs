@@ -294,6 +294,27 @@ impl Formula {
 
 /// Prints the formula in the grammar of DESIGN.md, with the fewest parentheses
 /// that read back to the same tree.
+/// `!f` is [`Formula::not`]: the negation of `f`.
+///
+/// ```
+/// use tbt_core::Formula;
+/// let f = !Formula::prop("door_open");
+/// assert_eq!(f, Formula::prop("door_open").not());
+/// assert_eq!(f.to_string(), "!door_open");
+/// assert_eq!((!Formula::True).to_string(), "!true");
+/// ```
+///
+/// There is no `&` or `|`: conjunction and disjunction are n-ary
+/// ([`Formula::And`], [`Formula::Or`]), and `a & b & c` would build a nested
+/// conjunction that prints as, but is not, the flat one the parser reads.
+impl std::ops::Not for Formula {
+    type Output = Formula;
+
+    fn not(self) -> Formula {
+        Formula::not(self)
+    }
+}
+
 impl fmt::Display for Formula {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         self.fmt_at(f, 0)
