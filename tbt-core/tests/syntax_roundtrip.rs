@@ -2,8 +2,8 @@
 //! formulas (every operator, nesting, labels).
 
 use proptest::prelude::*;
-use tbt::syntax::{parse_formula, parse_node};
-use tbt::{Formula, Node, Tree};
+use tbt_core::syntax::{parse_formula, parse_node};
+use tbt_core::{Formula, Node, Tree};
 
 fn bound() -> impl Strategy<Value = (f64, f64)> {
     (0u32..8, 1u32..8, prop_oneof![Just(1.0), Just(0.5), Just(0.25)])

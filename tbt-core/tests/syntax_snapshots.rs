@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use tbt::syntax::{TextSpec, parse_text};
+use tbt_core::syntax::{TextSpec, parse_text};
 
 fn describe(spec: &TextSpec) -> String {
     let mut out = String::new();
@@ -17,12 +17,12 @@ fn describe(spec: &TextSpec) -> String {
         let depth = std::iter::successors(n.parent(), |p| tree.node(*p).parent()).count();
         let label = n.label().map(|l| format!(" `{l}`")).unwrap_or_default();
         let what = match n.kind() {
-            tbt::NodeKind::Action(f) => format!("action {f}"),
-            tbt::NodeKind::Condition(f) => format!("condition {f}"),
-            tbt::NodeKind::Parallel { success, failure } => format!("parallel M={success} K={failure}"),
-            tbt::NodeKind::Timeout(b) => format!("timeout {b}"),
-            tbt::NodeKind::Retry(n) => format!("retry {n}"),
-            tbt::NodeKind::Repeat(n) => format!("repeat {n}"),
+            tbt_core::NodeKind::Action(f) => format!("action {f}"),
+            tbt_core::NodeKind::Condition(f) => format!("condition {f}"),
+            tbt_core::NodeKind::Parallel { success, failure } => format!("parallel M={success} K={failure}"),
+            tbt_core::NodeKind::Timeout(b) => format!("timeout {b}"),
+            tbt_core::NodeKind::Retry(n) => format!("retry {n}"),
+            tbt_core::NodeKind::Repeat(n) => format!("repeat {n}"),
             k => k.keyword().to_string(),
         };
         writeln!(out, "{:>3} {}{what}{label}", id.0, "  ".repeat(depth)).unwrap();

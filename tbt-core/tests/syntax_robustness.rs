@@ -3,7 +3,7 @@
 //! input.
 
 use proptest::prelude::*;
-use tbt::syntax::parse_text;
+use tbt_core::syntax::parse_text;
 
 const WORDS: &[&str] = &[
     "spec",
@@ -70,7 +70,7 @@ const WORDS: &[&str] = &[
     "#",
 ];
 
-const MISSION: &str = include_str!("../examples/specs/mobile_robot.tbt");
+const MISSION: &str = include_str!("fixtures/syntax/mission.tbt");
 
 fn check(src: &str) {
     if let Err(d) = parse_text(src) {
@@ -103,7 +103,7 @@ proptest! {
 
 #[test]
 fn nesting_up_to_the_limit_parses() {
-    let depth = tbt::syntax::NEST_LIMIT - 1;
+    let depth = tbt_core::syntax::NEST_LIMIT - 1;
     let formula = format!("{}p{}", "(".repeat(depth), ")".repeat(depth));
     let src = format!("spec S {{ prop p = x; eventually[0, 1] {formula}; }}");
     assert!(parse_text(&src).is_ok());
@@ -113,7 +113,7 @@ fn nesting_up_to_the_limit_parses() {
 
 #[test]
 fn deep_nesting_is_an_error_not_a_crash() {
-    for depth in [tbt::syntax::NEST_LIMIT + 1, 500, 10_000] {
+    for depth in [tbt_core::syntax::NEST_LIMIT + 1, 500, 10_000] {
         let nodes = format!("spec S {{ prop p = x; {}p; }}", "invert ".repeat(depth));
         assert!(parse_text(&nodes).is_err(), "depth {depth}");
         let blocks = format!("spec S {{ prop p = x; {}p;{} }}", "sequence { ".repeat(depth), " }".repeat(depth));
