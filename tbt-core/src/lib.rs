@@ -78,6 +78,11 @@ pub mod time;
 pub mod trace;
 pub mod tree;
 
+/// Not part of the stable API: the items that `tbt!` and its expansion use.
+#[doc(hidden)]
+#[path = "private.rs"]
+pub mod __private;
+
 pub use formula::{Formula, Interval, IntervalError};
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
 pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};

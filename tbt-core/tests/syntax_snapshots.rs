@@ -45,10 +45,10 @@ fn parsed_fixtures() {
             Err(errors) => {
                 let mut out = format!("{} error(s):\n", errors.len());
                 for d in errors.iter() {
-                    let l = &d.location;
+                    let l = d.location();
                     let line = src.lines().nth(l.line - 1).unwrap_or("");
                     let width = src[l.range.clone()].chars().count().max(1);
-                    writeln!(out, "{}:{}: {}", l.line, l.column, d.message).unwrap();
+                    writeln!(out, "{}:{}: {}", l.line, l.column, d.message()).unwrap();
                     writeln!(out, "    {line}\n    {}{}", " ".repeat(l.column - 1), "^".repeat(width)).unwrap();
                 }
                 out

@@ -6,8 +6,9 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 use syn::spanned::Spanned;
-use tbt_core::syntax::ast::*;
-use tbt_core::syntax::{parse_rust, variant_name};
+use tbt_core::__private::{
+    Bound, BoundValue, FormulaAst, IntervalAst, NodeAst, NodeKindAst, PropBody, SpecAst, parse_rust, variant_name,
+};
 
 /// The whole expansion of `tbt! { … }`.
 pub(crate) fn expand(tokens: TokenStream) -> TokenStream {

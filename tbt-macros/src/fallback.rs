@@ -4,7 +4,7 @@
 
 use proc_macro2::TokenStream;
 use quote::quote;
-use tbt_core::syntax::ast::SpecAst;
+use tbt_core::__private::SpecAst;
 
 use crate::expand::{node_enum, state_type};
 

@@ -115,8 +115,8 @@ pub(crate) fn render(path: &Path, src: &str, diags: &Diagnostics) -> String {
     let name = path.display().to_string();
     let mut out = String::new();
     for d in diags.iter() {
-        let l = &d.location;
-        let diag = MietteDiagnostic::new(d.message.clone()).with_label(LabeledSpan::underline(l.range.clone()));
+        let l = d.location();
+        let diag = MietteDiagnostic::new(d.message()).with_label(LabeledSpan::underline(l.range.clone()));
         let report = Report::new(diag).with_source_code(NamedSource::new(name.clone(), src.to_string()));
         let _ = handler.render_report(&mut out, report.as_ref());
         if !out.ends_with('\n') {

@@ -3,14 +3,17 @@
 //! The parser (module `parse`) builds it; the validator (module `valid`)
 //! checks it and turns it into [`crate::Node`] and [`crate::Formula`] values.
 //! The `tbt!` macro expands the validated syntax tree into Rust.
+//!
+//! Its types are made of `syn` and `proc_macro2` types, so they are not part
+//! of the stable API: the macro reaches them through `tbt_core::__private`.
 
 use proc_macro2::{Ident, Span};
 
-use super::signal::SignalAst;
+use super::signal::SignalExpr;
 
 /// Whether a spec is written inside Rust (`tbt!`) or in a `.tbt` file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
+pub(crate) enum Mode {
     /// `spec NAME for STATE { … }`: props are Rust closures, bounds may be
     /// Rust constants.
     Rust,
@@ -67,6 +70,16 @@ pub enum PropBody {
     Rust(Box<syn::Expr>),
     /// An expression over signals (`.tbt` files).
     Signal(SignalAst),
+}
+
+/// A spanned signal expression, as parsed: the expression and every name in it.
+#[derive(Clone, Debug)]
+pub struct SignalAst {
+    /// The expression; every name is a [`SignalExpr::Signal`] until the
+    /// validator resolves the spec's constants.
+    pub expr: SignalExpr,
+    /// Every name used, with its span, in order of occurrence.
+    pub names: Vec<Ident>,
 }
 
 /// A number where the grammar takes one: a bound, a count, `M`, `K`.

@@ -9,8 +9,14 @@
 //!   [`Tree`] and propositions over signals).
 //! * [`parse_node`] and [`parse_formula`] read a bare node or formula, with
 //!   any proposition names.
-//! * [`parse_rust`] reads the input of `tbt!` into syntax trees ([`ast`]) and
-//!   the errors, each at its tokens.
+//! * Every error is a [`Diagnostic`]: its [`DiagnosticKind`], its message and
+//!   its [`Location`] (byte range, line and column), always inside the text
+//!   (or just after its end, for an error about the end).
+//!
+//! The input of `tbt!` goes through the same parser and validator; the
+//! syntax trees it is read into hold `syn` types, so they are reached only
+//! through the `#[doc(hidden)]` module `tbt_core::__private`, which is not
+//! part of the stable API.
 //!
 //! ```
 //! use tbt_core::syntax::parse_text;
@@ -27,14 +33,15 @@
 //! assert_eq!(err.to_string(), "1:32: interval is reversed: a > b (expected 0 <= a < b < inf)");
 //! ```
 
-pub mod ast;
+pub(crate) mod ast;
+mod error;
 mod kw;
+pub(crate) mod macro_input;
 mod parse;
 pub mod signal;
-mod valid;
+pub(crate) mod valid;
 
 use std::fmt;
-use std::ops::Range;
 
 use proc_macro2::TokenStream;
 
@@ -42,91 +49,17 @@ use crate::formula::Formula;
 use crate::props::Props;
 use crate::tree::Tree;
 use ast::{Mode, PropBody, SpecAst};
+use error::Error;
+pub use error::{Diagnostic, DiagnosticKind, Diagnostics, Location};
+#[cfg(test)]
+use macro_input::parse_rust;
 pub use signal::{CompiledSignal, SignalExpr, UnknownSignal};
-pub use valid::variant_name;
-use valid::{Ctxt, Scope};
+#[cfg(test)]
+use valid::variant_name;
+use valid::{Errors, Scope};
 
 /// The deepest nesting of nodes, and of formulas, that the parser accepts.
 pub const NEST_LIMIT: usize = 64;
-
-/// Where an error is in a source text.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct Location {
-    /// Byte offsets into the source.
-    pub range: Range<usize>,
-    /// The line, from 1.
-    pub line: usize,
-    /// The column, from 1, in characters.
-    pub column: usize,
-}
-
-impl Location {
-    fn of(span: proc_macro2::Span) -> Location {
-        let start = span.start();
-        Location { range: span.byte_range(), line: start.line, column: start.column + 1 }
-    }
-}
-
-/// One error in a source text.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Diagnostic {
-    /// What is wrong, and what is expected.
-    pub message: String,
-    /// Where.
-    pub location: Location,
-}
-
-/// The errors of a source text, in source order (never empty).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Diagnostics(Vec<Diagnostic>);
-
-impl Diagnostics {
-    /// Converts the errors of `syn` (spans of a text parsed at run time).
-    pub fn from_syn(e: &syn::Error) -> Diagnostics {
-        Diagnostics::from_errors(e.into_iter().collect())
-    }
-
-    fn from_errors(errors: Vec<syn::Error>) -> Diagnostics {
-        let mut ds: Vec<Diagnostic> = errors
-            .iter()
-            .flat_map(|e| e.into_iter())
-            .map(|e| Diagnostic { message: e.to_string(), location: Location::of(e.span()) })
-            .collect();
-        ds.sort_by_key(|d| (d.location.range.start, d.location.range.end));
-        ds.dedup();
-        Diagnostics(ds)
-    }
-
-    /// The errors.
-    pub fn iter(&self) -> impl ExactSizeIterator<Item = &Diagnostic> {
-        self.0.iter()
-    }
-
-    /// The number of errors.
-    pub fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    /// Always `false`.
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-}
-
-/// One error per line: `LINE:COLUMN: MESSAGE`.
-impl fmt::Display for Diagnostics {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, d) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str("\n")?;
-            }
-            write!(f, "{}:{}: {}", d.location.line, d.location.column, d.message)?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for Diagnostics {}
 
 /// A proposition of a `.tbt` spec (two are equal when their names and
 /// expressions are, wherever they were written).
@@ -203,23 +136,18 @@ impl TextSpec {
                 Ok(c) => props.insert(p.clone(), move |row: &[f64]| c.holds(row)),
                 Err(UnknownSignal(s)) => {
                     let location = tp.signals.iter().find(|(n, _)| *n == s).map(|(_, l)| l.clone());
-                    errors.push(Diagnostic {
-                        message: format!(
+                    errors.push(Diagnostic::new(
+                        DiagnosticKind::UnknownSignal,
+                        format!(
                             "unknown signal `{s}`: the trace has no column of that name (its columns: {})",
                             columns.join(", ")
                         ),
-                        location: location.unwrap_or(Location { range: 0..0, line: 1, column: 1 }),
-                    });
+                        location.unwrap_or_else(Location::start),
+                    ));
                 }
             }
         }
-        if errors.is_empty() {
-            Ok(props)
-        } else {
-            errors.sort_by_key(|d| d.location.range.start);
-            errors.dedup();
-            Err(Diagnostics(errors))
-        }
+        if errors.is_empty() { Ok(props) } else { Err(Diagnostics::from_vec(errors)) }
     }
 }
 
@@ -245,7 +173,7 @@ impl fmt::Display for TextSpec {
 
 fn lex(src: &str) -> Result<TokenStream, Diagnostics> {
     src.parse::<TokenStream>().map_err(|e| {
-        let location = Location::of(e.span());
+        let location = Location::of(e.span(), src);
         let message = match src.get(location.range.start..).and_then(|s| s.chars().next()) {
             Some('"') => "unterminated string".to_string(),
             Some('/') => "unterminated comment".to_string(),
@@ -253,7 +181,7 @@ fn lex(src: &str) -> Result<TokenStream, Diagnostics> {
             Some(c) => format!("unexpected character `{c}`: not a token of the grammar"),
             None => "unexpected end of input".to_string(),
         };
-        Diagnostics(vec![Diagnostic { message, location }])
+        Diagnostics::from_vec(vec![Diagnostic::new(DiagnosticKind::Lex, message, location)])
     })
 }
 
@@ -266,27 +194,32 @@ pub fn parse_text(src: &str) -> Result<TextSpec, Diagnostics> {
     let specs = p.specs(tokens);
     let mut errors = p.errors;
     if specs.is_empty() && errors.is_empty() {
-        return Err(Diagnostics(vec![Diagnostic {
-            message: "expected `spec NAME { … }`".into(),
-            location: Location { range: 0..0, line: 1, column: 1 },
-        }]));
+        return Err(Diagnostics::from_vec(vec![Diagnostic::new(
+            DiagnosticKind::Syntax,
+            "expected `spec NAME { … }`".into(),
+            Location::end_of(src),
+        )]));
     }
     for extra in specs.iter().skip(1) {
-        errors.push(syn::Error::new(extra.name.span(), "a `.tbt` file holds exactly one spec"));
+        errors.push(Error::new(
+            DiagnosticKind::SeveralSpecs,
+            extra.name.span(),
+            "a `.tbt` file holds exactly one spec",
+        ));
     }
     let Some(spec) = specs.into_iter().next() else {
-        return Err(Diagnostics::from_errors(errors));
+        return Err(Diagnostics::from_errors(src, errors));
     };
-    let (out, more) = check_text(&spec);
+    let (out, more) = check_text(&spec, src);
     errors.extend(more);
     match out {
         Some(s) if errors.is_empty() => Ok(s),
-        _ => Err(Diagnostics::from_errors(errors)),
+        _ => Err(Diagnostics::from_errors(src, errors)),
     }
 }
 
-fn check_text(spec: &SpecAst) -> (Option<TextSpec>, Vec<syn::Error>) {
-    let mut cx = Ctxt::default();
+fn check_text(spec: &SpecAst, src: &str) -> (Option<TextSpec>, Vec<Error>) {
+    let mut cx = Errors::default();
     let consts = valid::declarations(spec, &mut cx);
     let names: Vec<String> = spec.props.iter().map(|p| p.name.to_string()).collect();
     let scope = Scope { mode: Mode::Text, props: Some(names), consts: &consts };
@@ -300,7 +233,7 @@ fn check_text(spec: &SpecAst) -> (Option<TextSpec>, Vec<syn::Error>) {
         for id in &ast.names {
             let s = id.to_string();
             if !consts.iter().any(|(c, _)| *c == s) && !signals.iter().any(|(n, _)| *n == s) {
-                signals.push((s, Location::of(id.span())));
+                signals.push((s, Location::of(id.span(), src)));
             }
         }
         props.push(TextProp { name: p.name.to_string(), expr, signals });
@@ -324,13 +257,13 @@ pub fn parse_node(src: &str) -> Result<Tree, Diagnostics> {
     let mut p = parse::Parser::new(Mode::Text);
     let root = p.bare_node(tokens);
     let mut errors = p.errors;
-    let mut cx = Ctxt::default();
+    let mut cx = Errors::default();
     let scope = Scope { mode: Mode::Text, props: None, consts: &[] };
     let tree = root.as_ref().and_then(|r| scope.tree(r, &mut cx));
     errors.extend(cx.into_errors());
     match tree {
         Some(t) if errors.is_empty() => Ok(t),
-        _ => Err(Diagnostics::from_errors(errors)),
+        _ => Err(Diagnostics::from_errors(src, errors)),
     }
 }
 
@@ -346,56 +279,14 @@ pub fn parse_formula(src: &str) -> Result<Formula, Diagnostics> {
     let mut p = parse::Parser::new(Mode::Text);
     let ast = p.bare_formula(tokens);
     let mut errors = p.errors;
-    let mut cx = Ctxt::default();
+    let mut cx = Errors::default();
     let scope = Scope { mode: Mode::Text, props: None, consts: &[] };
     let f = ast.as_ref().map(|a| scope.formula(a, &mut cx));
     errors.extend(cx.into_errors());
     match f {
         Some(f) if errors.is_empty() => Ok(f),
-        _ => Err(Diagnostics::from_errors(errors)),
+        _ => Err(Diagnostics::from_errors(src, errors)),
     }
-}
-
-/// The input of `tbt!`, parsed and validated.
-pub struct RustSpecs {
-    /// Every spec whose header could be read (also when it has errors: the
-    /// macro emits a stand-in for it).
-    pub specs: Vec<SpecAst>,
-    /// Every error, each at its tokens; empty if the input is valid.
-    pub errors: Vec<syn::Error>,
-}
-
-/// Names the spec type takes itself, which props may not use.
-const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton", "build_tree"];
-
-/// Parses and validates the input of `tbt!`: one or more
-/// `VIS spec NAME for STATE { … }`.
-pub fn parse_rust(tokens: TokenStream) -> RustSpecs {
-    let mut p = parse::Parser::new(Mode::Rust);
-    let specs = p.specs(tokens);
-    let mut errors = p.errors;
-    for (i, s) in specs.iter().enumerate() {
-        if specs[..i].iter().any(|t| t.name == s.name) {
-            errors.push(syn::Error::new(s.name.span(), format!("duplicate spec `{}`", s.name)));
-        }
-        let mut cx = Ctxt::default();
-        let consts = valid::declarations(s, &mut cx);
-        for pr in &s.props {
-            if RESERVED.iter().any(|r| pr.name == r) {
-                cx.error(
-                    pr.name.span(),
-                    format!("prop name `{}` is taken by a method of the spec type: choose another name", pr.name),
-                );
-            }
-        }
-        let names: Vec<String> = s.props.iter().map(|p| p.name.to_string()).collect();
-        let scope = Scope { mode: Mode::Rust, props: Some(names), consts: &consts };
-        if let Some(root) = &s.root {
-            scope.tree(root, &mut cx);
-        }
-        errors.extend(cx.into_errors());
-    }
-    RustSpecs { specs, errors }
 }
 
 #[cfg(test)]

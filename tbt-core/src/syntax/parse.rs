@@ -6,24 +6,24 @@
 
 use proc_macro2::{Delimiter, Ident, Span, TokenStream, TokenTree};
 use syn::ext::IdentExt;
-use syn::parse::{ParseStream, Parser as _};
+use syn::parse::{ParseBuffer, ParseStream, Parser as _};
 use syn::{Token, braced, bracketed, parenthesized, token};
 
 use super::NEST_LIMIT;
 use super::ast::*;
+use super::error::{DiagnosticKind as Kind, Error};
 use super::kw;
-use super::signal::SignalAst;
 
 /// The parser's state: the mode and the errors found so far.
 pub(crate) struct Parser {
     pub(crate) mode: Mode,
-    pub(crate) errors: Vec<syn::Error>,
+    pub(crate) errors: Vec<Error>,
     /// The last spec item was a node (so a spec whose root failed to parse
     /// is not also reported as having no root).
     item_is_node: bool,
 }
 
-type Result<T> = syn::Result<T>;
+type Result<T> = std::result::Result<T, Error>;
 
 impl Parser {
     pub(crate) fn new(mode: Mode) -> Parser {
@@ -51,7 +51,7 @@ impl Parser {
         })
         .parse2(tokens);
         if let Err(e) = res {
-            self.errors.push(e);
+            self.errors.push(e.into());
         }
         specs
     }
@@ -64,15 +64,20 @@ impl Parser {
         }
         let mut root = None;
         let res = (|input: ParseStream| {
-            root = Some(self.node(input, 0)?);
-            if !input.is_empty() {
-                return Err(input.error("expected the end of the input after the root node"));
+            match self.node(input, 0) {
+                Ok(n) if input.is_empty() => root = Some(n),
+                Ok(n) => {
+                    root = Some(n);
+                    self.errors.push(input.error("expected the end of the input after the root node").into());
+                }
+                Err(e) => self.errors.push(e),
             }
+            skip_rest(input);
             Ok(())
         })
         .parse2(tokens);
         if let Err(e) = res {
-            self.errors.push(e);
+            self.errors.push(e.into());
         }
         root
     }
@@ -85,15 +90,21 @@ impl Parser {
         }
         let mut out = None;
         let res = (|input: ParseStream| {
-            out = Some(self.formula(input, 0)?);
-            if !input.is_empty() {
-                return Err(input.error("expected an operator (`&&`, `||`, `->`, `until[a, b]`) or the end"));
+            match self.formula(input, 0) {
+                Ok(f) if input.is_empty() => out = Some(f),
+                Ok(f) => {
+                    out = Some(f);
+                    self.errors
+                        .push(input.error("expected an operator (`&&`, `||`, `->`, `until[a, b]`) or the end").into());
+                }
+                Err(e) => self.errors.push(e),
             }
+            skip_rest(input);
             Ok(())
         })
         .parse2(tokens);
         if let Err(e) = res {
-            self.errors.push(e);
+            self.errors.push(e.into());
         }
         out
     }
@@ -102,7 +113,7 @@ impl Parser {
         let attrs = input.call(syn::Attribute::parse_outer)?;
         let vis: syn::Visibility = input.parse()?;
         if !input.peek(kw::spec) {
-            return Err(input.error("expected `spec`"));
+            return Err(input.error("expected `spec`").into());
         }
         input.parse::<kw::spec>()?;
         let name: Ident = input.parse()?;
@@ -111,7 +122,8 @@ impl Parser {
             let f: Token![for] = input.parse()?;
             let ty: syn::Type = input.parse()?;
             if self.mode == Mode::Text {
-                self.errors.push(syn::Error::new(
+                self.errors.push(Error::new(
+                    Kind::Misplaced,
                     f.span,
                     "a `.tbt` spec has no state type: write `spec NAME { … }` (props are expressions over signals)",
                 ));
@@ -119,16 +131,16 @@ impl Parser {
                 state = Some(ty);
             }
         } else if self.mode == Mode::Rust {
-            self.errors.push(syn::Error::new(
+            self.errors.push(Error::new(
+                Kind::Misplaced,
                 name.span(),
                 format!("expected `for STATE` after the spec name: `spec {name} for STATE {{ … }}`"),
             ));
         }
         if !input.peek(token::Brace) {
-            return Err(input.error("expected `{` and the body of the spec"));
+            return Err(input.error("expected `{` and the body of the spec").into());
         }
-        let content;
-        let brace = braced!(content in input);
+        let (content, brace) = braces(input)?;
         let mut spec = SpecAst {
             attrs,
             vis,
@@ -151,7 +163,8 @@ impl Parser {
             }
         }
         if spec.root.is_none() {
-            self.errors.push(syn::Error::new(
+            self.errors.push(Error::new(
+                Kind::NoRoot,
                 spec.name.span(),
                 format!(
                     "spec `{}` has no root node: expected one node (such as `sequence {{ … }}`) after the props",
@@ -174,7 +187,7 @@ impl Parser {
                 Mode::Rust => PropBody::Rust(Box::new(expr)),
                 Mode::Text => PropBody::Signal(SignalAst::from_expr(&expr).unwrap_or_else(|e| {
                     // Reported; the prop stays declared, so uses of it are not errors too.
-                    self.errors.push(e);
+                    self.errors.push(Error::with(Kind::PropExpression, e));
                     SignalAst { expr: super::signal::SignalExpr::Bool(false), names: Vec::new() }
                 })),
             };
@@ -190,7 +203,8 @@ impl Parser {
             let value = self.bound(input)?;
             input.parse::<Token![;]>()?;
             if self.mode == Mode::Rust {
-                return Err(syn::Error::new(
+                return Err(Error::new(
+                    Kind::Misplaced,
                     kw.span,
                     "`const` declarations are for `.tbt` files: in `tbt!`, bounds name Rust constants declared outside the spec",
                 ));
@@ -200,7 +214,8 @@ impl Parser {
             self.item_is_node = true;
             let node = self.node(input, 0)?;
             if spec.root.is_some() {
-                return Err(syn::Error::new(
+                return Err(Error::new(
+                    Kind::SecondRoot,
                     node.span,
                     "a second root node: a spec has exactly one root (put the nodes in a `sequence` or a `selector`)",
                 ));
@@ -228,7 +243,10 @@ impl Parser {
 
     fn node(&mut self, input: ParseStream, depth: usize) -> Result<NodeAst> {
         if depth > NEST_LIMIT {
-            return Err(input.error(format!("nodes are nested too deeply (more than {NEST_LIMIT} levels)")));
+            return Err(Error::with(
+                Kind::NestLimit,
+                input.error(format!("nodes are nested too deeply (more than {NEST_LIMIT} levels)")),
+            ));
         }
         let mut label = None;
         if input.peek(syn::Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
@@ -239,57 +257,57 @@ impl Parser {
         let leaf = |kind| NodeAst { label: label.clone(), span, kind, children: Vec::new() };
         let composite = input.peek2(token::Brace);
         let with_args = input.peek2(token::Paren);
-        let (kind, children) =
-            if (input.peek(kw::sequence) || input.peek(kw::selector) || input.peek(kw::fallback)) && composite {
-                let selector = !input.peek(kw::sequence);
-                input.call(Ident::parse_any)?;
-                let kind = if selector { NodeKindAst::Selector } else { NodeKindAst::Sequence };
-                (kind, self.braced_children(input, depth)?)
-            } else if input.peek(kw::parallel) && with_args {
-                input.parse::<kw::parallel>()?;
-                let (success, failure) = self.parallel_args(input)?;
-                if !input.peek(token::Brace) {
-                    return Err(input.error("expected `{` and the children of the parallel"));
+        let (kind, children) = if (input.peek(kw::sequence) || input.peek(kw::selector) || input.peek(kw::fallback))
+            && composite
+        {
+            let selector = !input.peek(kw::sequence);
+            input.call(Ident::parse_any)?;
+            let kind = if selector { NodeKindAst::Selector } else { NodeKindAst::Sequence };
+            (kind, self.braced_children(input, depth)?)
+        } else if input.peek(kw::parallel) && with_args {
+            input.parse::<kw::parallel>()?;
+            let (success, failure) = self.parallel_args(input)?;
+            if !input.peek(token::Brace) {
+                return Err(input.error("expected `{` and the children of the parallel").into());
+            }
+            (NodeKindAst::Parallel { success, failure }, self.braced_children(input, depth)?)
+        } else if input.peek(kw::condition) {
+            input.parse::<kw::condition>()?;
+            let f = self.formula(input, depth)?;
+            self.end_of_leaf(input)?;
+            return Ok(leaf(NodeKindAst::Condition(f)));
+        } else if input.peek(kw::invert) {
+            input.parse::<kw::invert>()?;
+            (NodeKindAst::Invert, vec![self.node(input, depth + 1)?])
+        } else if (input.peek(kw::timeout) || input.peek(kw::retry) || input.peek(kw::repeat)) && with_args {
+            let word = input.call(Ident::parse_any)?.to_string();
+            let (content, paren) = parens(input)?;
+            if content.is_empty() {
+                return Err(Error::new(Kind::Syntax, paren.span.join(), format!("expected a number in `{word}( … )`")));
+            }
+            let b = guard(&content, |c| {
+                let b = self.bound(c)?;
+                if !c.is_empty() {
+                    return Err(c.error(format!("expected `)` after the argument of `{word}`")).into());
                 }
-                (NodeKindAst::Parallel { success, failure }, self.braced_children(input, depth)?)
-            } else if input.peek(kw::condition) {
-                input.parse::<kw::condition>()?;
-                let f = self.formula(input, depth)?;
-                self.end_of_leaf(input)?;
-                return Ok(leaf(NodeKindAst::Condition(f)));
-            } else if input.peek(kw::invert) {
-                input.parse::<kw::invert>()?;
-                (NodeKindAst::Invert, vec![self.node(input, depth + 1)?])
-            } else if (input.peek(kw::timeout) || input.peek(kw::retry) || input.peek(kw::repeat)) && with_args {
-                let word = input.call(Ident::parse_any)?.to_string();
-                let content;
-                let paren = parenthesized!(content in input);
-                if content.is_empty() {
-                    return Err(syn::Error::new(paren.span.join(), format!("expected a number in `{word}( … )`")));
-                }
-                let b = guard(&content, |c| {
-                    let b = self.bound(c)?;
-                    if !c.is_empty() {
-                        return Err(c.error(format!("expected `)` after the argument of `{word}`")));
-                    }
-                    Ok(b)
-                })?;
-                let kind = match word.as_str() {
-                    "timeout" => NodeKindAst::Timeout(b),
-                    "retry" => NodeKindAst::Retry(b),
-                    _ => NodeKindAst::Repeat(b),
-                };
-                (kind, vec![self.node(input, depth + 1)?])
-            } else {
-                if input.peek(kw::action) && starts_formula(&input.fork(), true) {
-                    input.parse::<kw::action>()?;
-                } else {
-                    self.unknown_keyword(input)?;
-                }
-                let f = self.formula(input, depth)?;
-                self.end_of_leaf(input)?;
-                return Ok(leaf(NodeKindAst::Action(f)));
+                Ok(b)
+            })?;
+            let kind = match word.as_str() {
+                "timeout" => NodeKindAst::Timeout(b),
+                "retry" => NodeKindAst::Retry(b),
+                _ => NodeKindAst::Repeat(b),
             };
+            (kind, vec![self.node(input, depth + 1)?])
+        } else {
+            if input.peek(kw::action) && starts_formula(&input.fork(), true) {
+                input.parse::<kw::action>()?;
+            } else {
+                self.unknown_keyword(input)?;
+            }
+            let f = self.formula(input, depth)?;
+            self.end_of_leaf(input)?;
+            return Ok(leaf(NodeKindAst::Action(f)));
+        };
         if matches!(kind, NodeKindAst::Sequence | NodeKindAst::Selector | NodeKindAst::Parallel { .. })
             && input.peek(Token![;])
         {
@@ -299,8 +317,7 @@ impl Parser {
     }
 
     fn braced_children(&mut self, input: ParseStream, depth: usize) -> Result<Vec<NodeAst>> {
-        let content;
-        braced!(content in input);
+        let (content, _) = braces(input)?;
         Ok(self.block(&content, depth + 1))
     }
 
@@ -317,7 +334,8 @@ impl Parser {
         }
         if fork.peek(token::Brace) || fork.peek(token::Paren) || fork.peek(syn::Ident) || fork.peek(syn::Lit) {
             if (word == "F" || word == "G") && starts_formula(&fork, false) {
-                return Err(syn::Error::new(
+                return Err(Error::new(
+                    Kind::Unbounded,
                     word.span(),
                     format!(
                         "`{word}` is an operator only when an interval follows: write `{word}[a, b] φ` (unbounded operators are not allowed)"
@@ -328,7 +346,11 @@ impl Parser {
             for k in NODE_PEEKS {
                 k(&la);
             }
-            return Err(syn::Error::new(word.span(), format!("unknown node `{word}`: {}, or a formula", la.error())));
+            return Err(Error::new(
+                Kind::Syntax,
+                word.span(),
+                format!("unknown node `{word}`: {}, or a formula", la.error()),
+            ));
         }
         Ok(())
     }
@@ -338,20 +360,20 @@ impl Parser {
             input.parse::<Token![;]>()?;
             Ok(())
         } else if input.is_empty() {
-            Err(input.error("expected `;` after the formula"))
+            Err(input.error("expected `;` after the formula").into())
         } else {
-            Err(input.error("expected `;` or an operator (`&&`, `||`, `->`, `until[a, b]`) after the formula"))
+            Err(input.error("expected `;` or an operator (`&&`, `||`, `->`, `until[a, b]`) after the formula").into())
         }
     }
 
     fn parallel_args(&mut self, input: ParseStream) -> Result<(Bound, Bound)> {
-        let content;
-        let paren = parenthesized!(content in input);
+        let (content, paren) = parens(input)?;
         let (mut success, mut failure) = (None, None);
         guard(&content, |content| self.thresholds(content, &mut success, &mut failure))?;
         match (success, failure) {
             (Some(s), Some(f)) => Ok((s, f)),
-            _ => Err(syn::Error::new(
+            _ => Err(Error::new(
+                Kind::Syntax,
                 paren.span.join(),
                 "expected both thresholds: `parallel(success = M, failure = K)`",
             )),
@@ -373,12 +395,12 @@ impl Parser {
                 content.parse::<kw::failure>()?;
                 &mut *failure
             } else {
-                return Err(la.error());
+                return Err(la.error().into());
             };
             let eq: Token![=] = content.parse()?;
             let b = self.bound(content)?;
             if slot.is_some() {
-                return Err(syn::Error::new(eq.span, "this threshold is given twice"));
+                return Err(Error::new(Kind::Duplicate, eq.span, "this threshold is given twice"));
             }
             *slot = Some(b);
             if !content.is_empty() {
@@ -418,11 +440,12 @@ impl Parser {
             return Ok(Bound { span, end, value: BoundValue::Const(path) });
         }
         if input.is_empty() {
-            return Err(input.error("expected a number or a constant"));
+            return Err(input.error("expected a number or a constant").into());
         }
         let tt: TokenTree = input.parse()?;
         let what = if negative { "a negated constant".to_string() } else { format!("`{tt}`") };
-        self.errors.push(syn::Error::new(
+        self.errors.push(Error::new(
+            Kind::Number,
             tt.span(),
             format!("non-numeric bound: expected a number or a constant, found {what}"),
         ));
@@ -430,24 +453,23 @@ impl Parser {
     }
 
     fn interval(&mut self, input: ParseStream) -> Result<IntervalAst> {
-        let content;
-        let br = bracketed!(content in input);
+        let (content, br) = brackets(input)?;
         let span = br.span.join();
         if content.is_empty() {
-            return Err(syn::Error::new(span, "expected an interval `[a, b]` with 0 <= a < b < inf"));
+            return Err(Error::new(Kind::Syntax, span, "expected an interval `[a, b]` with 0 <= a < b < inf"));
         }
         let (lo, hi) = guard(&content, |content| {
             let lo = self.bound(content)?;
             if !content.peek(Token![,]) {
-                return Err(content.error("expected `,` between the bounds of the interval `[a, b]`"));
+                return Err(content.error("expected `,` between the bounds of the interval `[a, b]`").into());
             }
             content.parse::<Token![,]>()?;
             if content.is_empty() {
-                return Err(content.error("expected the upper bound of the interval `[a, b]`"));
+                return Err(content.error("expected the upper bound of the interval `[a, b]`").into());
             }
             let hi = self.bound(content)?;
             if !content.is_empty() {
-                return Err(content.error("expected `]` after the upper bound of the interval `[a, b]`"));
+                return Err(content.error("expected `]` after the upper bound of the interval `[a, b]`").into());
             }
             Ok((lo, hi))
         })?;
@@ -458,7 +480,10 @@ impl Parser {
 
     pub(crate) fn formula(&mut self, input: ParseStream, depth: usize) -> Result<FormulaAst> {
         if depth > NEST_LIMIT {
-            return Err(input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")));
+            return Err(Error::with(
+                Kind::NestLimit,
+                input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")),
+            ));
         }
         let l = self.or(input, depth)?;
         if input.peek(Token![->]) {
@@ -493,7 +518,10 @@ impl Parser {
 
     fn until(&mut self, input: ParseStream, depth: usize) -> Result<FormulaAst> {
         if depth > NEST_LIMIT {
-            return Err(input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")));
+            return Err(Error::with(
+                Kind::NestLimit,
+                input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")),
+            ));
         }
         let l = self.unary(input, depth)?;
         if (input.peek(kw::until) || input.peek(kw::U)) && input.peek2(token::Bracket) {
@@ -503,8 +531,11 @@ impl Parser {
             return Ok(FormulaAst::Until(op.span(), iv, Box::new(l), Box::new(r)));
         }
         if input.peek(kw::until) {
-            return Err(input.error(
-                "unbounded `until`: write `φ until[a, b] ψ` with 0 <= a < b < inf (unbounded operators are not allowed)",
+            return Err(Error::with(
+                Kind::Unbounded,
+                input.error(
+                    "unbounded `until`: write `φ until[a, b] ψ` with 0 <= a < b < inf (unbounded operators are not allowed)",
+                ),
             ));
         }
         Ok(l)
@@ -512,7 +543,10 @@ impl Parser {
 
     fn unary(&mut self, input: ParseStream, depth: usize) -> Result<FormulaAst> {
         if depth > NEST_LIMIT {
-            return Err(input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")));
+            return Err(Error::with(
+                Kind::NestLimit,
+                input.error(format!("formula is nested too deeply (more than {NEST_LIMIT} levels)")),
+            ));
         }
         if input.peek(Token![!]) {
             let bang: Token![!] = input.parse()?;
@@ -532,7 +566,8 @@ impl Parser {
         }
         if input.peek(kw::eventually) || input.peek(kw::always) {
             let op = input.call(Ident::parse_any)?;
-            return Err(syn::Error::new(
+            return Err(Error::new(
+                Kind::Unbounded,
                 op.span(),
                 format!(
                     "unbounded `{op}`: write `{op}[a, b] φ` with 0 <= a < b < inf (unbounded operators are not allowed)"
@@ -548,15 +583,14 @@ impl Parser {
             return Ok(if b.value { FormulaAst::True(b.span) } else { FormulaAst::False(b.span) });
         }
         if input.peek(token::Paren) {
-            let content;
-            let paren = parenthesized!(content in input);
+            let (content, paren) = parens(input)?;
             if content.is_empty() {
-                return Err(syn::Error::new(paren.span.join(), "expected a formula inside the parentheses"));
+                return Err(Error::new(Kind::Syntax, paren.span.join(), "expected a formula inside the parentheses"));
             }
             return guard(&content, |content| {
                 let f = self.formula(content, depth + 1)?;
                 if !content.is_empty() {
-                    return Err(content.error("expected an operator (`&&`, `||`, `->`, `until[a, b]`) or `)`"));
+                    return Err(content.error("expected an operator (`&&`, `||`, `->`, `until[a, b]`) or `)`").into());
                 }
                 Ok(f)
             });
@@ -565,7 +599,8 @@ impl Parser {
             return Ok(FormulaAst::Prop(input.parse()?));
         }
         Err(input
-            .error("expected a formula: `true`, `false`, a prop, `!φ`, `(φ)`, `eventually[a, b] φ`, `always[a, b] φ`"))
+            .error("expected a formula: `true`, `false`, a prop, `!φ`, `(φ)`, `eventually[a, b] φ`, `always[a, b] φ`")
+            .into())
     }
 }
 
@@ -611,7 +646,7 @@ fn starts_formula(input: ParseStream, skip_word: bool) -> bool {
 }
 
 fn parse_digits(digits: &str, span: Span) -> Result<f64> {
-    digits.parse::<f64>().map_err(|e| syn::Error::new(span, format!("invalid number: {e}")))
+    digits.parse::<f64>().map_err(|e| Error::new(Kind::Number, span, format!("invalid number: {e}")))
 }
 
 /// Skips to the end of the current item: past the next `;` or `{ … }` block.
@@ -672,7 +707,8 @@ fn check_nesting(tokens: &TokenStream) -> Result<()> {
             TokenTree::Group(g) => {
                 run = 0;
                 if depth + 1 > 2 * NEST_LIMIT {
-                    return Err(syn::Error::new(
+                    return Err(Error::new(
+                        Kind::NestLimit,
                         g.span_open(),
                         format!("nested too deeply (more than {} levels of brackets)", 2 * NEST_LIMIT),
                     ));
@@ -682,11 +718,36 @@ fn check_nesting(tokens: &TokenStream) -> Result<()> {
             TokenTree::Punct(p) if matches!(p.as_char(), '!' | '-' | '*' | '&') => {
                 run += 1;
                 if run > NEST_LIMIT {
-                    return Err(syn::Error::new(p.span(), format!("more than {NEST_LIMIT} operators in a row")));
+                    return Err(Error::new(
+                        Kind::NestLimit,
+                        p.span(),
+                        format!("more than {NEST_LIMIT} operators in a row"),
+                    ));
                 }
             }
             _ => run = 0,
         }
     }
     Ok(())
+}
+
+// `braced!` and its kin return `syn` errors from the enclosing function:
+// these wrappers let the parser's functions return its own errors.
+
+fn braces<'a>(input: ParseStream<'a>) -> syn::Result<(ParseBuffer<'a>, token::Brace)> {
+    let content;
+    let token = braced!(content in input);
+    Ok((content, token))
+}
+
+fn parens<'a>(input: ParseStream<'a>) -> syn::Result<(ParseBuffer<'a>, token::Paren)> {
+    let content;
+    let token = parenthesized!(content in input);
+    Ok((content, token))
+}
+
+fn brackets<'a>(input: ParseStream<'a>) -> syn::Result<(ParseBuffer<'a>, token::Bracket)> {
+    let content;
+    let token = bracketed!(content in input);
+    Ok((content, token))
 }

@@ -12,7 +12,11 @@ use std::fmt;
 
 use proc_macro2::Ident;
 
+use super::ast::SignalAst;
+use super::error::{DiagnosticKind, Diagnostics, Error};
+
 /// A unary operator of a signal expression.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum UnOp {
     /// `!x`: `1` if `x` is zero, else `0`.
@@ -22,6 +26,7 @@ pub enum UnOp {
 }
 
 /// A binary operator of a signal expression.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
     /// `+`.
@@ -88,6 +93,7 @@ impl BinOp {
 }
 
 /// A function of a signal expression.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Func {
     /// `abs(x)`.
@@ -134,6 +140,7 @@ impl Func {
 /// assert!(!c.holds(&[1.0, 95.0]));
 /// assert_eq!(e.to_string(), "battery > 80 && !docked");
 /// ```
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub enum SignalExpr {
     /// A numeric literal.
@@ -156,16 +163,6 @@ pub enum SignalExpr {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("unknown signal `{0}`: the trace has no column of that name")]
 pub struct UnknownSignal(pub String);
-
-/// A spanned signal expression, as parsed: the expression and every name in it.
-#[derive(Clone, Debug)]
-pub struct SignalAst {
-    /// The expression; every name is a [`SignalExpr::Signal`] until the
-    /// validator resolves the spec's constants.
-    pub expr: SignalExpr,
-    /// Every name used, with its span, in order of occurrence.
-    pub names: Vec<Ident>,
-}
 
 impl SignalAst {
     /// Converts a parsed Rust expression, refusing what the grammar does not have.
@@ -288,9 +285,12 @@ fn number(digits: &str, span: proc_macro2::Span) -> syn::Result<SignalExpr> {
 
 impl SignalExpr {
     /// Parses an expression on its own (no constants: every name is a signal).
-    pub fn parse(src: &str) -> Result<SignalExpr, super::Diagnostics> {
-        let e: syn::Expr = syn::parse_str(src).map_err(|e| super::Diagnostics::from_syn(&e))?;
-        SignalAst::from_expr(&e).map(|a| a.expr).map_err(|e| super::Diagnostics::from_syn(&e))
+    pub fn parse(src: &str) -> Result<SignalExpr, Diagnostics> {
+        let tokens = super::lex(src)?;
+        let e: syn::Expr = syn::parse2(tokens).map_err(|e| Diagnostics::from_errors(src, vec![e.into()]))?;
+        SignalAst::from_expr(&e)
+            .map(|a| a.expr)
+            .map_err(|e| Diagnostics::from_errors(src, vec![Error::with(DiagnosticKind::PropExpression, e)]))
     }
 
     /// Every signal name, in order of first occurrence.

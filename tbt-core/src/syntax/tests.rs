@@ -222,6 +222,47 @@ fn one_error_per_mistake_with_position() {
 }
 
 #[test]
+fn every_error_has_its_kind() {
+    use crate::formula::IntervalError;
+    use DiagnosticKind as K;
+    let deep = format!("spec S {{ prop p = x; {}p; }}", "invert ".repeat(100));
+    let cases: Vec<(&str, DiagnosticKind)> = vec![
+        ("spec S { prop p = x; p → p; }", K::Lex),
+        ("spec S { prop p = x; (p; }", K::Lex),
+        ("spec S { prop p = x; p && ; }", K::Syntax),
+        ("spec S { prop p = x; sequense { p; } }", K::Syntax),
+        ("   ", K::Syntax),
+        (&deep, K::NestLimit),
+        ("spec S { prop p = x; eventually p; }", K::Unbounded),
+        ("spec S { prop p = x; p until q; }", K::Unbounded),
+        ("spec S { prop p = x; F p; }", K::Unbounded),
+        ("spec S { prop p = x; F[0, true] p; }", K::Number),
+        ("spec S { prop p = x; repeat(1.5) p; }", K::Number),
+        ("spec S { const T = U; prop p = x; p; }", K::Number),
+        ("spec S { prop p = x; F[3, 1] p; }", K::Interval(IntervalError::Reversed)),
+        ("spec S { prop p = x; F[0, inf] p; }", K::Interval(IntervalError::Unbounded)),
+        ("spec S { prop p = x; retry(0) p; }", K::Tree(crate::TreeErrorKind::ZeroCount("retry"))),
+        ("spec S { prop p = x; q; }", K::UnknownProp),
+        ("spec S { prop p = x; F[0, T] p; }", K::UnknownConstant),
+        ("spec S { prop p = x ^ 2; p; }", K::PropExpression),
+        ("spec S { prop p = x; prop p = y; p; }", K::Duplicate),
+        ("spec S { prop p = x; parallel(success = 1, success = 1) { p; } }", K::Duplicate),
+        ("spec S { prop p = x; }", K::NoRoot),
+        ("spec S { prop p = x; p; p; }", K::SecondRoot),
+        ("spec S { prop p = x; p; } spec T { prop p = x; p; }", K::SeveralSpecs),
+        ("spec S for R { prop p = x; p; }", K::Misplaced),
+    ];
+    for (src, kind) in cases {
+        let errors = parse_text(src).unwrap_err();
+        let kinds: Vec<&DiagnosticKind> = errors.iter().map(Diagnostic::kind).collect();
+        assert_eq!(kinds, [&kind], "{src}: {errors}");
+    }
+    let e = parse_text("spec S { prop p = x; p; }").unwrap().bind(&["y".to_string()]).unwrap_err();
+    assert_eq!(e.iter().map(Diagnostic::kind).collect::<Vec<_>>(), [&K::UnknownSignal]);
+    assert_eq!(e.iter().next().unwrap().location().range, 18..19);
+}
+
+#[test]
 fn several_mistakes_several_errors() {
     let e = errs(
         "spec S {

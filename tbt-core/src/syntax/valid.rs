@@ -10,31 +10,27 @@
 use proc_macro2::{Ident, Span};
 
 use super::ast::*;
+use super::error::{DiagnosticKind as Kind, Error};
 use crate::formula::{Formula, Interval, IntervalError};
 use crate::tree::{Node, Tree, TreeErrorKind};
 
 /// The errors of one validation, collected (serde's `Ctxt` habit).
 #[derive(Default)]
-pub(crate) struct Ctxt {
-    errors: Vec<syn::Error>,
+pub(crate) struct Errors {
+    errors: Vec<Error>,
 }
 
-impl Ctxt {
-    pub(crate) fn error(&mut self, span: Span, msg: impl std::fmt::Display) {
-        self.errors.push(syn::Error::new(span, msg));
+impl Errors {
+    pub(crate) fn error(&mut self, kind: Kind, span: Span, msg: impl std::fmt::Display) {
+        self.errors.push(Error::new(kind, span, msg));
     }
 
     /// An error over the tokens from `start` to `end`.
-    pub(crate) fn error_range(&mut self, start: Span, end: Span, msg: impl std::fmt::Display) {
-        let mut a = proc_macro2::Punct::new('.', proc_macro2::Spacing::Alone);
-        a.set_span(start);
-        let mut b = a.clone();
-        b.set_span(end);
-        let tokens: proc_macro2::TokenStream = [proc_macro2::TokenTree::from(a), b.into()].into_iter().collect();
-        self.errors.push(syn::Error::new_spanned(tokens, msg));
+    pub(crate) fn error_range(&mut self, kind: Kind, start: Span, end: Span, msg: impl std::fmt::Display) {
+        self.errors.push(Error::range(kind, start, end, msg));
     }
 
-    pub(crate) fn into_errors(self) -> Vec<syn::Error> {
+    pub(crate) fn into_errors(self) -> Vec<Error> {
         self.errors
     }
 }
@@ -68,7 +64,7 @@ fn is_infinity(path: &syn::Path) -> bool {
 }
 
 impl Scope<'_> {
-    pub(crate) fn value(&self, b: &Bound, cx: &mut Ctxt) -> Value {
+    pub(crate) fn value(&self, b: &Bound, errors: &mut Errors) -> Value {
         match &b.value {
             BoundValue::Number { value, .. } => Value::Known(*value),
             BoundValue::Invalid => Value::Invalid,
@@ -86,12 +82,17 @@ impl Scope<'_> {
                     Mode::Text => {
                         let name = quote_path(path);
                         if path.get_ident().is_some() {
-                            cx.error(
+                            errors.error(
+                                Kind::UnknownConstant,
                                 b.span,
                                 format!("unknown constant `{name}`: declare it with `const {name} = NUMBER;`"),
                             );
                         } else {
-                            cx.error(b.span, format!("expected a number or a constant name, found `{name}`"));
+                            errors.error(
+                                Kind::Number,
+                                b.span,
+                                format!("expected a number or a constant name, found `{name}`"),
+                            );
                         }
                         Value::Invalid
                     }
@@ -101,19 +102,24 @@ impl Scope<'_> {
     }
 
     /// A whole-number argument (`retry(N)`, `M`, `K`).
-    fn count(&self, b: &Bound, what: &str, cx: &mut Ctxt) -> Value {
-        match self.value(b, cx) {
+    fn count(&self, b: &Bound, what: &str, errors: &mut Errors) -> Value {
+        match self.value(b, errors) {
             Value::Known(v) => {
                 let integer = matches!(b.value, BoundValue::Number { integer: true, .. })
                     || (matches!(b.value, BoundValue::Const(_)) && v.fract() == 0.0);
                 if !integer || !v.is_finite() {
-                    cx.error_range(b.span, b.end, format!("{what} must be a whole number, found {v}"));
+                    errors.error_range(
+                        Kind::Number,
+                        b.span,
+                        b.end,
+                        format!("{what} must be a whole number, found {v}"),
+                    );
                     Value::Invalid
                 } else if v < 0.0 {
-                    cx.error_range(b.span, b.end, format!("{what} must be at least 1, found {v}"));
+                    errors.error_range(Kind::Number, b.span, b.end, format!("{what} must be at least 1, found {v}"));
                     Value::Invalid
                 } else if v >= 2f64.powi(53) {
-                    cx.error_range(b.span, b.end, format!("{what} is too large: {v}"));
+                    errors.error_range(Kind::Number, b.span, b.end, format!("{what} is too large: {v}"));
                     Value::Invalid
                 } else {
                     Value::Known(v)
@@ -125,9 +131,9 @@ impl Scope<'_> {
 
     /// Checks `[a, b]`; returns the interval to build with (a stand-in if it
     /// is not known now or is wrong).
-    pub(crate) fn interval(&self, iv: &IntervalAst, cx: &mut Ctxt) -> Interval {
+    pub(crate) fn interval(&self, iv: &IntervalAst, errors: &mut Errors) -> Interval {
         let stand_in = Interval::new(0.0, 1.0).expect("valid");
-        let (lo, hi) = (self.value(&iv.lo, cx), self.value(&iv.hi, cx));
+        let (lo, hi) = (self.value(&iv.lo, errors), self.value(&iv.hi, errors));
         let err = match (lo, hi) {
             (Value::Known(a), Value::Known(b)) => match Interval::new(a, b) {
                 Ok(i) => return i,
@@ -142,19 +148,19 @@ impl Scope<'_> {
         if let Some(e) = err {
             match e {
                 IntervalError::Negative if matches!(lo, Value::Known(a) if a < 0.0) => {
-                    cx.error_range(iv.lo.span, iv.lo.end, e)
+                    errors.error_range(Kind::Interval(e), iv.lo.span, iv.lo.end, e)
                 }
                 IntervalError::Unbounded if matches!(hi, Value::Known(b) if b.is_infinite()) => {
-                    cx.error_range(iv.hi.span, iv.hi.end, e)
+                    errors.error_range(Kind::Interval(e), iv.hi.span, iv.hi.end, e)
                 }
-                _ => cx.error(iv.span, e),
+                _ => errors.error(Kind::Interval(e), iv.span, e),
             }
         }
         stand_in
     }
 
     /// The formula, with every proposition checked.
-    pub(crate) fn formula(&self, f: &FormulaAst, cx: &mut Ctxt) -> Formula {
+    pub(crate) fn formula(&self, f: &FormulaAst, errors: &mut Errors) -> Formula {
         match f {
             FormulaAst::True(_) => Formula::True,
             FormulaAst::False(_) => Formula::False,
@@ -167,42 +173,48 @@ impl Scope<'_> {
                         Mode::Rust => format!("prop {name} = |state| …;"),
                         Mode::Text => format!("prop {name} = EXPRESSION;"),
                     };
-                    cx.error(p.span(), format!("unknown prop `{name}`: declare it with `{how}`"));
+                    errors.error(
+                        Kind::UnknownProp,
+                        p.span(),
+                        format!("unknown prop `{name}`: declare it with `{how}`"),
+                    );
                 }
                 Formula::Prop(name)
             }
-            FormulaAst::Not(_, x) => self.formula(x, cx).not(),
-            FormulaAst::And(xs) => Formula::And(xs.iter().map(|x| self.formula(x, cx)).collect()),
-            FormulaAst::Or(xs) => Formula::Or(xs.iter().map(|x| self.formula(x, cx)).collect()),
-            FormulaAst::Implies(_, l, r) => self.formula(l, cx).implies(self.formula(r, cx)),
+            FormulaAst::Not(_, x) => self.formula(x, errors).not(),
+            FormulaAst::And(xs) => Formula::And(xs.iter().map(|x| self.formula(x, errors)).collect()),
+            FormulaAst::Or(xs) => Formula::Or(xs.iter().map(|x| self.formula(x, errors)).collect()),
+            FormulaAst::Implies(_, l, r) => self.formula(l, errors).implies(self.formula(r, errors)),
             FormulaAst::Eventually(_, iv, x) => {
-                Formula::Eventually(self.interval(iv, cx), Box::new(self.formula(x, cx)))
+                Formula::Eventually(self.interval(iv, errors), Box::new(self.formula(x, errors)))
             }
-            FormulaAst::Always(_, iv, x) => Formula::Always(self.interval(iv, cx), Box::new(self.formula(x, cx))),
+            FormulaAst::Always(_, iv, x) => {
+                Formula::Always(self.interval(iv, errors), Box::new(self.formula(x, errors)))
+            }
             FormulaAst::Until(_, iv, l, r) => {
-                let i = self.interval(iv, cx);
-                Formula::Until(i, Box::new(self.formula(l, cx)), Box::new(self.formula(r, cx)))
+                let i = self.interval(iv, errors);
+                Formula::Until(i, Box::new(self.formula(l, errors)), Box::new(self.formula(r, errors)))
             }
         }
     }
 
     /// The node as a [`Node`] value (stand-ins where a value is deferred or
     /// wrong), before the tree rules are checked.
-    fn node(&self, n: &NodeAst, cx: &mut Ctxt) -> Node {
+    fn node(&self, n: &NodeAst, errors: &mut Errors) -> Node {
         // Recursive: the parser bounds the depth by `NEST_LIMIT`.
-        let kids: Vec<Node> = n.children.iter().map(|c| self.node(c, cx)).collect();
-        let count = |b: &Bound, what: &str, cx: &mut Ctxt| match self.count(b, what, cx) {
+        let kids: Vec<Node> = n.children.iter().map(|c| self.node(c, errors)).collect();
+        let count = |b: &Bound, what: &str, errors: &mut Errors| match self.count(b, what, errors) {
             Value::Known(v) => v as u64,
             _ => 1,
         };
         let node = match &n.kind {
-            NodeKindAst::Action(f) => Node::action(self.formula(f, cx)),
-            NodeKindAst::Condition(f) => Node::condition(self.formula(f, cx)),
+            NodeKindAst::Action(f) => Node::action(self.formula(f, errors)),
+            NodeKindAst::Condition(f) => Node::condition(self.formula(f, errors)),
             NodeKindAst::Sequence => Node::sequence(kids),
             NodeKindAst::Selector => Node::selector(kids),
             NodeKindAst::Parallel { success, failure } => {
-                let m = count(success, "the success threshold M", cx) as usize;
-                let k = count(failure, "the failure threshold K", cx) as usize;
+                let m = count(success, "the success threshold M", errors) as usize;
+                let k = count(failure, "the failure threshold K", errors) as usize;
                 let (m, k) = match (self.value_quiet(success), self.value_quiet(failure)) {
                     // A deferred M leaves K unknowable, and the other way round.
                     (Value::Deferred, _) | (_, Value::Deferred) => (1, 1),
@@ -212,14 +224,14 @@ impl Scope<'_> {
             }
             NodeKindAst::Invert => Node::invert(one(kids)),
             NodeKindAst::Timeout(b) => {
-                let v = match self.value(b, cx) {
+                let v = match self.value(b, errors) {
                     Value::Known(v) => v,
                     _ => 1.0,
                 };
                 Node::timeout(v, one(kids))
             }
-            NodeKindAst::Retry(b) => Node::retry(count(b, "the retry count", cx), one(kids)),
-            NodeKindAst::Repeat(b) => Node::repeat(count(b, "the repeat count", cx), one(kids)),
+            NodeKindAst::Retry(b) => Node::retry(count(b, "the retry count", errors), one(kids)),
+            NodeKindAst::Repeat(b) => Node::repeat(count(b, "the repeat count", errors), one(kids)),
             NodeKindAst::Error => Node::action(Formula::True),
         };
         match &n.label {
@@ -229,20 +241,20 @@ impl Scope<'_> {
     }
 
     fn value_quiet(&self, b: &Bound) -> Value {
-        self.value(b, &mut Ctxt::default())
+        self.value(b, &mut Errors::default())
     }
 
     /// Validates a tree: its formulas, its bounds, and the rules of
     /// [`Tree::validate_all`], each error at its tokens.
-    pub(crate) fn tree(&self, root: &NodeAst, cx: &mut Ctxt) -> Option<Tree> {
-        let node = self.node(root, cx);
+    pub(crate) fn tree(&self, root: &NodeAst, errors: &mut Errors) -> Option<Tree> {
+        let node = self.node(root, errors);
         match Tree::validate_all(node) {
             Ok(t) => Some(t),
             Err(errs) => {
                 let order = root.preorder();
                 for e in errs {
                     let Some(n) = order.get(e.node.index()) else {
-                        cx.error(root.span, &e.kind);
+                        errors.error(Kind::Tree(e.kind.clone()), root.span, &e.kind);
                         continue;
                     };
                     let bound = match (&e.kind, &n.kind) {
@@ -257,7 +269,7 @@ impl Scope<'_> {
                         _ => None,
                     };
                     if let Some(b) = bound {
-                        cx.error_range(b.span, b.end, &e.kind);
+                        errors.error_range(Kind::Tree(e.kind.clone()), b.span, b.end, &e.kind);
                         continue;
                     }
                     let span = match (&e.kind, &n.kind) {
@@ -269,7 +281,7 @@ impl Scope<'_> {
                         }
                         _ => n.span,
                     };
-                    cx.error(span, &e.kind);
+                    errors.error(Kind::Tree(e.kind.clone()), span, &e.kind);
                 }
                 None
             }
@@ -313,12 +325,13 @@ pub fn variant_name(label: &str) -> String {
 
 /// Checks the names declared by a spec: constants, props and (in Rust mode)
 /// the node-enum variants of the labels.
-pub(crate) fn declarations(spec: &SpecAst, cx: &mut Ctxt) -> Vec<(String, f64)> {
+pub(crate) fn declarations(spec: &SpecAst, errors: &mut Errors) -> Vec<(String, f64)> {
     let mut consts: Vec<(String, f64)> = Vec::new();
     for c in &spec.consts {
         let name = c.name.to_string();
         if consts.iter().any(|(n, _)| *n == name) {
-            cx.error(
+            errors.error(
+                Kind::Duplicate,
                 c.name.span(),
                 format!("duplicate constant `{name}`: a constant of that name is already declared"),
             );
@@ -326,7 +339,7 @@ pub(crate) fn declarations(spec: &SpecAst, cx: &mut Ctxt) -> Vec<(String, f64)> 
         }
         match &c.value.value {
             BoundValue::Number { value, .. } => consts.push((name, *value)),
-            BoundValue::Const(_) => cx.error(c.value.span, "a constant's value must be a number"),
+            BoundValue::Const(_) => errors.error(Kind::Number, c.value.span, "a constant's value must be a number"),
             BoundValue::Invalid => {}
         }
     }
@@ -334,7 +347,11 @@ pub(crate) fn declarations(spec: &SpecAst, cx: &mut Ctxt) -> Vec<(String, f64)> 
     for p in &spec.props {
         let name = p.name.to_string();
         if seen.contains(&name) {
-            cx.error(p.name.span(), format!("duplicate prop `{name}`: a prop of that name is already declared"));
+            errors.error(
+                Kind::Duplicate,
+                p.name.span(),
+                format!("duplicate prop `{name}`: a prop of that name is already declared"),
+            );
         } else {
             seen.push(name);
         }
@@ -347,7 +364,8 @@ pub(crate) fn declarations(spec: &SpecAst, cx: &mut Ctxt) -> Vec<(String, f64)> 
             let Some(l) = &n.label else { continue };
             let (label, v) = (l.to_string(), variant_name(&l.to_string()));
             match variants.iter().find(|(_, w)| *w == v) {
-                Some((first, _)) if *first != label => cx.error(
+                Some((first, _)) if *first != label => errors.error(
+                    Kind::Duplicate,
                     l.span(),
                     format!("labels `{first}` and `{label}` both name the variant `{v}` of the node enum: rename one"),
                 ),
