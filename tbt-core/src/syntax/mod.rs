@@ -171,10 +171,17 @@ impl fmt::Display for TextSpec {
     }
 }
 
-fn lex(src: &str) -> Result<TokenStream, Diagnostics> {
+/// The tokens of `src`; a lexical error is reported at the character where
+/// it starts (the lexer's span is empty: it covers that character here).
+pub(crate) fn lex(src: &str) -> Result<TokenStream, Diagnostics> {
     src.parse::<TokenStream>().map_err(|e| {
-        let location = Location::of(e.span(), src);
-        let message = match src.get(location.range.start..).and_then(|s| s.chars().next()) {
+        let mut location = Location::of(e.span(), src);
+        let first = src.get(location.range.start..).and_then(|s| s.chars().next());
+        match first {
+            Some(c) => location.range.end = location.range.start + c.len_utf8(),
+            None => location = Location::end_of(src),
+        }
+        let message = match first {
             Some('"') => "unterminated string".to_string(),
             Some('/') => "unterminated comment".to_string(),
             Some(c @ ('(' | ')' | '[' | ']' | '{' | '}')) => format!("unbalanced `{c}`"),

@@ -214,9 +214,16 @@ fn one_error_per_mistake_with_position() {
         ("spec S { prop p = x; p }", "1:24: unexpected end of input, expected `;` after the formula"),
         ("spec S { prop p = x; p → p; }", "1:24: unexpected character `→`: not a token of the grammar"),
         ("spec S { prop p = x; (p; }", "1:26: unbalanced `}`"),
+        // Errors about the end of the text are just after its last character.
+        ("spec S", "1:7: unexpected end of input, expected `{` and the body of the spec"),
+        ("  \n  ", "2:3: expected `spec NAME { … }`"),
+        ("// a comment only", "1:18: expected `spec NAME { … }`"),
     ];
     for (src, expected) in cases {
         let got = one_err(src);
+        let e = parse_text(src).unwrap_err();
+        let range = e.iter().next().unwrap().location().range.clone();
+        assert!(range.end <= src.len() && (!range.is_empty() || range.start == src.len()), "{src}: {range:?}");
         assert!(got.starts_with(expected), "{src}\n  got:      {got}\n  expected: {expected}");
     }
 }
