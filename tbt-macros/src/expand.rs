@@ -117,7 +117,7 @@ fn spec(spec: &SpecAst) -> TokenStream {
             quote!(#[doc = #d])
         });
         let call = quote_spanned! {closure.span()=>
-            ::tbt::spec::prop_fn::<#state, _>(#closure)(state)
+            ::tbt::__private::prop_fn::<#state, _>(#closure)(state)
         };
         quote! {
             #doc
@@ -247,7 +247,7 @@ fn node(n: &NodeAst, asserts: &mut Vec<TokenStream>) -> TokenStream {
                 let count = Literal::usize_unsuffixed(kids.len());
                 let span = if is_const(success) { success.span } else { failure.span };
                 asserts.push(quote_spanned! {span=>
-                    const _: () = ::tbt::spec::check::parallel(#m, #k, #count);
+                    const _: () = ::tbt::__private::check::parallel(#m, #k, #count);
                 });
             }
             quote!(Node::parallel(#m, #k, [#(#kids),*]))
@@ -257,7 +257,7 @@ fn node(n: &NodeAst, asserts: &mut Vec<TokenStream>) -> TokenStream {
             let v = bound_f64(b);
             if is_const(b) {
                 asserts.push(quote_spanned! {b.span=>
-                    const _: () = ::tbt::spec::check::timeout(#v);
+                    const _: () = ::tbt::__private::check::timeout(#v);
                 });
             }
             quote!(Node::timeout(#v, #(#kids)*))
@@ -268,7 +268,7 @@ fn node(n: &NodeAst, asserts: &mut Vec<TokenStream>) -> TokenStream {
             let v = bound_int(b, quote!(u64));
             if is_const(b) {
                 asserts.push(quote_spanned! {b.span=>
-                    const _: () = ::tbt::spec::check::#ctor(#v);
+                    const _: () = ::tbt::__private::check::#ctor(#v);
                 });
             }
             quote!(Node::#ctor(#v, #(#kids)*))
@@ -288,7 +288,7 @@ fn interval(iv: &IntervalAst, asserts: &mut Vec<TokenStream>) -> (TokenStream, T
     let (a, b) = (bound_f64(&iv.lo), bound_f64(&iv.hi));
     if is_const(&iv.lo) || is_const(&iv.hi) {
         asserts.push(quote_spanned! {iv.span=>
-            const _: () = ::tbt::spec::check::interval(#a, #b);
+            const _: () = ::tbt::__private::check::interval(#a, #b);
         });
     }
     (a, b)
