@@ -2,11 +2,11 @@
 //! Anything here may change in any release.
 //!
 //! * At compile time (feature `syntax`), the macro's entry point into the
-//!   parser ([`parse_rust`]) and the syntax trees it returns. They hold `syn`
+//!   parser (`parse_rust`) and the syntax trees it returns. They hold `syn`
 //!   and `proc_macro2` types; they are here, and nowhere else in the public
 //!   API, so that a new version of `syn` is not a breaking change of this
 //!   crate.
-//! * In the expansion, [`prop_fn`] and the const checks of [`check`]: helpers
+//! * In the expansion, `prop_fn` and the const checks of `check`: helpers
 //!   that only generated code calls.
 
 #[cfg(feature = "syntax")]
