@@ -27,18 +27,18 @@ const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton"];
 /// Parses and validates the input of `tbt!`: one or more
 /// `VIS spec NAME for STATE { … }`.
 pub fn parse_rust(tokens: TokenStream) -> RustSpecs {
-    let mut p = parse::Parser::new(Mode::Rust);
-    let specs = p.specs(tokens);
-    let mut errors: Vec<Error> = p.errors;
+    let mut parser = parse::Parser::new(Mode::Rust);
+    let specs = parser.specs(tokens);
+    let mut errors: Vec<Error> = parser.errors;
     for (i, s) in specs.iter().enumerate() {
         if specs[..i].iter().any(|t| t.name == s.name) {
             errors.push(Error::new(DiagnosticKind::Duplicate, s.name.span(), format!("duplicate spec `{}`", s.name)));
         }
-        let mut cx = Errors::default();
-        let consts = valid::declarations(s, &mut cx);
+        let mut validation = Errors::default();
+        let consts = valid::declarations(s, &mut validation);
         for pr in &s.props {
             if RESERVED.iter().any(|r| pr.name == r) {
-                cx.error(
+                validation.error(
                     DiagnosticKind::ReservedName,
                     pr.name.span(),
                     format!("prop name `{}` is taken by a method of the spec type: choose another name", pr.name),
@@ -48,9 +48,9 @@ pub fn parse_rust(tokens: TokenStream) -> RustSpecs {
         let names: Vec<String> = s.props.iter().map(|p| p.name.to_string()).collect();
         let scope = Scope { mode: Mode::Rust, props: Some(names), consts: &consts };
         if let Some(root) = &s.root {
-            scope.tree(root, &mut cx);
+            scope.tree(root, &mut validation);
         }
-        errors.extend(cx.into_errors());
+        errors.extend(validation.into_errors());
     }
     RustSpecs { specs, errors: errors.into_iter().map(|e| e.error).collect() }
 }

@@ -18,6 +18,11 @@
 //! through the `#[doc(hidden)]` module `tbt_core::__private`, which is not
 //! part of the stable API.
 //!
+//! At run time, a text is read by `proc_macro2`'s own lexer, which keeps
+//! every text it has read (to find lines and columns) for as long as the
+//! thread lives: a program that parses many specs on one long-lived thread
+//! holds all their texts.
+//!
 //! ```
 //! use tbt_core::syntax::parse_text;
 //! let spec = parse_text("
@@ -197,9 +202,9 @@ pub(crate) fn lex(src: &str) -> Result<TokenStream, Diagnostics> {
 /// Every error is reported, each with its line and column.
 pub fn parse_text(src: &str) -> Result<TextSpec, Diagnostics> {
     let tokens = lex(src)?;
-    let mut p = parse::Parser::new(Mode::Text);
-    let specs = p.specs(tokens);
-    let mut errors = p.errors;
+    let mut parser = parse::Parser::new(Mode::Text);
+    let specs = parser.specs(tokens);
+    let mut errors = parser.errors;
     if specs.is_empty() && errors.is_empty() {
         return Err(Diagnostics::from_vec(vec![Diagnostic::new(
             DiagnosticKind::Syntax,
@@ -226,11 +231,11 @@ pub fn parse_text(src: &str) -> Result<TextSpec, Diagnostics> {
 }
 
 fn check_text(spec: &SpecAst, src: &str) -> (Option<TextSpec>, Vec<Error>) {
-    let mut cx = Errors::default();
-    let consts = valid::declarations(spec, &mut cx);
+    let mut validation = Errors::default();
+    let consts = valid::declarations(spec, &mut validation);
     let names: Vec<String> = spec.props.iter().map(|p| p.name.to_string()).collect();
     let scope = Scope { mode: Mode::Text, props: Some(names), consts: &consts };
-    let tree = spec.root.as_ref().and_then(|r| scope.tree(r, &mut cx));
+    let tree = spec.root.as_ref().and_then(|r| scope.tree(r, &mut validation));
     let mut props = Vec::new();
     for p in &spec.props {
         let PropBody::Signal(ast) = &p.body else { continue };
@@ -245,7 +250,7 @@ fn check_text(spec: &SpecAst, src: &str) -> (Option<TextSpec>, Vec<Error>) {
         }
         props.push(TextProp { name: p.name.to_string(), expr, signals });
     }
-    let errors = cx.into_errors();
+    let errors = validation.into_errors();
     let out = tree.map(|tree| TextSpec { name: spec.name.to_string(), consts, props, tree });
     (out, errors)
 }
@@ -261,13 +266,13 @@ fn check_text(spec: &SpecAst, src: &str) -> (Option<TextSpec>, Vec<Error>) {
 /// ```
 pub fn parse_node(src: &str) -> Result<Tree, Diagnostics> {
     let tokens = lex(src)?;
-    let mut p = parse::Parser::new(Mode::Text);
-    let root = p.bare_node(tokens);
-    let mut errors = p.errors;
-    let mut cx = Errors::default();
+    let mut parser = parse::Parser::new(Mode::Text);
+    let root = parser.bare_node(tokens);
+    let mut errors = parser.errors;
+    let mut validation = Errors::default();
     let scope = Scope { mode: Mode::Text, props: None, consts: &[] };
-    let tree = root.as_ref().and_then(|r| scope.tree(r, &mut cx));
-    errors.extend(cx.into_errors());
+    let tree = root.as_ref().and_then(|r| scope.tree(r, &mut validation));
+    errors.extend(validation.into_errors());
     match tree {
         Some(t) if errors.is_empty() => Ok(t),
         _ => Err(Diagnostics::from_errors(src, errors)),
@@ -283,13 +288,13 @@ pub fn parse_node(src: &str) -> Result<Tree, Diagnostics> {
 /// ```
 pub fn parse_formula(src: &str) -> Result<Formula, Diagnostics> {
     let tokens = lex(src)?;
-    let mut p = parse::Parser::new(Mode::Text);
-    let ast = p.bare_formula(tokens);
-    let mut errors = p.errors;
-    let mut cx = Errors::default();
+    let mut parser = parse::Parser::new(Mode::Text);
+    let ast = parser.bare_formula(tokens);
+    let mut errors = parser.errors;
+    let mut validation = Errors::default();
     let scope = Scope { mode: Mode::Text, props: None, consts: &[] };
-    let f = ast.as_ref().map(|a| scope.formula(a, &mut cx));
-    errors.extend(cx.into_errors());
+    let f = ast.as_ref().map(|a| scope.formula(a, &mut validation));
+    errors.extend(validation.into_errors());
     match f {
         Some(f) if errors.is_empty() => Ok(f),
         _ => Err(Diagnostics::from_errors(src, errors)),

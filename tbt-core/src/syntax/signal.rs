@@ -18,7 +18,7 @@ use super::error::{DiagnosticKind, Diagnostics, Error};
 /// A unary operator of a signal expression.
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UnOp {
+pub enum UnaryOperator {
     /// `!x`: `1` if `x` is zero, else `0`.
     Not,
     /// `-x`.
@@ -28,7 +28,7 @@ pub enum UnOp {
 /// A binary operator of a signal expression.
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BinOp {
+pub enum BinaryOperator {
     /// `+`.
     Add,
     /// `-`.
@@ -57,33 +57,38 @@ pub enum BinOp {
     Or,
 }
 
-impl BinOp {
+impl BinaryOperator {
     fn symbol(self) -> &'static str {
         match self {
-            BinOp::Add => "+",
-            BinOp::Sub => "-",
-            BinOp::Mul => "*",
-            BinOp::Div => "/",
-            BinOp::Rem => "%",
-            BinOp::Eq => "==",
-            BinOp::Ne => "!=",
-            BinOp::Lt => "<",
-            BinOp::Le => "<=",
-            BinOp::Gt => ">",
-            BinOp::Ge => ">=",
-            BinOp::And => "&&",
-            BinOp::Or => "||",
+            BinaryOperator::Add => "+",
+            BinaryOperator::Sub => "-",
+            BinaryOperator::Mul => "*",
+            BinaryOperator::Div => "/",
+            BinaryOperator::Rem => "%",
+            BinaryOperator::Eq => "==",
+            BinaryOperator::Ne => "!=",
+            BinaryOperator::Lt => "<",
+            BinaryOperator::Le => "<=",
+            BinaryOperator::Gt => ">",
+            BinaryOperator::Ge => ">=",
+            BinaryOperator::And => "&&",
+            BinaryOperator::Or => "||",
         }
     }
 
     /// Rust's binding strength (higher binds tighter).
     fn precedence(self) -> u8 {
         match self {
-            BinOp::Or => 1,
-            BinOp::And => 2,
-            BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => 3,
-            BinOp::Add | BinOp::Sub => 4,
-            BinOp::Mul | BinOp::Div | BinOp::Rem => 5,
+            BinaryOperator::Or => 1,
+            BinaryOperator::And => 2,
+            BinaryOperator::Eq
+            | BinaryOperator::Ne
+            | BinaryOperator::Lt
+            | BinaryOperator::Le
+            | BinaryOperator::Gt
+            | BinaryOperator::Ge => 3,
+            BinaryOperator::Add | BinaryOperator::Sub => 4,
+            BinaryOperator::Mul | BinaryOperator::Div | BinaryOperator::Rem => 5,
         }
     }
 
@@ -95,7 +100,7 @@ impl BinOp {
 /// A function of a signal expression.
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Func {
+pub enum Function {
     /// `abs(x)`.
     Abs,
     /// `min(x, y)`.
@@ -104,27 +109,27 @@ pub enum Func {
     Max,
 }
 
-impl Func {
+impl Function {
     fn name(self) -> &'static str {
         match self {
-            Func::Abs => "abs",
-            Func::Min => "min",
-            Func::Max => "max",
+            Function::Abs => "abs",
+            Function::Min => "min",
+            Function::Max => "max",
         }
     }
 
     fn arity(self) -> usize {
         match self {
-            Func::Abs => 1,
-            Func::Min | Func::Max => 2,
+            Function::Abs => 1,
+            Function::Min | Function::Max => 2,
         }
     }
 
-    fn from_name(name: &str) -> Option<Func> {
+    fn from_name(name: &str) -> Option<Function> {
         match name {
-            "abs" => Some(Func::Abs),
-            "min" => Some(Func::Min),
-            "max" => Some(Func::Max),
+            "abs" => Some(Function::Abs),
+            "min" => Some(Function::Min),
+            "max" => Some(Function::Max),
             _ => None,
         }
     }
@@ -152,11 +157,11 @@ pub enum SignalExpr {
     /// A `const` of the spec, by name, with its value.
     Const(String, f64),
     /// A unary operation.
-    Unary(UnOp, Box<SignalExpr>),
+    Unary(UnaryOperator, Box<SignalExpr>),
     /// A binary operation.
-    Binary(BinOp, Box<SignalExpr>, Box<SignalExpr>),
+    Binary(BinaryOperator, Box<SignalExpr>, Box<SignalExpr>),
     /// A function call.
-    Call(Func, Vec<SignalExpr>),
+    Call(Function, Vec<SignalExpr>),
 }
 
 /// A signal that a trace does not have.
@@ -196,8 +201,8 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
         Expr::Group(g) => convert(&g.expr, names),
         Expr::Unary(u) => {
             let op = match u.op {
-                Un::Not(_) => UnOp::Not,
-                Un::Neg(_) => UnOp::Neg,
+                Un::Not(_) => UnaryOperator::Not,
+                Un::Neg(_) => UnaryOperator::Neg,
                 _ => {
                     return Err(syn::Error::new_spanned(
                         u.op,
@@ -209,19 +214,19 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
         }
         Expr::Binary(b) => {
             let op = match b.op {
-                B::Add(_) => BinOp::Add,
-                B::Sub(_) => BinOp::Sub,
-                B::Mul(_) => BinOp::Mul,
-                B::Div(_) => BinOp::Div,
-                B::Rem(_) => BinOp::Rem,
-                B::Eq(_) => BinOp::Eq,
-                B::Ne(_) => BinOp::Ne,
-                B::Lt(_) => BinOp::Lt,
-                B::Le(_) => BinOp::Le,
-                B::Gt(_) => BinOp::Gt,
-                B::Ge(_) => BinOp::Ge,
-                B::And(_) => BinOp::And,
-                B::Or(_) => BinOp::Or,
+                B::Add(_) => BinaryOperator::Add,
+                B::Sub(_) => BinaryOperator::Sub,
+                B::Mul(_) => BinaryOperator::Mul,
+                B::Div(_) => BinaryOperator::Div,
+                B::Rem(_) => BinaryOperator::Rem,
+                B::Eq(_) => BinaryOperator::Eq,
+                B::Ne(_) => BinaryOperator::Ne,
+                B::Lt(_) => BinaryOperator::Lt,
+                B::Le(_) => BinaryOperator::Le,
+                B::Gt(_) => BinaryOperator::Gt,
+                B::Ge(_) => BinaryOperator::Ge,
+                B::And(_) => BinaryOperator::And,
+                B::Or(_) => BinaryOperator::Or,
                 _ => {
                     return Err(syn::Error::new_spanned(
                         b.op,
@@ -241,7 +246,7 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
             let Some(name) = name else {
                 return Err(syn::Error::new_spanned(&c.func, "expected a function name: `abs`, `min` or `max`"));
             };
-            let Some(func) = Func::from_name(&name.to_string()) else {
+            let Some(func) = Function::from_name(&name.to_string()) else {
                 return Err(syn::Error::new_spanned(
                     name,
                     format!("unknown function `{name}` (expected `abs`, `min` or `max`)"),
@@ -257,7 +262,7 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
             Ok(SignalExpr::Call(func, args))
         }
         Expr::MethodCall(m) => {
-            let Some(func) = Func::from_name(&m.method.to_string()).filter(|_| m.turbofish.is_none()) else {
+            let Some(func) = Function::from_name(&m.method.to_string()).filter(|_| m.turbofish.is_none()) else {
                 return Err(syn::Error::new_spanned(
                     &m.method,
                     format!("unknown method `{}` (expected `abs`, `min` or `max`)", m.method),
@@ -378,7 +383,7 @@ impl SignalExpr {
             SignalExpr::Bool(b) => write!(f, "{b}"),
             SignalExpr::Signal(s) | SignalExpr::Const(s, _) => f.write_str(s),
             SignalExpr::Unary(op, x) => {
-                f.write_str(if *op == UnOp::Not { "!" } else { "-" })?;
+                f.write_str(if *op == UnaryOperator::Not { "!" } else { "-" })?;
                 x.fmt_at(f, 6)
             }
             SignalExpr::Binary(op, l, r) => {
@@ -413,9 +418,9 @@ impl fmt::Display for SignalExpr {
 enum Compiled {
     Num(f64),
     Col(usize),
-    Unary(UnOp, Box<Compiled>),
-    Binary(BinOp, Box<Compiled>, Box<Compiled>),
-    Call(Func, Vec<Compiled>),
+    Unary(UnaryOperator, Box<Compiled>),
+    Binary(BinaryOperator, Box<Compiled>, Box<Compiled>),
+    Call(Function, Vec<Compiled>),
 }
 
 /// A [`SignalExpr`] bound to the columns of a trace.
@@ -431,30 +436,30 @@ impl Compiled {
         match self {
             Compiled::Num(v) => *v,
             Compiled::Col(i) => row.get(*i).copied().unwrap_or(0.0),
-            Compiled::Unary(UnOp::Not, x) => truth(x.eval(row) == 0.0),
-            Compiled::Unary(UnOp::Neg, x) => -x.eval(row),
-            Compiled::Binary(BinOp::And, l, r) => truth(l.eval(row) != 0.0 && r.eval(row) != 0.0),
-            Compiled::Binary(BinOp::Or, l, r) => truth(l.eval(row) != 0.0 || r.eval(row) != 0.0),
+            Compiled::Unary(UnaryOperator::Not, x) => truth(x.eval(row) == 0.0),
+            Compiled::Unary(UnaryOperator::Neg, x) => -x.eval(row),
+            Compiled::Binary(BinaryOperator::And, l, r) => truth(l.eval(row) != 0.0 && r.eval(row) != 0.0),
+            Compiled::Binary(BinaryOperator::Or, l, r) => truth(l.eval(row) != 0.0 || r.eval(row) != 0.0),
             Compiled::Binary(op, l, r) => {
                 let (a, b) = (l.eval(row), r.eval(row));
                 match op {
-                    BinOp::Add => a + b,
-                    BinOp::Sub => a - b,
-                    BinOp::Mul => a * b,
-                    BinOp::Div => a / b,
-                    BinOp::Rem => a % b,
-                    BinOp::Eq => truth(a == b),
-                    BinOp::Ne => truth(a != b),
-                    BinOp::Lt => truth(a < b),
-                    BinOp::Le => truth(a <= b),
-                    BinOp::Gt => truth(a > b),
-                    BinOp::Ge => truth(a >= b),
-                    BinOp::And | BinOp::Or => unreachable!("handled above"),
+                    BinaryOperator::Add => a + b,
+                    BinaryOperator::Sub => a - b,
+                    BinaryOperator::Mul => a * b,
+                    BinaryOperator::Div => a / b,
+                    BinaryOperator::Rem => a % b,
+                    BinaryOperator::Eq => truth(a == b),
+                    BinaryOperator::Ne => truth(a != b),
+                    BinaryOperator::Lt => truth(a < b),
+                    BinaryOperator::Le => truth(a <= b),
+                    BinaryOperator::Gt => truth(a > b),
+                    BinaryOperator::Ge => truth(a >= b),
+                    BinaryOperator::And | BinaryOperator::Or => unreachable!("handled above"),
                 }
             }
-            Compiled::Call(Func::Abs, xs) => xs[0].eval(row).abs(),
-            Compiled::Call(Func::Min, xs) => xs[0].eval(row).min(xs[1].eval(row)),
-            Compiled::Call(Func::Max, xs) => xs[0].eval(row).max(xs[1].eval(row)),
+            Compiled::Call(Function::Abs, xs) => xs[0].eval(row).abs(),
+            Compiled::Call(Function::Min, xs) => xs[0].eval(row).min(xs[1].eval(row)),
+            Compiled::Call(Function::Max, xs) => xs[0].eval(row).max(xs[1].eval(row)),
         }
     }
 }
