@@ -3,7 +3,7 @@
 //! input (or just after its end, for an error about the end).
 
 use proptest::prelude::*;
-use tbt_core::syntax::parse_text;
+use tbt_core::syntax::{Diagnostics, SignalExpr, parse_formula, parse_node, parse_text};
 
 const WORDS: &[&str] = &[
     "spec",
@@ -77,7 +77,20 @@ const MISSION: &str = include_str!("fixtures/syntax/mission.tbt");
 /// empty range at the end of the text (an error about the end); its line
 /// and column are those of the range's start.
 fn check(src: &str) {
-    let Err(errors) = parse_text(src) else { return };
+    check_errors(src, parse_text(src).err());
+}
+
+/// [`check`] for every entry point of the parser: specs, bare nodes, bare
+/// formulas and signal expressions.
+fn check_all(src: &str) {
+    check(src);
+    check_errors(src, parse_node(src).err());
+    check_errors(src, parse_formula(src).err());
+    check_errors(src, SignalExpr::parse(src).err());
+}
+
+fn check_errors(src: &str, errors: Option<Diagnostics>) {
+    let Some(errors) = errors else { return };
     assert!(!errors.is_empty(), "no error for {src:?}");
     for d in &errors {
         assert!(!d.message().is_empty(), "an error without a message for {src:?}");
@@ -130,7 +143,7 @@ proptest! {
     #[test]
     fn token_soup_never_panics(words in prop::collection::vec((prop::sample::select(WORDS), prop::sample::select(&[" ", "\n", "  ", "\n\t"][..])), 0..80)) {
         let src: String = words.iter().flat_map(|(w, blank)| [*w, *blank]).collect();
-        check(&src);
+        check_all(&src);
     }
 
     #[test]
@@ -146,7 +159,7 @@ proptest! {
 
     #[test]
     fn arbitrary_text_never_panics(src in "\\PC{0,200}") {
-        check(&src);
+        check_all(&src);
     }
 }
 
