@@ -34,6 +34,8 @@ const RANKS: &[(&str, u32)] = &[
     ("replay", 8),
     ("spec", 8),
     ("syntax", 8),
+    // `__private` (file `private.rs`): what only `tbt!` and its expansion use.
+    ("private", 9),
 ];
 
 /// Modules that parse and print: they may not run an engine.
@@ -183,7 +185,8 @@ fn printers_and_the_macro_never_use_engines() {
         assert!(!engine, "{at}: the printer uses `{used}`");
     }
     let macro_uses = core_modules_used("tbt-macros/src");
-    assert!(macro_uses.iter().any(|(_, m)| m == "syntax"), "the macro scan is broken");
+    // The macro enters the syntax layer through its hidden module.
+    assert!(macro_uses.iter().any(|(_, m)| m == "__private"), "the macro scan is broken");
     for (at, used) in &macro_uses {
         assert!(
             !["monitor", "offline", "automata", "replay", "robustness", "interchange"].contains(&used.as_str()),
