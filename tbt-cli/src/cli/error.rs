@@ -104,7 +104,7 @@ impl fmt::Display for SpecLines<'_> {
             if i > 0 {
                 f.write_str("\n")?;
             }
-            write!(f, "{}:{}:{}: {}", self.path.display(), d.location.line, d.location.column, d.message)?;
+            write!(f, "{}:{}:{}: {}", self.path.display(), d.location().line, d.location().column, d.message())?;
         }
         Ok(())
     }
@@ -149,13 +149,13 @@ pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) ->
     let name = path.display().to_string();
     let mut out = String::new();
     for d in diagnostics.iter() {
-        let range = d.location.range.clone();
-        let diagnostic = MietteDiagnostic::new(d.message.clone()).with_label(LabeledSpan::underline(range));
+        let range = d.location().range.clone();
+        let diagnostic = MietteDiagnostic::new(d.message().to_string()).with_label(LabeledSpan::underline(range));
         let report = Report::new(diagnostic).with_source_code(NamedSource::new(name.clone(), text.to_string()));
         if handler.render_report(&mut out, report.as_ref()).is_err() {
             // Formatting into a String fails only if miette does; fall back
             // to the plain form, which loses nothing but the drawing.
-            out.push_str(&format!("{}:{}:{}: {}", name, d.location.line, d.location.column, d.message));
+            out.push_str(&format!("{}:{}:{}: {}", name, d.location().line, d.location().column, d.message()));
         }
         if !out.ends_with('\n') {
             out.push('\n');
