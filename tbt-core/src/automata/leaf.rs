@@ -150,25 +150,25 @@ enum Atom {
 
 /// The state of an atom: its value, and for a hold atom whether a counted
 /// start is pending (its clock then measures the time since that start).
-type St = (Ternary, bool);
+type AtomState = (Ternary, bool);
 
 #[derive(Clone, Debug)]
-enum Skel {
+enum Skeleton {
     Atom(usize),
-    Not(Box<Skel>),
-    And(Vec<Skel>),
-    Or(Vec<Skel>),
-    Implies(Box<Skel>, Box<Skel>),
+    Not(Box<Skeleton>),
+    And(Vec<Skeleton>),
+    Or(Vec<Skeleton>),
+    Implies(Box<Skeleton>, Box<Skeleton>),
 }
 
-impl Skel {
-    fn eval(&self, v: &[St]) -> Ternary {
+impl Skeleton {
+    fn eval(&self, v: &[AtomState]) -> Ternary {
         match self {
-            Skel::Atom(i) => v[*i].0,
-            Skel::Not(s) => !s.eval(v),
-            Skel::And(xs) => Ternary::min_of(xs.iter().map(|x| x.eval(v))),
-            Skel::Or(xs) => Ternary::max_of(xs.iter().map(|x| x.eval(v))),
-            Skel::Implies(a, b) => a.eval(v).implies(b.eval(v)),
+            Skeleton::Atom(i) => v[*i].0,
+            Skeleton::Not(s) => !s.eval(v),
+            Skeleton::And(xs) => Ternary::min_of(xs.iter().map(|x| x.eval(v))),
+            Skeleton::Or(xs) => Ternary::max_of(xs.iter().map(|x| x.eval(v))),
+            Skeleton::Implies(a, b) => a.eval(v).implies(b.eval(v)),
         }
     }
 }
@@ -195,7 +195,7 @@ pub(crate) enum Outcome {
 
 /// A clock constraint, with a bound in the spec's time unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct XBound {
+pub(crate) struct ClockBound {
     pub op: crate::automata::CmpOp,
     pub bound: f64,
 }
@@ -204,9 +204,9 @@ pub(crate) struct XBound {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct LeafEdge {
     /// Conjunction of constraints on the leaf clock (empty at the entry).
-    pub clock: Vec<XBound>,
+    pub clock: Vec<ClockBound>,
     /// Conjunction of constraints on hold clocks `(hold index, constraint)`.
-    pub holds: Vec<(usize, XBound)>,
+    pub holds: Vec<(usize, ClockBound)>,
     /// Conjunction of literals `(proposition index in LeafMachine::props, value)`.
     pub cube: Vec<(usize, bool)>,
     /// The hold clocks reset on the edge (only when the leaf keeps running).
@@ -254,21 +254,21 @@ fn eval_prop(f: &Formula, props: &[String], sigma: u32) -> bool {
     go(f, &val)
 }
 
-fn skeleton(f: &Formula, atoms: &mut Vec<Atom>) -> Result<Skel, LeafError> {
+fn skeleton(f: &Formula, atoms: &mut Vec<Atom>) -> Result<Skeleton, LeafError> {
     let holds = atoms.iter().filter(|a| matches!(a, Atom::Hold { .. })).count();
     let mut push = |a: Atom| {
         atoms.push(a);
-        Ok(Skel::Atom(atoms.len() - 1))
+        Ok(Skeleton::Atom(atoms.len() - 1))
     };
     if f.is_propositional() {
         return push(Atom::Now(f.clone()));
     }
     let unsupported = || Err(LeafError::Unsupported(f.to_string()));
     match f {
-        Formula::Not(x) => Ok(Skel::Not(Box::new(skeleton(x, atoms)?))),
-        Formula::And(xs) => Ok(Skel::And(xs.iter().map(|x| skeleton(x, atoms)).collect::<Result<_, _>>()?)),
-        Formula::Or(xs) => Ok(Skel::Or(xs.iter().map(|x| skeleton(x, atoms)).collect::<Result<_, _>>()?)),
-        Formula::Implies(a, b) => Ok(Skel::Implies(Box::new(skeleton(a, atoms)?), Box::new(skeleton(b, atoms)?))),
+        Formula::Not(x) => Ok(Skeleton::Not(Box::new(skeleton(x, atoms)?))),
+        Formula::And(xs) => Ok(Skeleton::And(xs.iter().map(|x| skeleton(x, atoms)).collect::<Result<_, _>>()?)),
+        Formula::Or(xs) => Ok(Skeleton::Or(xs.iter().map(|x| skeleton(x, atoms)).collect::<Result<_, _>>()?)),
+        Formula::Implies(a, b) => Ok(Skeleton::Implies(Box::new(skeleton(a, atoms)?), Box::new(skeleton(b, atoms)?))),
         Formula::Eventually(i, x) if x.is_propositional() => push(Atom::Eventually(*i, (**x).clone())),
         Formula::Always(i, x) if x.is_propositional() => push(Atom::Always(*i, (**x).clone())),
         Formula::Until(i, l, r) if l.is_propositional() && r.is_propositional() => {
@@ -284,7 +284,7 @@ fn skeleton(f: &Formula, atoms: &mut Vec<Atom>) -> Result<Skel, LeafError> {
             // `always[a,b] eventually[0,d] p` is `!eventually[a,b] always[0,d] !p`.
             Formula::Eventually(j, p) if j.lo() == 0.0 && p.is_propositional() => {
                 let atom = push(Atom::Hold { outer: *i, d: j.hi(), p: (**p).clone().not(), clock: holds })?;
-                Ok(Skel::Not(Box::new(atom)))
+                Ok(Skeleton::Not(Box::new(atom)))
             }
             _ => unsupported(),
         },
@@ -313,9 +313,9 @@ pub(crate) fn time_constants(f: &Formula) -> Vec<f64> {
 
 /// What one observation does to the leaf: the outcome, and the hold clocks
 /// reset (a bit per hold atom; none when the leaf decides).
-type Act = (Outcome, u32);
+type Reaction = (Outcome, u32);
 
-type IndexOf<'a> = dyn FnMut(Vec<St>, &mut Vec<Vec<St>>) -> usize + 'a;
+type IndexOf<'a> = dyn FnMut(Vec<AtomState>, &mut Vec<Vec<AtomState>>) -> usize + 'a;
 
 /// A clock region over the sorted constants `c_0 = 0 < c_1 < ... < c_m`:
 /// `2j` is the point `x = c_j`, `2j + 1` the open interval `(c_j, c_{j+1})`
@@ -354,7 +354,7 @@ fn feasible(region: usize, consts: &[f64], ys: &[(usize, f64, Ordering)]) -> boo
 /// window decided it, so the window's contributions are all `F` for
 /// `eventually` and `until` and all `S` for `always` (empty sets included); a
 /// hold atom succeeds exactly when a counted start is pending.
-fn close_atom(atom: &Atom, cur: St) -> Ternary {
+fn close_atom(atom: &Atom, cur: AtomState) -> Ternary {
     match (atom, cur.0) {
         (_, Success | Failure) => cur.0,
         (Atom::Eventually(..) | Atom::Until(..), Running) => Failure,
@@ -369,13 +369,13 @@ fn close_atom(atom: &Atom, cur: St) -> Ternary {
 /// counted start is pending.
 fn step_atom(
     atom: &Atom,
-    cur: St,
+    cur: AtomState,
     region: usize,
     consts: &[f64],
     y: Option<Ordering>,
     props: &[String],
     sigma: u32,
-) -> (St, bool) {
+) -> (AtomState, bool) {
     if cur.0 != Running {
         return (cur, false);
     }
@@ -477,25 +477,26 @@ impl LeafMachine {
         let consts = leaf_constants(&atoms);
         let timed = atoms.iter().any(|a| !matches!(a, Atom::Now(_)));
         let nval = 1u32 << props.len();
-        let mut vectors: Vec<Vec<St>> = Vec::new();
-        let mut index_of = |v: Vec<St>, vectors: &mut Vec<Vec<St>>| match vectors.iter().position(|w| *w == v) {
-            Some(i) => i,
-            None => {
-                vectors.push(v);
-                vectors.len() - 1
-            }
-        };
+        let mut vectors: Vec<Vec<AtomState>> = Vec::new();
+        let mut index_of =
+            |v: Vec<AtomState>, vectors: &mut Vec<Vec<AtomState>>| match vectors.iter().position(|w| *w == v) {
+                Some(i) => i,
+                None => {
+                    vectors.push(v);
+                    vectors.len() - 1
+                }
+            };
         // Outcome table of one (state, region of x, regions of the pending hold
         // clocks): one act per valuation.
-        let table = |v: &[St],
+        let table = |v: &[AtomState],
                      region: usize,
                      ys: &[(usize, f64, Ordering)],
-                     vectors: &mut Vec<Vec<St>>,
+                     vectors: &mut Vec<Vec<AtomState>>,
                      index_of: &mut IndexOf<'_>| {
             (0..nval)
                 .map(|sigma| {
                     let mut resets = 0u32;
-                    let next: Vec<St> = atoms
+                    let next: Vec<AtomState> = atoms
                         .iter()
                         .zip(v)
                         .map(|(a, &cur)| {
@@ -516,7 +517,7 @@ impl LeafMachine {
                         Running => (Outcome::Stay(index_of(next, vectors)), resets),
                     }
                 })
-                .collect::<Vec<Act>>()
+                .collect::<Vec<Reaction>>()
         };
         let start = vec![(Running, false); atoms.len()];
         let t0 = table(&start, 0, &[], &mut vectors, &mut index_of);
@@ -548,10 +549,10 @@ impl LeafMachine {
                     .enumerate()
                     .map(|(i, &(h, d))| (h, d, ords[combo / 3usize.pow(i as u32) % 3]))
                     .collect();
-                let tables: Vec<Option<Vec<Act>>> = (1..=last)
+                let tables: Vec<Option<Vec<Reaction>>> = (1..=last)
                     .map(|r| feasible(r, &consts, &ys).then(|| table(&v, r, &ys, &mut vectors, &mut index_of)))
                     .collect();
-                let holds_guard: Vec<(usize, XBound)> = ys
+                let holds_guard: Vec<(usize, ClockBound)> = ys
                     .iter()
                     .map(|&(h, d, ord)| {
                         let op = match ord {
@@ -559,7 +560,7 @@ impl LeafMachine {
                             Ordering::Equal => crate::automata::CmpOp::Eq,
                             Ordering::Greater => crate::automata::CmpOp::Gt,
                         };
-                        (h, XBound { op, bound: d })
+                        (h, ClockBound { op, bound: d })
                     })
                     .collect();
                 // Groups of adjacent regions with the same table; impossible
@@ -597,7 +598,7 @@ impl LeafMachine {
         let closed = vectors
             .iter()
             .map(|v| {
-                let end: Vec<St> = atoms.iter().zip(v).map(|(a, &cur)| (close_atom(a, cur), false)).collect();
+                let end: Vec<AtomState> = atoms.iter().zip(v).map(|(a, &cur)| (close_atom(a, cur), false)).collect();
                 match skel.eval(&end) {
                     Success => Outcome::Success,
                     Failure => Outcome::Failure,
@@ -616,22 +617,22 @@ fn bits(mask: u32) -> Vec<usize> {
 
 /// The clock constraints of the regions `r1..=r2` (with `r1 >= 1`: the clock
 /// is known to be positive).
-fn interval(r1: usize, r2: usize, consts: &[f64]) -> Vec<XBound> {
+fn interval(r1: usize, r2: usize, consts: &[f64]) -> Vec<ClockBound> {
     use crate::automata::CmpOp::*;
     let m = consts.len() - 1;
     if r1 == r2 && r1.is_multiple_of(2) {
-        return vec![XBound { op: Eq, bound: consts[r1 / 2] }];
+        return vec![ClockBound { op: Eq, bound: consts[r1 / 2] }];
     }
     let mut out = Vec::new();
     if r1.is_multiple_of(2) {
-        out.push(XBound { op: Ge, bound: consts[r1 / 2] });
+        out.push(ClockBound { op: Ge, bound: consts[r1 / 2] });
     } else if r1 > 1 {
-        out.push(XBound { op: Gt, bound: consts[(r1 - 1) / 2] });
+        out.push(ClockBound { op: Gt, bound: consts[(r1 - 1) / 2] });
     }
     if r2.is_multiple_of(2) {
-        out.push(XBound { op: Le, bound: consts[r2 / 2] });
+        out.push(ClockBound { op: Le, bound: consts[r2 / 2] });
     } else if (r2 - 1) / 2 < m {
-        out.push(XBound { op: Lt, bound: consts[(r2 - 1) / 2 + 1] });
+        out.push(ClockBound { op: Lt, bound: consts[(r2 - 1) / 2 + 1] });
     }
     out
 }
@@ -775,15 +776,15 @@ mod tests {
         // The pending state: y > 2 succeeds whatever p; y == 2 succeeds with p.
         use crate::automata::CmpOp::*;
         let pending = &m.states[1];
-        let past: Vec<_> = pending.iter().filter(|e| e.holds == [(0, XBound { op: Gt, bound: 2.0 })]).collect();
+        let past: Vec<_> = pending.iter().filter(|e| e.holds == [(0, ClockBound { op: Gt, bound: 2.0 })]).collect();
         assert_eq!(past.len(), 1);
         assert_eq!((past[0].clock.clone(), past[0].cube.clone(), past[0].outcome), (vec![], vec![], Outcome::Success));
         let edge: Vec<_> = pending
             .iter()
-            .filter(|e| e.holds == [(0, XBound { op: Eq, bound: 2.0 })])
+            .filter(|e| e.holds == [(0, ClockBound { op: Eq, bound: 2.0 })])
             .map(|e| (e.clock.clone(), e.cube.clone(), e.outcome))
             .collect();
-        let (lt, ge) = (XBound { op: Lt, bound: 50.0 }, XBound { op: Ge, bound: 50.0 });
+        let (lt, ge) = (ClockBound { op: Lt, bound: 50.0 }, ClockBound { op: Ge, bound: 50.0 });
         assert_eq!(
             edge,
             [
@@ -801,9 +802,9 @@ mod tests {
             [
                 (vec![lt], vec![(0, true)], vec![0], Outcome::Stay(1)),
                 (vec![lt], vec![(0, false)], vec![], Outcome::Stay(0)),
-                (vec![XBound { op: Eq, bound: 50.0 }], vec![(0, true)], vec![0], Outcome::Stay(1)),
-                (vec![XBound { op: Eq, bound: 50.0 }], vec![(0, false)], vec![], Outcome::Failure),
-                (vec![XBound { op: Gt, bound: 50.0 }], vec![], vec![], Outcome::Failure),
+                (vec![ClockBound { op: Eq, bound: 50.0 }], vec![(0, true)], vec![0], Outcome::Stay(1)),
+                (vec![ClockBound { op: Eq, bound: 50.0 }], vec![(0, false)], vec![], Outcome::Failure),
+                (vec![ClockBound { op: Gt, bound: 50.0 }], vec![], vec![], Outcome::Failure),
             ]
         );
     }

@@ -6,9 +6,10 @@
 //!   and committed locations, typed guards, invariants and updates.
 //! * [`outer`]: the outer logic of each control node as an automaton over
 //!   `{F, R, S}` (Table 2, Lemmas 5.5–5.7).
-//! * [`build`](mod@build): the network of a tree (leaf automata generated from the
-//!   formulas, composed by Algorithms 1 and 2), time units, and environments
-//!   ([`add_trace_environment`], [`add_free_environment`]).
+//! * [`builder`]: the network of a tree (leaf automata generated from the
+//!   formulas, composed by Algorithms 1 and 2); [`units`]: time units and
+//!   clock constants in ticks; [`environment`]: the templates that make the
+//!   observations ([`add_trace_environment`], [`add_free_environment`]).
 //! * [`Simulator`] / [`simulate`] / [`simulate_run`]: the network run over a
 //!   concrete trace, and ended; it agrees with [`crate::Monitor`] on the
 //!   verdict and the decision position after every prefix and after `finish()`,
@@ -59,7 +60,7 @@
 //! [`Interface::finished`] and broadcasts [`Interface::close`] after the last
 //! observation, without letting time pass; every running node then decides as
 //! its own rule gives with `open` false, exactly as `Monitor::finish` does
-//! (SEMANTICS.md 4.2; the construction is described in [`build`](mod@build)).
+//! (SEMANTICS.md 4.2; the construction is described in [`builder`]).
 //! [`Simulator::finish`] plays it, and [`add_trace_environment_with_finish`] /
 //! [`add_free_environment_with_finish`] put it in an exported model.
 //!
@@ -83,11 +84,16 @@
 //! Every function here is deterministic: the same tree gives the same network,
 //! with the same ids, names and orders.
 
-pub mod build;
+pub mod builder;
+pub mod environment;
+mod events;
+mod guards;
 mod leaf;
 pub mod model;
+mod names;
 pub mod outer;
 pub mod sim;
+pub mod units;
 
 pub use model::{
     AssignOp, Channel, ChannelId, ChannelKind, Clock, ClockConstraint, ClockId, CmpOp, Constraint, Edge, Guard,
@@ -95,12 +101,15 @@ pub use model::{
     TemplateId, Update, Var, VarId, VarKind,
 };
 
-pub use build::{
-    EdgeEvent, EdgeEvents, add_free_environment, add_free_environment_with_finish, add_trace_environment,
-    add_trace_environment_with_finish, build, build_with_events, exact_time_unit, identifier, is_reserved, to_ticks,
+pub use builder::{build, build_with_events};
+pub use environment::{
+    add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
 };
+pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
+pub use names::{identifier, is_reserved};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
+pub use units::{exact_time_unit, to_ticks};
 
 use crate::tree::NodeId;
 

@@ -86,14 +86,14 @@ impl OuterAutomaton {
     /// and the counters `m`, `k`. Its input is the sequence of the children's
     /// decisions in counting order.
     pub fn parallel(m: usize, k: usize) -> OuterAutomaton {
-        let (mm, kk) = (m as i64, k as i64);
+        let (successes, failures) = (m as i64, k as i64);
         let mut transitions = vec![t(0, Running, 0, Running)];
-        for (c, th, input, exit) in [(0, mm, Success, 1), (1, kk, Failure, 2)] {
-            if th > 1 {
+        for (c, threshold, input, exit) in [(0, successes, Success, 1), (1, failures, Failure, 2)] {
+            if threshold > 1 {
                 transitions.push(OuterTransition {
                     from: 0,
                     input,
-                    guard: Some((c, CmpOp::Lt, th - 1)),
+                    guard: Some((c, CmpOp::Lt, threshold - 1)),
                     update: Some((c, AssignOp::Add, 1)),
                     to: 0,
                     output: Running,
@@ -102,7 +102,7 @@ impl OuterAutomaton {
             transitions.push(OuterTransition {
                 from: 0,
                 input,
-                guard: Some((c, CmpOp::Eq, th - 1)),
+                guard: Some((c, CmpOp::Eq, threshold - 1)),
                 update: Some((c, AssignOp::Add, 1)),
                 to: exit,
                 output: input,
@@ -113,7 +113,7 @@ impl OuterAutomaton {
             initial: 0,
             success: 1,
             failure: 2,
-            counters: vec![("m".into(), mm), ("k".into(), kk)],
+            counters: vec![("m".into(), successes), ("k".into(), failures)],
             transitions,
         }
     }

@@ -20,7 +20,8 @@
 
 use std::sync::Arc;
 
-use super::build::{EdgeEvent, EdgeEvents, build_with_events};
+use super::builder::build_with_events;
+use super::events::{EdgeEvent, EdgeEvents};
 use super::model::*;
 use super::{AutomataError, exact_time_unit};
 use crate::monitor::{NodeStatus, Verdict};

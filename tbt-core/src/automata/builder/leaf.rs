@@ -1,0 +1,155 @@
+//! A leaf in its template: the locations of its automaton (see the `leaf`
+//! module of `automata`) and their edges.
+//!
+//! The entry is committed: the leaf processes the observation at which it
+//! starts. Every waiting state of the leaf automaton is a pair of locations,
+//! a normal `wait` location and a committed `step` location, woken by the
+//! template's trigger; the step location reads the valuation and the clocks.
+
+use super::Builder;
+use super::continuation::{Continuation, Exits};
+use super::template::TemplateBuilder;
+use crate::automata::AutomataError;
+use crate::automata::events::EdgeEvent;
+use crate::automata::guards::negate;
+use crate::automata::leaf::{ClockBound, LeafMachine, Outcome};
+use crate::automata::model::*;
+use crate::ternary::Ternary;
+use crate::tree::NodeId;
+
+/// The locations and clocks of one leaf.
+#[derive(Clone, Debug)]
+pub(super) struct LeafLocations {
+    /// The committed entry.
+    pub entry: LocationId,
+    /// Per waiting state: the waiting location and its step location.
+    pub waits: Vec<(LocationId, LocationId)>,
+    /// The leaf clock, reset at the start (if some atom is temporal).
+    pub clock: Option<ClockId>,
+    /// The clock of every hold atom of the leaf.
+    pub holds: Vec<ClockId>,
+}
+
+impl Builder<'_> {
+    /// Allocates the locations and clocks of leaf `id`.
+    pub(super) fn allocate_leaf(&mut self, template: &mut TemplateBuilder, id: NodeId) -> LeafLocations {
+        let base = self.node_name(id);
+        let machine = self.leaves[id.index()].as_ref().expect("leaves are compiled first");
+        let states = machine.states.len();
+        let timed = machine.timed;
+        let holds = if states > 0 { machine.holds } else { 0 };
+        let entry = template.location(&format!("{base}_entry"), LocationKind::Committed, Some(id), LocationRole::Entry);
+        let waits = (0..states)
+            .map(|j| {
+                let suffix = if states == 1 { String::new() } else { j.to_string() };
+                let wait = format!("{base}_wait{suffix}");
+                let wait = template.location(&wait, LocationKind::Normal, Some(id), LocationRole::Wait);
+                let step = format!("{base}_step{suffix}");
+                let step = template.location(&step, LocationKind::Committed, Some(id), LocationRole::Step);
+                (wait, step)
+            })
+            .collect();
+        let clock = if timed && states > 0 { Some(self.clock(&format!("x_{base}"))) } else { None };
+        let holds = (0..holds).map(|_| self.clock(&format!("y_{base}"))).collect();
+        LeafLocations { entry, waits, clock, holds }
+    }
+
+    /// The edges of leaf `id`: from its entry, and from the step location of
+    /// every waiting state.
+    pub(super) fn wire_leaf(
+        &mut self,
+        template: &mut TemplateBuilder,
+        id: NodeId,
+        leaf: &LeafLocations,
+        exits: &Exits,
+    ) -> Result<(), AutomataError> {
+        let machine = self.leaves[id.index()].clone().expect("compiled");
+        let wiring =
+            LeafWiring { builder: self, id, leaf, exits, machine: &machine, closing_now: closing_now(template) };
+        for edge in &machine.entry {
+            let next = wiring.target(edge.outcome, &edge.resets, true);
+            template.emit(leaf.entry, wiring.literals(&edge.cube), None, vec![], &next);
+        }
+        for (j, edges) in machine.states.iter().enumerate() {
+            let (wait, step) = leaf.waits[j];
+            template.wake(wait, step);
+            // The end of the trace: decide with `open` false.
+            template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], &wiring.decided(machine.closed[j]));
+            for edge in edges {
+                let clock = leaf.clock.expect("a leaf with states has a clock");
+                let mut constraints = vec![negate(wiring.closing_now)];
+                for &bound in &edge.clock {
+                    constraints.push(wiring.on(clock, bound)?);
+                }
+                for &(hold, bound) in &edge.holds {
+                    constraints.push(wiring.on(leaf.holds[hold], bound)?);
+                }
+                let mut guard = wiring.literals(&edge.cube);
+                guard.0.splice(0..0, constraints);
+                template.emit(step, guard, None, vec![], &wiring.target(edge.outcome, &edge.resets, false));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The template's closing flag is set: the trace has ended.
+fn closing_now(template: &TemplateBuilder) -> Constraint {
+    Constraint::Bool { var: template.closing, value: true }
+}
+
+/// What the edges of one leaf need to know.
+struct LeafWiring<'b, 'a> {
+    builder: &'b Builder<'a>,
+    id: NodeId,
+    leaf: &'b LeafLocations,
+    exits: &'b Exits,
+    machine: &'b LeafMachine,
+    closing_now: Constraint,
+}
+
+impl LeafWiring<'_, '_> {
+    /// The guard of a cube of literals over the leaf's propositions.
+    fn literals(&self, cube: &[(usize, bool)]) -> Guard {
+        let tree = self.builder.tree;
+        Guard(
+            cube.iter()
+                .map(|&(i, value)| {
+                    let p = tree.prop_index(&self.machine.props[i]).expect("a tree lists its propositions");
+                    Constraint::Bool { var: self.builder.props[p], value }
+                })
+                .collect(),
+        )
+    }
+
+    /// The clock constraint `clock op bound`, the bound in ticks.
+    fn on(&self, clock: ClockId, bound: ClockBound) -> Result<Constraint, AutomataError> {
+        let id = self.id;
+        let ticks = self.builder.ticks(bound.bound, || format!("{id}: interval bound"))?;
+        Ok(Constraint::Clock(ClockConstraint { clock, op: bound.op, bound: ticks }))
+    }
+
+    /// The exit of a decision.
+    fn decided(&self, outcome: Outcome) -> Continuation {
+        match outcome {
+            Outcome::Success => self.exits.success.tagged(&[EdgeEvent::Decide(self.id, Ternary::Success)]),
+            Outcome::Failure => self.exits.failure.tagged(&[EdgeEvent::Decide(self.id, Ternary::Failure)]),
+            Outcome::Stay(_) => unreachable!("a closed leaf decides"),
+        }
+    }
+
+    /// Where an edge of the leaf automaton leads. At the entry, a leaf that
+    /// keeps running waits for the next observation, or, when the trace has
+    /// ended (a start during `finish()`), is closed at once.
+    fn target(&self, outcome: Outcome, resets: &[usize], at_entry: bool) -> Continuation {
+        let Outcome::Stay(j) = outcome else { return self.decided(outcome) };
+        let mut updates = match (at_entry, self.leaf.clock) {
+            (true, Some(clock)) => vec![Update::ResetClock(clock)],
+            _ => vec![],
+        };
+        // The hold clocks of the counted starts made here.
+        updates.extend(resets.iter().map(|&h| Update::ResetClock(self.leaf.holds[h])));
+        let wait = self.exits.wait(self.leaf.waits[j].0, updates);
+        if at_entry { Continuation::split(self.closing_now, self.decided(self.machine.closed[j]), wait) } else { wait }
+    }
+}

@@ -1,0 +1,156 @@
+//! One template under construction: its locations, its edges and their
+//! events, and how a continuation becomes edges.
+
+use std::collections::HashMap;
+
+use super::continuation::Continuation;
+use crate::automata::events::EdgeEvent;
+use crate::automata::guards::{negate, satisfiable};
+use crate::automata::model::*;
+use crate::automata::names::Names;
+use crate::tree::NodeId;
+
+/// A template being built.
+pub(super) struct TemplateBuilder {
+    /// The template's name.
+    pub name: String,
+    /// The node the template runs.
+    pub node: NodeId,
+    /// The locations so far.
+    pub locations: Vec<Location>,
+    location_names: Names,
+    /// The edges so far.
+    pub edges: Vec<Edge>,
+    /// The events of every edge.
+    pub events: Vec<Vec<EdgeEvent>>,
+    /// The channel that wakes a waiting location: `obs` in the root template,
+    /// the `tick` of the child in a child template of a Parallel.
+    pub trigger: ChannelId,
+    /// The broadcast `close` channel, in the root template (children of a
+    /// Parallel are closed by their parent's `tick`).
+    pub closer: Option<ChannelId>,
+    /// The Boolean that is `true` while the template is being closed:
+    /// `finished` in the root template, the `closing` flag of the Parallel in
+    /// a child template.
+    pub closing: VarId,
+    /// The committed location that sends a reply and moves on, per target
+    /// and reply.
+    acknowledgements: HashMap<(LocationId, ChannelId), LocationId>,
+}
+
+impl TemplateBuilder {
+    /// An empty template named `name` that runs `node`.
+    pub fn new(name: String, node: NodeId, trigger: ChannelId, closing: VarId) -> TemplateBuilder {
+        TemplateBuilder {
+            name,
+            node,
+            locations: vec![],
+            location_names: Names::locations(),
+            edges: vec![],
+            events: vec![],
+            trigger,
+            closer: None,
+            closing,
+            acknowledgements: HashMap::new(),
+        }
+    }
+
+    /// A new location; its name is made unique in the template.
+    pub fn location(&mut self, name: &str, kind: LocationKind, node: Option<NodeId>, role: LocationRole) -> LocationId {
+        let name = self.location_names.fresh(name);
+        self.locations.push(Location { name, kind, invariant: vec![], node, role });
+        LocationId(self.locations.len() as u32 - 1)
+    }
+
+    /// A new edge that means nothing for the tree.
+    pub fn edge(
+        &mut self,
+        source: LocationId,
+        target: LocationId,
+        guard: Guard,
+        sync: Option<Sync>,
+        updates: Vec<Update>,
+    ) {
+        self.edge_with(source, target, guard, sync, updates, vec![]);
+    }
+
+    /// A new edge with its events.
+    pub fn edge_with(
+        &mut self,
+        source: LocationId,
+        target: LocationId,
+        guard: Guard,
+        sync: Option<Sync>,
+        updates: Vec<Update>,
+        events: Vec<EdgeEvent>,
+    ) {
+        self.edges.push(Edge { source, target, guard, sync, updates });
+        self.events.push(events);
+    }
+
+    /// The edges that wake `location` up: the template's trigger and, in the
+    /// root template, the end of the trace.
+    pub fn wake(&mut self, location: LocationId, target: LocationId) {
+        self.edge(location, target, Guard::always(), Some(Sync::receive(self.trigger)), vec![]);
+        if let Some(close) = self.closer {
+            self.edge(location, target, Guard::always(), Some(Sync::receive(close)), vec![]);
+        }
+    }
+
+    /// Emits the edges from `source` for every branch of `next` (a branch
+    /// whose guard cannot hold is left out).
+    pub fn emit(
+        &mut self,
+        source: LocationId,
+        guard: Guard,
+        sync: Option<Sync>,
+        updates: Vec<Update>,
+        next: &Continuation,
+    ) {
+        match next {
+            Continuation::Split { condition, yes, no } => {
+                self.emit(source, guard.clone().with(*condition), sync, updates.clone(), yes);
+                self.emit(source, guard.with(negate(*condition)), sync, updates, no);
+            }
+            Continuation::Go { location, updates: more, reply, events } => {
+                if !satisfiable(&guard) {
+                    return;
+                }
+                let mut all_updates = updates;
+                all_updates.extend_from_slice(more);
+                let events = events.clone();
+                match (reply, sync) {
+                    (None, _) => self.edge_with(source, *location, guard, sync, all_updates, events),
+                    (Some(reply), None) => {
+                        self.edge_with(source, *location, guard, Some(Sync::send(*reply)), all_updates, events)
+                    }
+                    (Some(reply), Some(_)) => {
+                        let acknowledge = self.acknowledgement(*location, *reply);
+                        self.edge_with(source, acknowledge, guard, sync, all_updates, events);
+                    }
+                }
+            }
+        }
+    }
+
+    /// A committed location that sends `reply!` and moves on to `location`.
+    fn acknowledgement(&mut self, location: LocationId, reply: ChannelId) -> LocationId {
+        if let Some(&found) = self.acknowledgements.get(&(location, reply)) {
+            return found;
+        }
+        let target = &self.locations[location.index()];
+        let (name, node) = (format!("{}_ack", target.name), target.node);
+        let acknowledge = self.location(&name, LocationKind::Committed, node, LocationRole::Step);
+        self.edge(acknowledge, location, Guard::always(), Some(Sync::send(reply)), vec![]);
+        self.acknowledgements.insert((location, reply), acknowledge);
+        acknowledge
+    }
+
+    /// The finished template, with `initial` as its initial location, and
+    /// the events of its edges.
+    pub fn finish(self, initial: LocationId) -> (Template, Vec<Vec<EdgeEvent>>) {
+        let template =
+            Template { name: self.name, locations: self.locations, initial, edges: self.edges, node: Some(self.node) };
+        (template, self.events)
+    }
+}

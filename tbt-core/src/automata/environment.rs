@@ -1,0 +1,280 @@
+//! Environments: the template that makes the observations of a network.
+//!
+//! A network built from a tree waits for observations on
+//! [`Interface::observe`]; an environment sets the proposition variables and
+//! broadcasts. [`add_free_environment`] may make any observation at any time
+//! (for checking a spec on its own), [`add_trace_environment`] plays one
+//! concrete trace; their `_with_finish` forms also end the trace
+//! (SEMANTICS.md 4.2) by setting [`Interface::finished`] and broadcasting
+//! [`Interface::close`]. A network has at most one environment: adding one
+//! replaces the previous.
+
+use super::AutomataError;
+use super::model::*;
+use super::names::Names;
+use super::units::to_ticks;
+
+/// Adds an environment that may make any observation at any time (strictly
+/// after the previous one), with any valuation of the propositions: for
+/// checking a spec on its own (can it succeed, can it fail).
+///
+/// The environment sets the propositions one by one in committed locations,
+/// then broadcasts `obs!`. It never ends the trace: what it reaches is what
+/// the monitor reports before `finish()`.
+pub fn add_free_environment(nta: &mut Nta) -> TemplateId {
+    free_environment(nta, false)
+}
+
+/// [`add_free_environment`], and the environment may also end the trace at any
+/// time after the first observation (without letting time pass after the last
+/// one): it sets [`Interface::finished`] and broadcasts [`Interface::close`]
+/// from a location `finish`, then stays in `finished`. What it reaches is then
+/// also what the monitor reports after `finish()` (SEMANTICS.md 4.2).
+pub fn add_free_environment_with_finish(nta: &mut Nta) -> TemplateId {
+    free_environment(nta, true)
+}
+
+/// The free environment, with or without the end of the trace.
+fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
+    let mut names = Names::with_taken(all_names(nta));
+    let clock = ClockId(nta.clocks.len() as u32);
+    nta.clocks.push(Clock { name: names.fresh("t_env") });
+    let mut locations = Vec::new();
+    let mut location = |name: String, kind| {
+        locations.push(Location { name, kind, invariant: vec![], node: None, role: LocationRole::Other });
+        LocationId(locations.len() as u32 - 1)
+    };
+    let init = location("init".into(), LocationKind::Normal);
+    let ready = location("ready".into(), LocationKind::Normal);
+    let chain: Vec<LocationId> = nta
+        .interface
+        .props
+        .iter()
+        .map(|&p| location(format!("set_{}", nta.vars[p.index()].name), LocationKind::Committed))
+        .collect();
+    let send = location("send".into(), LocationKind::Committed);
+    let first = chain.first().copied().unwrap_or(send);
+    let mut edges = vec![
+        Edge { source: init, target: first, guard: Guard::always(), sync: None, updates: vec![] },
+        Edge {
+            source: ready,
+            target: first,
+            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Gt, bound: 0 })]),
+            sync: None,
+            updates: vec![],
+        },
+    ];
+    for (i, &p) in nta.interface.props.iter().enumerate() {
+        let next = chain.get(i + 1).copied().unwrap_or(send);
+        for value in [true, false] {
+            edges.push(Edge {
+                source: chain[i],
+                target: next,
+                guard: Guard::always(),
+                sync: None,
+                updates: vec![Update::Bool { var: p, value }],
+            });
+        }
+    }
+    edges.push(Edge {
+        source: send,
+        target: ready,
+        guard: Guard::always(),
+        sync: Some(Sync::send(nta.interface.observe)),
+        updates: vec![Update::ResetClock(clock)],
+    });
+    if finish {
+        // `ready` may be left for `finish` at any time; `finish` is urgent, and
+        // is entered only while no time has passed since the last observation.
+        let urgent = Location {
+            name: "finish".into(),
+            kind: LocationKind::Urgent,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        };
+        locations.push(urgent);
+        let finish_location = LocationId(locations.len() as u32 - 1);
+        locations.push(Location {
+            name: "finished".into(),
+            kind: LocationKind::Normal,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        });
+        let done = LocationId(locations.len() as u32 - 1);
+        edges.push(Edge {
+            source: ready,
+            target: finish_location,
+            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: 0 })]),
+            sync: None,
+            updates: vec![],
+        });
+        edges.push(closing_edge(nta, finish_location, done));
+    }
+    push_environment(nta, &mut names, locations, init, edges)
+}
+
+/// Adds an environment that plays the trace `times`, `valuations` (one
+/// valuation per observation, in the order of [`crate::Tree::props`]; missing entries
+/// read `false`): observation `k` happens at `t_k - t_0` after the start, and
+/// every time stamp must be an integer multiple of the network's time unit.
+pub fn add_trace_environment(
+    nta: &mut Nta,
+    times: &[f64],
+    valuations: &[Vec<bool>],
+) -> Result<TemplateId, AutomataError> {
+    trace_environment(nta, times, valuations, false)
+}
+
+/// [`add_trace_environment`], and then the end of the trace (`finish()`,
+/// SEMANTICS.md 4.2): the location after the last observation is urgent, and
+/// its edge to the final location `finished` sets [`Interface::finished`] and
+/// broadcasts [`Interface::close`], once the network has come to rest and
+/// before any time passes.
+pub fn add_trace_environment_with_finish(
+    nta: &mut Nta,
+    times: &[f64],
+    valuations: &[Vec<bool>],
+) -> Result<TemplateId, AutomataError> {
+    trace_environment(nta, times, valuations, true)
+}
+
+/// The edge that ends the trace.
+fn closing_edge(nta: &Nta, source: LocationId, target: LocationId) -> Edge {
+    Edge {
+        source,
+        target,
+        guard: Guard::always(),
+        sync: Some(Sync::send(nta.interface.close)),
+        updates: vec![Update::Bool { var: nta.interface.finished, value: true }],
+    }
+}
+
+/// The environment that plays one trace, with or without its end.
+fn trace_environment(
+    nta: &mut Nta,
+    times: &[f64],
+    valuations: &[Vec<bool>],
+    finish: bool,
+) -> Result<TemplateId, AutomataError> {
+    check_trace(times, valuations)?;
+    let ticks: Vec<i64> = times
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| to_ticks(t, nta.time_unit, &format!("observation {k}: time stamp")))
+        .collect::<Result<_, _>>()?;
+    let mut names = Names::with_taken(all_names(nta));
+    let clock = ClockId(nta.clocks.len() as u32);
+    nta.clocks.push(Clock { name: names.fresh("t_env") });
+    let mut locations = Vec::new();
+    let mut edges = Vec::new();
+    let at = |k: usize| ticks[k] - ticks[0];
+    for k in 0..=times.len() {
+        let invariant =
+            if k < times.len() { vec![ClockConstraint { clock, op: CmpOp::Le, bound: at(k) }] } else { vec![] };
+        locations.push(Location {
+            name: format!("before{k}"),
+            kind: LocationKind::Normal,
+            invariant,
+            node: None,
+            role: LocationRole::Other,
+        });
+    }
+    for (k, val) in valuations.iter().enumerate() {
+        locations.push(Location {
+            name: format!("obs{k}"),
+            kind: LocationKind::Committed,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        });
+        let observed = LocationId(locations.len() as u32 - 1);
+        let updates = nta
+            .interface
+            .props
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| Update::Bool { var: p, value: val.get(i).copied().unwrap_or(false) })
+            .collect();
+        edges.push(Edge {
+            source: LocationId(k as u32),
+            target: observed,
+            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: at(k) })]),
+            sync: None,
+            updates,
+        });
+        edges.push(Edge {
+            source: observed,
+            target: LocationId(k as u32 + 1),
+            guard: Guard::always(),
+            sync: Some(Sync::send(nta.interface.observe)),
+            updates: vec![],
+        });
+    }
+    if finish {
+        let last = LocationId(times.len() as u32);
+        locations[last.index()].kind = LocationKind::Urgent;
+        locations.push(Location {
+            name: "finished".into(),
+            kind: LocationKind::Normal,
+            invariant: vec![],
+            node: None,
+            role: LocationRole::Other,
+        });
+        let done = LocationId(locations.len() as u32 - 1);
+        edges.push(closing_edge(nta, last, done));
+    }
+    Ok(push_environment(nta, &mut names, locations, LocationId(0), edges))
+}
+
+/// Checks that a trace has one valuation per time stamp, and finite,
+/// increasing time stamps.
+fn check_trace(times: &[f64], valuations: &[Vec<bool>]) -> Result<(), AutomataError> {
+    if times.len() != valuations.len() {
+        return Err(AutomataError::Trace {
+            position: times.len().min(valuations.len()),
+            message: format!("{} time stamps but {} valuations", times.len(), valuations.len()),
+        });
+    }
+    for (k, &t) in times.iter().enumerate() {
+        let prev = if k == 0 { None } else { Some(times[k - 1]) };
+        crate::trace::check_time(k, t, prev)
+            .map_err(|e| AutomataError::Trace { position: k, message: e.to_string() })?;
+    }
+    Ok(())
+}
+
+/// Every global name of the network.
+fn all_names(nta: &Nta) -> impl Iterator<Item = &str> {
+    let clocks = nta.clocks.iter().map(|c| c.name.as_str());
+    let vars = nta.vars.iter().map(|v| v.name.as_str());
+    let channels = nta.channels.iter().map(|c| c.name.as_str());
+    let templates = nta.templates.iter().map(|t| t.name.as_str());
+    clocks.chain(vars).chain(channels).chain(templates).chain(nta.system.iter().map(|p| p.name.as_str()))
+}
+
+/// Adds (or replaces) the environment template and its process.
+fn push_environment(
+    nta: &mut Nta,
+    names: &mut Names,
+    locations: Vec<Location>,
+    initial: LocationId,
+    edges: Vec<Edge>,
+) -> TemplateId {
+    // A network has at most one environment: a new one replaces the old in place.
+    let id = nta.interface.environment.unwrap_or(TemplateId(nta.templates.len() as u32));
+    let name = names.fresh("Env");
+    let process_name = names.fresh("env");
+    let template = Template { name, locations, initial, edges, node: None };
+    let process = Process { name: process_name, template: id };
+    if id.index() < nta.templates.len() {
+        nta.templates[id.index()] = template;
+        nta.system[id.index()] = process;
+    } else {
+        nta.templates.push(template);
+        nta.system.push(process);
+    }
+    nta.interface.environment = Some(id);
+    id
+}
