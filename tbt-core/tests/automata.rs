@@ -275,20 +275,33 @@ fn networks_are_deterministic_and_valid() {
 }
 
 #[test]
-fn names_never_collide_with_model_checker_keywords() {
-    // Propositions and labels named like keywords of UPPAAL (declarations,
-    // queries, built-in functions, one-letter tokens) or of TChecker.
-    let words = ["xor", "guard", "assign", "sqrt", "X", "A", "then", "nop", "location", "sup", "before_update"];
+fn names_are_unique_identifiers_and_keywords_are_left_to_the_printers() {
+    // Labels and propositions that are not identifiers, or are keywords of a
+    // model checker: the network makes them identifiers, unique, and keeps
+    // keywords (each printer renames what its target reserves).
+    let words = ["xor", "then", "reach-a", "reach_a", "9lives"];
     let leaves = words.iter().map(|w| Node::action(ev(0.0, 2.0, p(w))).label(*w));
     let t = tree(Node::sequence(leaves).label("int"));
     let nta = build(&t, 1.0).unwrap();
     let vars: Vec<&str> = nta.vars.iter().map(|v| v.name.as_str()).collect();
-    for w in words {
-        assert!(vars.contains(&format!("{w}_2").as_str()), "{w}: {vars:?}");
-        assert!(!vars.contains(&w), "{w}");
-    }
+    assert_eq!(vars[..5], ["xor", "then", "reach_a", "reach_a_2", "_9lives"]);
     let processes: Vec<&str> = nta.system.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(processes, ["int_2"]);
+    assert_eq!(processes, ["int"]);
+    let is_identifier = |s: &str| {
+        s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    let mut globals: Vec<&str> = nta.clocks.iter().map(|c| c.name.as_str()).collect();
+    globals.extend(&vars);
+    globals.extend(nta.channels.iter().map(|c| c.name.as_str()));
+    globals.extend(nta.templates.iter().map(|t| t.name.as_str()));
+    globals.extend(&processes);
+    assert!(globals.iter().all(|n| is_identifier(n)), "{globals:?}");
+    let count = globals.len();
+    globals.sort_unstable();
+    globals.dedup();
+    assert_eq!(globals.len(), count);
+    assert!(nta.templates.iter().flat_map(|t| &t.locations).all(|l| is_identifier(&l.name)));
     assert_eq!(nta.validate(), Ok(()));
 }
 

@@ -8,7 +8,9 @@
 //! * [`tchecker`]: the same network in TChecker's `.tck` file format;
 //! * [`dot`]: Graphviz pictures of a tree and of a network;
 //! * [`summary`]: a compact text summary of a network (counts per template),
-//!   for snapshot tests.
+//!   for snapshot tests;
+//! * [`names`]: how each printer maps the network's names to names its
+//!   target reads (each target's reserved words are in its printer).
 //!
 //! [`network`] builds the network that the command line exports: the tree's
 //! automata and a free environment that may make any observation at any
@@ -38,7 +40,7 @@
 
 pub mod dot;
 mod layout;
-mod names;
+pub mod names;
 pub mod summary;
 pub mod tchecker;
 pub mod uppaal;

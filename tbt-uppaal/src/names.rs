@@ -1,16 +1,19 @@
 //! The identifiers a printer writes for the declarations and locations of a
-//! network.
+//! network: the one sanitizer of the crate.
 //!
-//! The network's names are identifiers already, unique in their scope. A
-//! target language may reserve more words than the network's builder avoids,
-//! or read a location name in the scope of the global declarations (UPPAAL: a
-//! location named like a global variable shadows it in its template), so each
-//! printer resolves the names once: a name that is not an identifier has its
-//! other characters replaced by `_`, and a name that is reserved or already
-//! taken gets the first free suffix `_2`, `_3`, …. Names that need no change
-//! are kept, so the output uses the network's names in every usual case.
+//! tbt-core promises only that the network's names are identifiers (letters,
+//! digits and `_`), unique in their scope. Which words are reserved is the
+//! business of each target language (UPPAAL's list is in [`crate::uppaal`],
+//! TChecker's in [`crate::tchecker`]), and a target may read a location name
+//! in the scope of the global declarations (UPPAAL: a location named like a
+//! global variable shadows it in its template). So each printer resolves the
+//! names once, deterministically: a name that is not an identifier has its
+//! other characters replaced by `_` ([`identifier`]), and a name that is
+//! reserved or already taken gets the first free suffix `_2`, `_3`, …. Names
+//! that need no change are kept, so the output uses the network's names in
+//! every usual case. Resolving takes time linear in the number of names.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use tbt_core::automata::Nta;
 
@@ -30,9 +33,17 @@ pub(crate) struct Names {
     /// Per template, per location.
     pub locations: Vec<Vec<String>>,
     /// Every global name, for names a printer adds.
-    taken: HashSet<String>,
+    taken: Scope,
     reserved: fn(&str) -> bool,
     continues: fn(char) -> bool,
+}
+
+/// Names in use, and the next suffix to try per base name (so that finding
+/// the first free suffix takes constant time on average).
+#[derive(Clone, Debug, Default)]
+struct Scope {
+    used: HashSet<String>,
+    next_suffix: HashMap<String, u64>,
 }
 
 /// How a target language scopes and spells names.
@@ -49,8 +60,8 @@ pub(crate) struct Rules {
 impl Names {
     /// Resolves the names of `nta` under `rules`.
     pub fn new(nta: &Nta, rules: &Rules) -> Names {
-        let mut taken = HashSet::new();
-        let mut global = |name: &str| fresh(name, rules, &mut taken);
+        let mut taken = Scope::default();
+        let mut global = |name: &str| fresh(name, rules, &mut taken, None);
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
         let channels = nta.channels.iter().map(|c| global(&c.name)).collect();
@@ -60,8 +71,9 @@ impl Names {
             .templates
             .iter()
             .map(|t| {
-                let mut local = if rules.locations_see_globals { taken.clone() } else { HashSet::new() };
-                t.locations.iter().map(|l| fresh(&l.name, rules, &mut local)).collect()
+                let mut local = Scope::default();
+                let globals = rules.locations_see_globals.then_some(&taken);
+                t.locations.iter().map(|l| fresh(&l.name, rules, &mut local, globals)).collect()
             })
             .collect();
         Names {
@@ -81,25 +93,65 @@ impl Names {
     /// TChecker's events), distinct from every global name so far.
     pub fn add_global(&mut self, base: &str) -> String {
         let rules = Rules { reserved: self.reserved, continues: self.continues, locations_see_globals: false };
-        fresh(base, &rules, &mut self.taken)
+        fresh(base, &rules, &mut self.taken, None)
     }
 }
 
-/// `base` made an identifier, then made distinct from `taken` and the
-/// reserved words; recorded in `taken`.
-fn fresh(base: &str, rules: &Rules, taken: &mut HashSet<String>) -> String {
-    let mut ident: String = base.chars().map(|c| if (rules.continues)(c) { c } else { '_' }).collect();
+/// `text` as an identifier of UPPAAL and TChecker: every character that is
+/// not an ASCII letter, digit or `_` replaced by `_`, and a `_` in front if
+/// it does not start with a letter or `_` (so never empty).
+///
+/// ```
+/// assert_eq!(tbt_uppaal::names::identifier("my spec-1"), "my_spec_1");
+/// assert_eq!(tbt_uppaal::names::identifier("1st"), "_1st");
+/// assert_eq!(tbt_uppaal::names::identifier(""), "_");
+/// ```
+pub fn identifier(text: &str) -> String {
+    sanitize(text, |c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// `text` with the characters that may not continue an identifier replaced
+/// by `_`, and a `_` in front unless it starts with an ASCII letter or `_`.
+fn sanitize(text: &str, continues: fn(char) -> bool) -> String {
+    let mut ident: String = text.chars().map(|c| if continues(c) { c } else { '_' }).collect();
     if !ident.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
         ident.insert(0, '_');
     }
-    let mut name = ident.clone();
-    let mut i = 2u64;
-    while (rules.reserved)(&name) || taken.contains(&name) {
-        name = format!("{ident}_{i}");
-        i += 1;
+    ident
+}
+
+/// `name` as a target-safe identifier on its own (no scope): sanitized, and
+/// with the suffix `_2`, `_3`, … while `reserved` says it is taken.
+pub(crate) fn unreserved(name: &str, reserved: fn(&str) -> bool) -> String {
+    fresh(
+        name,
+        &Rules { reserved, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false },
+        &mut Scope::default(),
+        None,
+    )
+}
+
+/// `base` made an identifier, then made distinct from `taken`, from `also`
+/// (if given) and from the reserved words; recorded in `taken`.
+fn fresh(base: &str, rules: &Rules, taken: &mut Scope, also: Option<&Scope>) -> String {
+    let ident = sanitize(base, rules.continues);
+    let free = |name: &str, taken: &Scope| {
+        !(rules.reserved)(name) && !taken.used.contains(name) && also.is_none_or(|a| !a.used.contains(name))
+    };
+    if free(&ident, taken) {
+        taken.used.insert(ident.clone());
+        return ident;
     }
-    taken.insert(name.clone());
-    name
+    let mut suffix = taken.next_suffix.get(&ident).copied().unwrap_or(2);
+    loop {
+        let name = format!("{ident}_{suffix}");
+        suffix += 1;
+        if free(&name, taken) {
+            taken.used.insert(name.clone());
+            taken.next_suffix.insert(ident, suffix);
+            return name;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -116,11 +168,17 @@ mod tests {
 
     #[test]
     fn fresh_names() {
-        let mut taken = HashSet::new();
-        assert_eq!(fresh("a", &rules(), &mut taken), "a");
-        assert_eq!(fresh("a", &rules(), &mut taken), "a_2");
-        assert_eq!(fresh("int", &rules(), &mut taken), "int_2");
-        assert_eq!(fresh("9 lives", &rules(), &mut taken), "_9_lives");
-        assert_eq!(fresh("", &rules(), &mut taken), "_");
+        let mut taken = Scope::default();
+        assert_eq!(fresh("a", &rules(), &mut taken, None), "a");
+        assert_eq!(fresh("a", &rules(), &mut taken, None), "a_2");
+        assert_eq!(fresh("a_3", &rules(), &mut taken, None), "a_3");
+        assert_eq!(fresh("a", &rules(), &mut taken, None), "a_4");
+        assert_eq!(fresh("int", &rules(), &mut taken, None), "int_2");
+        assert_eq!(fresh("9 lives", &rules(), &mut taken, None), "_9_lives");
+        assert_eq!(fresh("", &rules(), &mut taken, None), "_");
+        // A local scope that sees the globals.
+        let mut local = Scope::default();
+        assert_eq!(fresh("a", &rules(), &mut local, Some(&taken)), "a_5");
+        assert_eq!(fresh("b", &rules(), &mut local, Some(&taken)), "b");
     }
 }

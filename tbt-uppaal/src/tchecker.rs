@@ -45,8 +45,9 @@
 //!   is an error ([`ExportError::Unsupported`]); networks built from trees
 //!   never do that.
 //!
-//! Names that TChecker reserves, or that would clash, get a suffix `_2`, …
-//! (networks built from trees avoid them, so their names are kept).
+//! Names that TChecker reserves ([`is_reserved`]), or that would clash, get
+//! the first free suffix `_2`, `_3`, … everywhere they occur; every other
+//! name is the network's.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -61,15 +62,53 @@ use crate::names::{Names, Rules};
 
 const FORMAT: &str = "TChecker";
 
-/// Words TChecker reserves (declaration and statement keywords).
+/// Words TChecker reserves: the keywords of its declarations (`clock`,
+/// `edge`, `event`, `int`, `location`, `process`, `sync`, `system`), of its
+/// statements (`do`, `else`, `end`, `if`, `local`, `nop`, `then`, `while`),
+/// and the attribute keys of locations and edges (`committed`, `initial`,
+/// `invariant`, `labels`, `provided`, `urgent`). Sorted.
 const RESERVED: &[&str] = &[
-    "clock", "do", "edge", "else", "end", "event", "if", "int", "local", "location", "nop", "process", "sync",
-    "system", "then", "while",
+    "clock",
+    "committed",
+    "do",
+    "edge",
+    "else",
+    "end",
+    "event",
+    "if",
+    "initial",
+    "int",
+    "invariant",
+    "labels",
+    "local",
+    "location",
+    "nop",
+    "process",
+    "provided",
+    "sync",
+    "system",
+    "then",
+    "urgent",
+    "while",
 ];
 
-/// `true` for a word TChecker reserves.
+/// `true` for a word TChecker reserves ([`RESERVED`]): a name of the network
+/// that is one gets a suffix in the `.tck` file.
 pub fn is_reserved(word: &str) -> bool {
-    RESERVED.contains(&word)
+    RESERVED.binary_search(&word).is_ok()
+}
+
+/// `name` (a spec or file name, any text) as a name for the `system:` line:
+/// made an identifier ([`crate::names::identifier`]), with the suffix `_2`
+/// if it is a reserved word.
+///
+/// ```
+/// use tbt_uppaal::tchecker::system_name;
+/// assert_eq!(system_name("my spec-1"), "my_spec_1");
+/// assert_eq!(system_name("system"), "system_2");
+/// ```
+pub fn system_name(name: &str) -> String {
+    crate::names::unreserved(name, is_reserved)
 }
 
 /// The label of the root's success location.
@@ -107,7 +146,7 @@ fn can_fire(kind: ChannelKind, dir: SyncDir, p: usize, parts: &Partners) -> bool
 /// documentation).
 pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     crate::check(nta)?;
-    if !is_identifier(name) || is_reserved(name) {
+    if crate::names::identifier(name) != name || is_reserved(name) {
         return Err(ExportError::Name {
             what: "system".into(),
             name: name.into(),
@@ -268,11 +307,6 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         }
     }
     Ok(out)
-}
-
-fn is_identifier(s: &str) -> bool {
-    s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-        && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 fn edge_name(names: &Names, ti: usize, e: &Edge) -> String {

@@ -489,3 +489,30 @@ fn inconsistent_networks_are_refused() {
     nta.templates[0].edges[0].target = LocationId(99);
     assert!(matches!(uppaal::to_xml(&nta), Err(tbt_uppaal::ExportError::Invalid(_))));
 }
+
+#[test]
+fn names_that_a_target_reserves_are_renamed_by_its_printer() {
+    use tbt_core::{Formula, Node, Tree};
+    // Keywords of UPPAAL (a built-in function, a declaration keyword, a
+    // one-letter token of the query language) and of TChecker.
+    let words = ["sqrt", "guard", "A", "then", "nop", "location"];
+    let leaf = |w: &str| Node::action(Formula::eventually(0.0, 2.0, Formula::prop(w)).unwrap()).label(w);
+    let tree = Tree::new(Node::sequence(words.iter().map(|w| leaf(w))).label("int")).unwrap();
+    let nta = tbt_uppaal::network(&tree, Some(1.0)).unwrap();
+    assert!(nta.vars.iter().any(|v| v.name == "sqrt"), "the network keeps the names");
+    let xml = uppaal::to_xml(&nta).unwrap();
+    let (_, root) = read(&xml);
+    let decl = &root.one("declaration").text;
+    for w in words {
+        assert!(decl.lines().any(|l| l == format!("bool {w}_2 = false;")), "{w}: {decl}");
+    }
+    assert!(root.one("system").text.contains("int_2 = T_int();"), "{}", root.one("system").text);
+    let tck = tbt_uppaal::tchecker::to_tck(&nta, "keywords").unwrap();
+    // TChecker reserves `then`, `nop` and `location`, not UPPAAL's words.
+    for w in ["then", "nop", "location", "int"] {
+        assert!(tck.contains(&format!(":{w}_2\n")), "{w}: {tck}");
+    }
+    for w in ["sqrt", "guard", "A"] {
+        assert!(tck.contains(&format!("int:1:0:1:0:{w}\n")), "{w}: {tck}");
+    }
+}

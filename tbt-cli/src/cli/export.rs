@@ -105,13 +105,13 @@ fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), String> {
     if let Some(path) = &args.json {
         let text = read(path)?;
         let tree = tbt_core::interchange::parse_tree(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        return Ok((tree, system_name(file_stem(path)), path.clone()));
+        return Ok((tree, tbt_uppaal::tchecker::system_name(file_stem(path)), path.clone()));
     }
     let path = args.spec.as_ref().ok_or_else(|| "no spec given (SPEC.tbt or --json TREE.json)".to_string())?;
     let text = read(path)?;
     let (tree, name) = parse_spec(&text)
         .map_err(|lines| lines.lines().map(|l| format!("{}:{l}", path.display())).collect::<Vec<_>>().join("\n"))?;
-    Ok((tree, system_name(&name), path.clone()))
+    Ok((tree, tbt_uppaal::tchecker::system_name(&name), path.clone()))
 }
 
 /// Parses a `.tbt` file into its tree and spec name; the error is one
@@ -127,18 +127,6 @@ fn read(path: &Path) -> Result<String, String> {
 
 fn file_stem(path: &Path) -> &str {
     path.file_stem().and_then(|s| s.to_str()).unwrap_or("tbt")
-}
-
-/// `name` as an identifier for TChecker's `system:` line.
-fn system_name(name: &str) -> String {
-    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
-    if !s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-        s.insert(0, '_');
-    }
-    if tbt_uppaal::tchecker::is_reserved(&s) {
-        s.push('_');
-    }
-    s
 }
 
 fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
@@ -234,13 +222,5 @@ mod tests {
         let bad = temp("bad.json", r#"{"seq": []}"#);
         let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err();
         assert!(e.starts_with(&format!("{}: ", bad.display())), "{e}");
-    }
-
-    #[test]
-    fn system_names_are_identifiers() {
-        assert_eq!(system_name("Mission"), "Mission");
-        assert_eq!(system_name("my spec-1"), "my_spec_1");
-        assert_eq!(system_name("1st"), "_1st");
-        assert_eq!(system_name("system"), "system_");
     }
 }

@@ -107,7 +107,6 @@ pub use environment::{
 };
 pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
-pub use names::{identifier, is_reserved};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
 pub use units::{exact_time_unit, to_ticks};
 

@@ -9,188 +9,9 @@
 
 use std::collections::{HashMap, HashSet};
 
-/// Words no generated name may be: every keyword of UTAP (the UPPAAL parser,
-/// `keywords.cpp`: declarations, the new syntax, queries and built-in
-/// functions, whatever the syntax mode), the one-letter tokens of its lexer
-/// (`A`, `E`, `U`, `R`, `W`), the keywords and attribute keys of TChecker's
-/// system and program languages, and a few more words of those languages.
-const KEYWORDS: &[&str] = &[
-    "A",
-    "E",
-    "IO",
-    "M",
-    "Pmax",
-    "Pr",
-    "R",
-    "U",
-    "W",
-    "X",
-    "abs",
-    "acos",
-    "acosh",
-    "after_update",
-    "and",
-    "any",
-    "asin",
-    "asinh",
-    "assert",
-    "assign",
-    "atan",
-    "atan2",
-    "atanh",
-    "before_update",
-    "bool",
-    "bounds",
-    "branchpoint",
-    "break",
-    "broadcast",
-    "case",
-    "cbrt",
-    "ceil",
-    "chan",
-    "clock",
-    "commit",
-    "committed",
-    "const",
-    "continue",
-    "control",
-    "control_t",
-    "copysign",
-    "cos",
-    "cosh",
-    "deadlock",
-    "default",
-    "do",
-    "double",
-    "dynamic",
-    "edge",
-    "else",
-    "erf",
-    "erfc",
-    "event",
-    "exists",
-    "exit",
-    "exp",
-    "exp2",
-    "expm1",
-    "fabs",
-    "false",
-    "fdim",
-    "fint",
-    "floor",
-    "fma",
-    "fmax",
-    "fmin",
-    "fmod",
-    "for",
-    "forall",
-    "foreach",
-    "fpclassify",
-    "gantt",
-    "guard",
-    "hybrid",
-    "hypot",
-    "if",
-    "ilogb",
-    "imitate",
-    "imply",
-    "import",
-    "inf",
-    "init",
-    "initial",
-    "int",
-    "invariant",
-    "io",
-    "isfinite",
-    "isinf",
-    "isnan",
-    "isnormal",
-    "isunordered",
-    "labels",
-    "ldexp",
-    "lgamma",
-    "ln",
-    "loadStrategy",
-    "location",
-    "log",
-    "log10",
-    "log1p",
-    "log2",
-    "logb",
-    "maxE",
-    "maxPr",
-    "meta",
-    "minE",
-    "minPr",
-    "nextafter",
-    "nop",
-    "not",
-    "numOf",
-    "or",
-    "pow",
-    "priority",
-    "probability",
-    "process",
-    "progress",
-    "provided",
-    "query",
-    "random",
-    "random_arcsine",
-    "random_beta",
-    "random_gamma",
-    "random_normal",
-    "random_poisson",
-    "random_tri",
-    "random_weibull",
-    "return",
-    "round",
-    "sat",
-    "saveStrategy",
-    "scalar",
-    "select",
-    "signbit",
-    "simulate",
-    "simulation",
-    "sin",
-    "sinh",
-    "spawn",
-    "sqrt",
-    "state",
-    "strategy",
-    "string",
-    "struct",
-    "sum",
-    "sup",
-    "switch",
-    "sync",
-    "system",
-    "tan",
-    "tanh",
-    "template",
-    "tgamma",
-    "then",
-    "trans",
-    "true",
-    "trunc",
-    "typedef",
-    "under",
-    "urgent",
-    "void",
-    "while",
-    "xor",
-];
-
-/// `true` for a word no generated name may be: a keyword of UPPAAL's parser
-/// (UTAP) or of TChecker, in any of their syntaxes. The printers of other
-/// crates use the same list, so that the model and its printed forms agree
-/// on what a safe name is.
-pub fn is_reserved(word: &str) -> bool {
-    KEYWORDS.contains(&word)
-}
-
 /// `text` as an identifier: letters, digits and `_`, not starting with a
 /// digit, never empty.
-pub fn identifier(text: &str) -> String {
+pub(crate) fn identifier(text: &str) -> String {
     let mut out: String = text.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
@@ -206,8 +27,6 @@ pub fn identifier(text: &str) -> String {
 pub(crate) struct Names {
     used: HashSet<String>,
     next_suffix: HashMap<String, u64>,
-    /// Location names may be reserved words.
-    reserved_allowed: bool,
 }
 
 impl Names {
@@ -216,13 +35,8 @@ impl Names {
         Names { used: taken.into_iter().map(str::to_string).collect(), ..Names::default() }
     }
 
-    /// A scope of location names of one template.
-    pub(crate) fn locations() -> Names {
-        Names { reserved_allowed: true, ..Names::default() }
-    }
-
     fn free(&self, name: &str) -> bool {
-        !self.used.contains(name) && (self.reserved_allowed || !is_reserved(name))
+        !self.used.contains(name)
     }
 
     /// `base` made an identifier and distinct from the names of the scope;

@@ -366,7 +366,7 @@ pub struct RustSpecs {
 }
 
 /// Names the spec type takes itself, which props may not use.
-const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton", "build_tree"];
+const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton"];
 
 /// Parses and validates the input of `tbt!`: one or more
 /// `VIS spec NAME for STATE { … }`.

@@ -82,8 +82,10 @@
 //!   pass. After a closing pass every child has decided, so `P` has decided.
 //!
 //! Names come from node labels (or `n<pre-order index>` for unlabelled nodes),
-//! propositions keep their names when they are identifiers, and every global
-//! name is made unique and kept clear of the keywords of UPPAAL and TChecker.
+//! propositions keep their names when they are identifiers, and every name
+//! is made an identifier unique in its scope (letters, digits and `_`). Which
+//! words a model checker reserves is left to its printer (`tbt-uppaal`),
+//! which renames what its target cannot read.
 
 mod continuation;
 mod control;

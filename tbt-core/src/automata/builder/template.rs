@@ -45,7 +45,7 @@ impl TemplateBuilder {
             name,
             node,
             locations: vec![],
-            location_names: Names::locations(),
+            location_names: Names::default(),
             edges: vec![],
             events: vec![],
             trigger,
