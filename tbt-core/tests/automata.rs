@@ -335,6 +335,37 @@ fn decimal_time_stamps_agree_with_exact_arithmetic() {
 }
 
 #[test]
+fn decimal_bounds_and_time_stamps_need_no_common_time_unit() {
+    // A flat spec with the bounds 0.3 and 0.5 sampled every 0.1 s: the
+    // largest power of two that divides both bounds is 2^-54, in which 0.5
+    // is 2^53 ticks, beyond the model's integers; the simulation needs no
+    // such unit and decides where the monitor does.
+    let reach = Node::action(ev(0.3, 0.5, p("p"))).label("reach");
+    let t = tree(Node::sequence([Node::condition(p("q")).label("ready"), reach]));
+    assert!(matches!(exact_time_unit(&t), Err(AutomataError::TooLarge(_))));
+    let times: Vec<f64> = (0..8).map(|k| k as f64 * 0.1).collect();
+    let vals = |hit: usize| -> Vec<Vec<bool>> { (0..8).map(|k| vec![true, k == hit]).collect() };
+    for hit in 0..8 {
+        let expected = {
+            let mut m = tbt_core::Monitor::new(t.clone(), tbt_core::Props::indexed(t.props())).unwrap();
+            let verdicts: Vec<Verdict> =
+                times.iter().zip(vals(hit)).map(|(&x, v)| m.step(x, &v[..]).unwrap()).collect();
+            (verdicts, m.finish())
+        };
+        let run = simulate_run(&t, &times, &vals(hit)).unwrap();
+        assert_eq!((run.verdicts, run.finish), expected, "p at observation {hit}");
+    }
+    // 0.1 * 3 = 0.30000000000000004 > 0.3 and 0.1 * 5 = 0.5: observations 3
+    // to 5 lie in the window, and at 5 it has ended.
+    let single = tree(Node::action(ev(0.3, 0.5, p("p"))));
+    for (hit, decided) in [(2, (F, Some(5))), (3, (S, Some(3))), (5, (S, Some(5))), (6, (F, Some(5)))] {
+        let vals: Vec<Vec<bool>> = (0..8).map(|k| vec![k == hit]).collect();
+        let r = simulate(&single, &times, &vals).unwrap();
+        assert_eq!((r[7].value, r[7].at), decided, "p at observation {hit}");
+    }
+}
+
+#[test]
 fn bad_traces_are_errors_with_positions() {
     let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
     let e = simulate(&t, &[0.0, 1.0, 1.0], &[vec![false], vec![false], vec![false]]).unwrap_err();

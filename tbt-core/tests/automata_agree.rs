@@ -4,7 +4,10 @@
 //! (SEMANTICS.md 4.2), and on every node's status after every prefix and after
 //! `finish()`, for random trees whose leaves are in the supported fragment
 //! (nested `eventually always` and `always eventually` included), over traces
-//! whose time stamps hit window edges exactly as well as irregular ones.
+//! whose time stamps hit window edges exactly as well as irregular ones, and
+//! for trees with decimal bounds (tenths, hundredths) over decimal time
+//! stamps (0.1 s sampling by repeated addition, random decimals), which no
+//! common time unit of the model's integers fits.
 
 use proptest::prelude::*;
 use tbt_core::automata::{Simulator, simulate, simulate_run};
@@ -136,6 +139,68 @@ fn long_trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
     )
 }
 
+/// A decimal: tenths mostly, sometimes hundredths (as a parser reads them:
+/// the nearest double).
+fn decimal(max_tenths: u32) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => (0..=max_tenths).prop_map(|t| t as f64 / 10.0),
+        1 => (0..=10 * max_tenths).prop_map(|h| h as f64 / 100.0),
+    ]
+}
+
+fn decimal_interval() -> impl Strategy<Value = (f64, f64)> {
+    (decimal(6), decimal(6)).prop_filter_map("a nonempty interval", |(a, w)| (w > 0.0).then_some((a, a + w)))
+}
+
+fn decimal_temporal() -> impl Strategy<Value = Formula> {
+    let d = || decimal(5).prop_filter("positive", |d| *d > 0.0);
+    prop_oneof![
+        2 => (decimal_interval(), propositional()).prop_map(|((a, b), p)| Formula::eventually(a, b, p).unwrap()),
+        2 => (decimal_interval(), propositional()).prop_map(|((a, b), p)| Formula::always(a, b, p).unwrap()),
+        1 => (decimal_interval(), propositional(), propositional())
+            .prop_map(|((a, b), p, q)| Formula::until(p, a, b, q).unwrap()),
+        1 => (decimal_interval(), d(), propositional())
+            .prop_map(|((a, b), d, p)| Formula::eventually(a, b, Formula::always(0.0, d, p).unwrap()).unwrap()),
+        1 => (decimal_interval(), d(), propositional())
+            .prop_map(|((a, b), d, p)| Formula::always(a, b, Formula::eventually(0.0, d, p).unwrap()).unwrap()),
+    ]
+}
+
+fn decimal_tree() -> impl Strategy<Value = Node> {
+    let leaf = prop_oneof![
+        3 => decimal_temporal().prop_map(Node::action),
+        1 => (decimal_temporal(), decimal_temporal()).prop_map(|(a, b)| Node::action(a.and(b))),
+        1 => propositional().prop_map(Node::condition),
+    ];
+    leaf.prop_recursive(3, 10, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 1..4).prop_map(Node::sequence),
+            prop::collection::vec(inner.clone(), 1..4).prop_map(Node::selector),
+            prop::collection::vec(inner.clone(), 2..4).prop_map(|cs| Node::parallel(cs.len() - 1, 2, cs)),
+            inner.clone().prop_map(Node::invert),
+            (decimal(8), inner.clone()).prop_map(|(b, c)| Node::timeout(b.max(0.1), c)),
+            (1u64..3, inner).prop_map(|(n, c)| Node::retry(n, c)),
+        ]
+    })
+}
+
+/// Up to 24 observations, from a decimal start: mostly 0.1 s apart (by
+/// repeated addition, so `0.1 + 0.1 + 0.1 > 0.3`), sometimes a random decimal
+/// or an arbitrary gap.
+fn decimal_trace() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<bool>>)> {
+    let gap = prop_oneof![6 => Just(0.1), 2 => (1u32..40).prop_map(|h| h as f64 / 100.0), 1 => 0.001f64..0.5];
+    (-5i32..5, prop::collection::vec((gap, prop::collection::vec(any::<bool>(), 3)), 0..24)).prop_map(|(start, obs)| {
+        let mut t = start as f64 / 10.0;
+        let (mut times, mut vals) = (Vec::new(), Vec::new());
+        for (gap, v) in obs {
+            times.push(t);
+            vals.push(v);
+            t += gap;
+        }
+        (times, vals)
+    })
+}
+
 /// Ends copies of both runs and compares the verdicts and statuses.
 fn check_finish(sim: &Simulator, m: &Monitor<[bool]>, what: &dyn Fn() -> String) -> Result<(), TestCaseError> {
     let (mut sim, mut m) = (sim.clone(), m.clone());
@@ -200,6 +265,13 @@ proptest! {
     #[test]
     fn nested_leaves_agree_with_monitor(f in nested(), (times, vals) in long_trace()) {
         let tree = Tree::new(Node::action(f)).unwrap();
+        let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
+        check(&tree, &times, &vals)?;
+    }
+
+    #[test]
+    fn decimal_bounds_and_time_stamps_agree_with_monitor(node in decimal_tree(), (times, vals) in decimal_trace()) {
+        let tree = Tree::new(node).unwrap();
         let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
         check(&tree, &times, &vals)?;
     }

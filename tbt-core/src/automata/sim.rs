@@ -14,16 +14,20 @@
 //!
 //! Clocks are real-valued: a clock holds the time stamp of its last reset, and
 //! a constraint `x <= n` is decided on the exact value of `t - t_reset` against
-//! `n · time_unit` (with [`crate::time::cmp_diff`]), so with the exact time unit
-//! of [`super::exact_time_unit`] the simulation compares with the very bounds
-//! the monitor uses, whatever the time stamps of the trace.
+//! the bound `n` stands for (with [`crate::time::cmp_diff`]). In the network of
+//! [`Simulator::for_tree`], `n` is the rank of a time bound of the tree and
+//! stands for that very bound (see [`super::units`]), so the simulation compares
+//! with the bounds the monitor uses, exactly, for any finite bounds and time
+//! stamps: decimal time stamps and bounds such as `0.1` and `0.5` need no
+//! common time unit. In a network given to [`Simulator::new`], `n` stands for
+//! `n · time_unit`.
 
 use std::sync::Arc;
 
-use super::builder::build_with_events;
+use super::AutomataError;
+use super::builder::build_ranked;
 use super::events::{EdgeEvent, EdgeEvents};
 use super::model::*;
-use super::{AutomataError, exact_time_unit};
 use crate::monitor::{NodeStatus, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
@@ -42,6 +46,9 @@ pub struct Simulator {
     vals: Vec<i64>,
     resets: Vec<f64>,
     last: Option<f64>,
+    /// The bound every clock constant stands for, when the constants are
+    /// ranks ([`Simulator::for_tree`]); else a constant `n` is `n · time_unit`.
+    constants: Option<Vec<f64>>,
     next: usize,
     verdict: Verdict,
     finished: bool,
@@ -110,6 +117,7 @@ impl Simulator {
             locs,
             vals,
             last: None,
+            constants: None,
             next: 0,
             verdict: Verdict::RUNNING,
             finished: false,
@@ -117,11 +125,18 @@ impl Simulator {
         })
     }
 
-    /// A simulator of the network of `tree`, built with [`exact_time_unit`],
-    /// that also reports node statuses ([`Simulator::statuses`]).
+    /// A simulator of the network of `tree` that also reports node statuses
+    /// ([`Simulator::statuses`]).
+    ///
+    /// The network's clock constants are the ranks of the tree's time bounds,
+    /// not ticks of a time unit ([`Simulator::time_constants`] tells the bound
+    /// of each rank): the simulation is exact for any finite bounds and time
+    /// stamps, while a network for a model checker ([`super::build`]) needs a
+    /// time unit in which every bound is a number of ticks its integers hold.
     pub fn for_tree(tree: &Tree) -> Result<Simulator, AutomataError> {
-        let (nta, events) = build_with_events(tree, exact_time_unit(tree)?)?;
+        let (nta, events, constants) = build_ranked(tree)?;
         let mut sim = Simulator::new(nta)?;
+        sim.constants = Some(constants);
         sim.statuses = Some(Statuses {
             tree: Arc::new(tree.clone()),
             events: Arc::new(events),
@@ -130,9 +145,18 @@ impl Simulator {
         Ok(sim)
     }
 
-    /// The network.
+    /// The network. For a simulator made by [`Simulator::for_tree`], its
+    /// clock constants are ranks ([`Simulator::time_constants`]).
     pub fn nta(&self) -> &Nta {
         &self.nta
+    }
+
+    /// The time bound that every clock constant of the network stands for,
+    /// indexed by the constant, for a simulator made by
+    /// [`Simulator::for_tree`] (sorted, distinct, `0.0` first); `None` when
+    /// the constants are ticks of [`Nta::time_unit`].
+    pub fn time_constants(&self) -> Option<&[f64]> {
+        self.constants.as_deref()
     }
 
     /// The current location of the process of template `t`.
@@ -185,7 +209,10 @@ impl Simulator {
     }
 
     fn clock_cmp(&self, c: ClockConstraint, now: f64) -> bool {
-        let bound = c.bound as f64 * self.nta.time_unit;
+        let bound = match &self.constants {
+            Some(constants) => constants[c.bound as usize],
+            None => c.bound as f64 * self.nta.time_unit,
+        };
         c.op.holds(cmp_diff(now, self.resets[c.clock.index()], bound))
     }
 
@@ -486,7 +513,7 @@ impl Simulator {
     }
 }
 
-/// Runs the network of `tree` (built with [`exact_time_unit`]) over the trace
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over the trace
 /// and returns the root's verdict after every prefix, as `Monitor::step` would.
 ///
 /// `valuations[k]` is the valuation of observation `k`, in the order of
@@ -513,7 +540,7 @@ pub struct SimulationRun {
     pub finish_statuses: Vec<NodeStatus>,
 }
 
-/// Runs the network of `tree` (built with [`exact_time_unit`]) over the trace,
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over the trace,
 /// then ends the trace ([`Simulator::finish`]), and reports the verdicts and
 /// node statuses. Errors as for [`simulate`].
 pub fn simulate_run(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<SimulationRun, AutomataError> {

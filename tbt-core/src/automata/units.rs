@@ -5,7 +5,16 @@
 //! bound `b` is `n` ticks of `u` when `b` is `n·u` up to a relative error of
 //! `1e-9` ([`to_ticks`]). [`exact_time_unit`] finds the unit with which every
 //! bound of a tree is an exact number of ticks: the largest power of two that
-//! divides them all.
+//! divides them all. Ticks are what a model checker reads, so an exported
+//! network is bound by its integers.
+//!
+//! A simulation is not: the network it runs numbers the tree's time
+//! constants by rank instead (constant `n` is the `n`-th smallest bound, `0`
+//! is zero), and compares a clock `t - t_reset` with the bound itself, exactly
+//! ([`crate::time::cmp_diff`]). Ranks keep the order of the bounds, which is
+//! all the construction relies on (it never adds or scales clock constants),
+//! so the simulated network decides as the ticked one would, for any finite
+//! bounds and time stamps.
 //!
 //! [`Nta::time_unit`]: super::Nta::time_unit
 
@@ -76,4 +85,65 @@ pub fn exact_time_unit(tree: &Tree) -> Result<f64, AutomataError> {
         }
     }
     Ok(unit)
+}
+
+/// How the builder writes a time bound as a clock constant.
+#[derive(Clone, Debug)]
+pub(crate) enum ClockScale {
+    /// Ticks of a time unit (what a model checker reads).
+    Ticks(f64),
+    /// Ranks among the tree's time constants (sorted, distinct, `0.0`
+    /// first): the network a simulation runs.
+    Ranks(Vec<f64>),
+}
+
+impl ClockScale {
+    /// The ranks of the time constants of `tree`.
+    pub(crate) fn ranks(tree: &Tree) -> ClockScale {
+        let mut constants: Vec<f64> = time_bounds(tree).into_iter().map(|(b, _)| b).collect();
+        constants.push(0.0);
+        constants.sort_by(f64::total_cmp);
+        constants.dedup_by(|a, b| a == b);
+        ClockScale::Ranks(constants)
+    }
+
+    /// The clock constant of the time bound `bound` (described by `what`).
+    pub(crate) fn constant(&self, bound: f64, what: impl FnOnce() -> String) -> Result<i64, AutomataError> {
+        match self {
+            ClockScale::Ticks(unit) => to_ticks(bound, *unit, &what()),
+            ClockScale::Ranks(constants) => {
+                let rank = constants.partition_point(|&c| c < bound);
+                match constants.get(rank) {
+                    Some(&c) if c == bound => Ok(rank as i64),
+                    // Every bound of the tree is ranked; a miss is a bug.
+                    _ => Err(AutomataError::TimeUnit { what: what(), bound, unit: f64::NAN }),
+                }
+            }
+        }
+    }
+
+    /// The time unit of the network: the unit of ticks, `1` for ranks.
+    pub(crate) fn unit(&self) -> f64 {
+        match self {
+            ClockScale::Ticks(unit) => *unit,
+            ClockScale::Ranks(_) => 1.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Formula, Node};
+
+    #[test]
+    fn ranks_keep_the_order_of_any_bounds() {
+        let f = Formula::eventually(0.3, 0.5, Formula::always(0.0, 1e-300, Formula::prop("p")).unwrap()).unwrap();
+        let tree = Tree::new(Node::timeout(1e300, Node::action(f))).unwrap();
+        assert!(exact_time_unit(&tree).is_err(), "no unit of the model's integers fits");
+        let scale = ClockScale::ranks(&tree);
+        let rank = |b: f64| scale.constant(b, String::new).unwrap();
+        assert_eq!([rank(0.0), rank(1e-300), rank(0.3), rank(0.5), rank(1e300)], [0, 1, 2, 3, 4]);
+        assert!(scale.constant(0.4, String::new).is_err());
+    }
 }

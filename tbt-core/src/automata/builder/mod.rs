@@ -99,7 +99,7 @@ use super::events::{EdgeEvent, EdgeEvents};
 use super::leaf::{LeafError, LeafMachine};
 use super::model::*;
 use super::names::Names;
-use super::units::to_ticks;
+use super::units::ClockScale;
 use crate::tree::{NodeId, NodeKind, Tree};
 use continuation::{Continuation, Exits};
 use decorators::{AttemptCounter, TimeoutClock};
@@ -126,7 +126,8 @@ enum Allocation {
 /// The network under construction.
 struct Builder<'a> {
     tree: &'a Tree,
-    unit: f64,
+    /// How time bounds become clock constants.
+    scale: ClockScale,
     /// The global names.
     names: Names,
     clocks: Vec<Clock>,
@@ -167,9 +168,9 @@ impl Builder<'_> {
         ChannelId(self.channels.len() as u32 - 1)
     }
 
-    /// A time bound in ticks of the network's unit.
+    /// The clock constant of a time bound.
     fn ticks(&self, bound: f64, what: impl FnOnce() -> String) -> Result<i64, AutomataError> {
-        to_ticks(bound, self.unit, &what())
+        self.scale.constant(bound, what)
     }
 
     /// The base of the names of `id`'s locations and declarations.
@@ -296,7 +297,25 @@ pub fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents
     if !(time_unit > 0.0 && time_unit.is_finite()) {
         return Err(AutomataError::BadUnit(time_unit));
     }
-    let mut builder = Builder::new(tree, time_unit)?;
+    build_scaled(tree, ClockScale::Ticks(time_unit))
+}
+
+/// The network of `tree` whose clock constants are ranks among the tree's
+/// time constants (sorted, distinct, `0` first: see [`super::units`]), the
+/// events of its edges, and the constant of every rank. Only a simulation
+/// reads such a network: it compares clocks with the constants themselves,
+/// so any finite bounds fit.
+pub(crate) fn build_ranked(tree: &Tree) -> Result<(Nta, EdgeEvents, Vec<f64>), AutomataError> {
+    let scale = ClockScale::ranks(tree);
+    let ClockScale::Ranks(constants) = &scale else { unreachable!("ranks") };
+    let constants = constants.clone();
+    let (nta, events) = build_scaled(tree, scale)?;
+    Ok((nta, events, constants))
+}
+
+fn build_scaled(tree: &Tree, scale: ClockScale) -> Result<(Nta, EdgeEvents), AutomataError> {
+    let time_unit = scale.unit();
+    let mut builder = Builder::new(tree, scale)?;
     let observe = builder.channel("obs", ChannelKind::Broadcast);
     builder.close = builder.channel("close", ChannelKind::Broadcast);
     let (success, failure) = builder.root_template(observe)?;
@@ -336,7 +355,7 @@ pub fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents
 impl<'a> Builder<'a> {
     /// A builder with the leaves of `tree` compiled, the proposition
     /// variables and `finished` declared, and the nodes named.
-    fn new(tree: &'a Tree, unit: f64) -> Result<Builder<'a>, AutomataError> {
+    fn new(tree: &'a Tree, scale: ClockScale) -> Result<Builder<'a>, AutomataError> {
         let mut leaves = Vec::with_capacity(tree.len());
         for (id, n) in tree.iter() {
             leaves.push(match n.kind() {
@@ -359,7 +378,7 @@ impl<'a> Builder<'a> {
         let node_names = tree.iter().map(|(id, n)| unique.fresh(n.label().unwrap_or(&format!("n{}", id.0)))).collect();
         let mut builder = Builder {
             tree,
-            unit,
+            scale,
             names,
             clocks: vec![],
             vars,
