@@ -162,9 +162,10 @@ fn build_default_unit(tree: &Tree) -> Result<Nta, ExportError> {
 }
 
 /// The index in the system line of the process that instantiates template
-/// `t` (every template of a network is instantiated exactly once).
+/// `t`: every template of a valid network is instantiated exactly once, by
+/// the process of the same index ([`Nta::validate`]).
 pub(crate) fn process_index(nta: &Nta, t: automata::TemplateId) -> Option<usize> {
-    nta.system.iter().position(|p| p.template == t)
+    nta.system.get(t.index()).filter(|p| p.template == t).map(|_| t.index())
 }
 
 /// Checks the network's ids and names before printing.

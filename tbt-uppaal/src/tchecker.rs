@@ -53,8 +53,8 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use tbt_core::automata::{
-    AssignOp, ChannelId, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, Update,
-    VarId, VarKind,
+    AssignOp, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, Update, VarId,
+    VarKind,
 };
 
 use crate::ExportError;
@@ -358,28 +358,58 @@ fn conflict(a: &Edge, b: &Edge) -> Option<VarId> {
     wa.iter().find_map(|&(v, ca)| wb.iter().find(|&&(w, cb)| w == v && !(ca && cb)).map(|_| v))
 }
 
+/// The synchronising edges of every channel: `(template, edge)` per
+/// channel, senders and receivers apart, in template and edge order.
+struct EdgesOn<'n> {
+    senders: Vec<Vec<(usize, &'n Edge)>>,
+    receivers: Vec<Vec<(usize, &'n Edge)>>,
+}
+
+impl<'n> EdgesOn<'n> {
+    fn new(nta: &'n Nta) -> EdgesOn<'n> {
+        let mut on = EdgesOn { senders: vec![vec![]; nta.channels.len()], receivers: vec![vec![]; nta.channels.len()] };
+        for (template, t) in nta.templates.iter().enumerate() {
+            for edge in &t.edges {
+                if let Some(s) = edge.sync {
+                    let list = match s.dir {
+                        SyncDir::Send => &mut on.senders,
+                        SyncDir::Receive => &mut on.receivers,
+                    };
+                    list[s.channel.index()].push((template, edge));
+                }
+            }
+        }
+        on
+    }
+}
+
+/// Refuses a synchronisation whose updates TChecker would apply in another
+/// order than UPPAAL (a receiver listed before its sender writing a variable
+/// the sender writes too). Only edges that write variables are paired.
 fn check_update_order(nta: &Nta, names: &Names, process_of: &[usize], parts: &[Partners]) -> Result<(), ExportError> {
-    let edges_on = |c: ChannelId, dir: SyncDir| {
-        nta.templates.iter().enumerate().flat_map(move |(ti, t)| {
-            t.edges.iter().filter(move |e| e.sync.is_some_and(|s| s.channel == c && s.dir == dir)).map(move |e| (ti, e))
-        })
-    };
-    for (ci, p) in parts.iter().enumerate() {
+    fn writing<'n>(list: &[(usize, &'n Edge)]) -> Vec<(usize, &'n Edge)> {
+        list.iter().copied().filter(|(_, e)| !writes(e).is_empty()).collect()
+    }
+    let edges = EdgesOn::new(nta);
+    for (channel, p) in parts.iter().enumerate() {
         if p.senders.is_empty() || p.receivers.is_empty() {
             continue;
         }
-        let c = ChannelId(ci as u32);
-        for (st, se) in edges_on(c, SyncDir::Send) {
-            for (rt, re) in edges_on(c, SyncDir::Receive) {
-                if process_of[rt] < process_of[st]
-                    && let Some(v) = conflict(se, re)
+        let receivers = writing(&edges.receivers[channel]);
+        if receivers.is_empty() {
+            continue;
+        }
+        for (sender_template, sender_edge) in writing(&edges.senders[channel]) {
+            for &(receiver_template, receiver_edge) in &receivers {
+                if process_of[receiver_template] < process_of[sender_template]
+                    && let Some(v) = conflict(sender_edge, receiver_edge)
                 {
                     return Err(ExportError::Unsupported {
                         format: FORMAT,
                         message: format!(
                             "{} and {} both write `{}` in one synchronisation, and TChecker would apply them in another order than UPPAAL",
-                            edge_name(names, st, se),
-                            edge_name(names, rt, re),
+                            edge_name(names, sender_template, sender_edge),
+                            edge_name(names, receiver_template, receiver_edge),
                             names.vars[v.index()]
                         ),
                     });

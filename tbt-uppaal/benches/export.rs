@@ -1,0 +1,53 @@
+//! Export time: a sequence of `n` leaves (`eventually[0, 30] p_i`, one
+//! proposition each) turned into automata with a free environment, then
+//! printed as UPPAAL XML and as TChecker, at `n = 10^3, 10^4, 10^5`. Every
+//! step is linear (or `n log n`) in `n`: the time per leaf stays flat.
+//!
+//! `cargo bench -p tbt-uppaal --bench export`
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
+use tbt_core::{Formula, Node, Tree};
+
+/// `sequence { l0: eventually[0, 30] p0; … }` with `n` leaves.
+fn sequence(n: usize) -> Tree {
+    let leaf = |i: usize| {
+        Node::action(Formula::eventually(0.0, 30.0, Formula::prop(format!("p{i}"))).expect("a valid interval"))
+            .label(format!("l{i}"))
+    };
+    Tree::new(Node::sequence((0..n).map(leaf)).label("mission")).expect("a valid tree")
+}
+
+fn export(c: &mut Criterion) {
+    let mut group = c.benchmark_group("export");
+    group.sampling_mode(SamplingMode::Flat);
+    for n in [1_000, 10_000, 100_000] {
+        let tree = sequence(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::new("automata", n), &tree, |b, tree| {
+            b.iter(|| tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network"))
+        });
+        group.bench_with_input(BenchmarkId::new("tree_to_xml", n), &tree, |b, tree| {
+            b.iter(|| {
+                let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
+                tbt_uppaal::uppaal::to_xml(&nta).expect("a document")
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("tree_to_tchecker", n), &tree, |b, tree| {
+            b.iter(|| {
+                let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
+                tbt_uppaal::tchecker::to_tck(&nta, "mission").expect("a document")
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    targets = export
+}
+criterion_main!(benches);
