@@ -1,5 +1,11 @@
 //! Graphviz DOT pictures of a tree and of a network.
 //!
+//! Every function writes exactly one top-level graph, so that `dot -Tsvg`
+//! draws all of it:
+//!
+//! * [`to_dot`]: the tree and its network side by side in one graph, as the
+//!   clusters `cluster_tree` and `cluster_network` (the network's templates
+//!   are clusters inside it);
 //! * [`tree_to_dot`]: one box per node, labelled with its label (if any), its
 //!   kind with its parameters (`parallel(success = 2, failure = 1)`,
 //!   `timeout(5)`, …) and, for leaves, its formula in the grammar; children
@@ -54,6 +60,46 @@ fn kind_text(kind: &NodeKind) -> String {
 /// The tree as a DOT digraph named `tree`.
 pub fn tree_to_dot(tree: &Tree) -> String {
     let mut out = String::from("digraph tree {\n  ordering=out;\n  node [fontname=\"Helvetica\"];\n");
+    tree_body(&mut out, tree, "  ");
+    out.push_str("}\n");
+    out
+}
+
+/// The tree and its network as one DOT digraph named `tbt`: the tree in the
+/// cluster `cluster_tree`, the network in the cluster `cluster_network`, one
+/// cluster per template inside it.
+///
+/// ```
+/// use tbt_core::{Formula, Node, Tree};
+/// let reach = Formula::eventually(0.0, 30.0, Formula::prop("at_a")).unwrap();
+/// let tree = Tree::new(Node::action(reach).label("reach_a")).unwrap();
+/// let nta = tbt_uppaal::network(&tree, Some(1.0)).unwrap();
+/// let dot = tbt_uppaal::dot::to_dot(&tree, &nta).unwrap();
+/// assert!(dot.starts_with("digraph tbt {") && dot.matches("digraph").count() == 1);
+/// ```
+///
+/// # Errors
+/// [`ExportError::Invalid`] if the network is inconsistent.
+pub fn to_dot(tree: &Tree, nta: &Nta) -> Result<String, ExportError> {
+    crate::check(nta)?;
+    let names = Names::new(nta, &uppaal::rules());
+    let mut out = String::from(
+        "digraph tbt {\n  ordering=out;\n  node [fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\"];\n",
+    );
+    out.push_str("  subgraph \"cluster_tree\" {\n    label=\"tree\";\n");
+    tree_body(&mut out, tree, "    ");
+    out.push_str("  }\n  subgraph \"cluster_network\" {\n    label=\"network\";\n");
+    for t in 0..nta.templates.len() {
+        let _ = writeln!(out, "    subgraph {} {{", quote(&format!("cluster_{t}")));
+        template_body(&mut out, nta, &names, TemplateId(t as u32), "      ");
+        out.push_str("    }\n");
+    }
+    out.push_str("  }\n}\n");
+    Ok(out)
+}
+
+/// The nodes and edges of the tree, each line indented by `pad`.
+fn tree_body(out: &mut String, tree: &Tree, pad: &str) {
     for (id, n) in tree.iter() {
         let mut lines: Vec<String> = Vec::new();
         if let Some(l) = n.label() {
@@ -68,16 +114,14 @@ pub fn tree_to_dot(tree: &Tree) -> String {
             k if k.is_decorator() => "diamond",
             _ => "box",
         };
-        let _ =
-            writeln!(out, "  {} [shape={shape}, label={}];", quote(&format!("n{}", id.0)), quote(&lines.join("\n")));
+        let node = quote(&format!("n{}", id.0));
+        let _ = writeln!(out, "{pad}{node} [shape={shape}, label={}];", quote(&lines.join("\n")));
     }
     for (id, n) in tree.iter() {
         for c in n.children() {
-            let _ = writeln!(out, "  {} -> {};", quote(&format!("n{}", id.0)), quote(&format!("n{}", c.0)));
+            let _ = writeln!(out, "{pad}{} -> {};", quote(&format!("n{}", id.0)), quote(&format!("n{}", c.0)));
         }
     }
-    out.push_str("}\n");
-    out
 }
 
 /// The network as a DOT digraph named `network`, one cluster per template.
@@ -174,6 +218,32 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, tid: TemplateId, pa
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_top_level_graph() {
+        use tbt_core::{Formula, Node};
+        let leaf = |p: &str| Node::action(Formula::eventually(0.0, 5.0, Formula::prop(p)).unwrap());
+        let tree = Tree::new(Node::parallel(1, 1, [leaf("a"), leaf("b")]).label("both")).unwrap();
+        let nta = crate::network(&tree, Some(1.0)).unwrap();
+        for text in [to_dot(&tree, &nta).unwrap(), tree_to_dot(&tree), nta_to_dot(&nta).unwrap()] {
+            // Exactly one graph at depth 0: it opens on the first line and closes
+            // on the last.
+            let mut depth = 0i32;
+            let mut closed_at_top = 0;
+            for line in text.lines() {
+                depth += line.matches('{').count() as i32 - line.matches('}').count() as i32;
+                if depth == 0 {
+                    closed_at_top += 1;
+                }
+            }
+            assert_eq!((depth, closed_at_top), (0, 1), "{text}");
+            assert_eq!(text.matches("digraph").count(), 1, "{text}");
+            assert!(text.trim_end().ends_with('}'));
+        }
+        let both = to_dot(&tree, &nta).unwrap();
+        // Three templates (the Parallel, its two children) and the environment.
+        assert_eq!(both.matches("subgraph \"cluster_").count(), 2 + nta.templates.len());
+    }
 
     #[test]
     fn quoting() {

@@ -17,6 +17,7 @@ fn mobile_robot_mission() {
     insta::assert_snapshot!("mobile_robot_tck", tchecker::to_tck(&nta, "mission").unwrap());
     insta::assert_snapshot!("mobile_robot_tree_dot", dot::tree_to_dot(&tree));
     insta::assert_snapshot!("mobile_robot_network_dot", dot::nta_to_dot(&nta).unwrap());
+    insta::assert_snapshot!("mobile_robot_dot", dot::to_dot(&tree, &nta).unwrap());
 }
 
 #[test]
@@ -89,5 +90,6 @@ fn exports_are_deterministic() {
         assert_eq!(uppaal::to_xml(&a).unwrap(), uppaal::to_xml(&b).unwrap());
         assert_eq!(tchecker::to_tck(&a, "s").unwrap(), tchecker::to_tck(&b, "s").unwrap());
         assert_eq!(dot::nta_to_dot(&a).unwrap(), dot::nta_to_dot(&b).unwrap());
+        assert_eq!(dot::to_dot(&tree, &a).unwrap(), dot::to_dot(&tree, &b).unwrap());
     }
 }

@@ -91,11 +91,7 @@ fn export(args: &Args) -> Result<String, String> {
     match args.format {
         Format::Uppaal => tbt_uppaal::uppaal::to_xml(&nta).map_err(context),
         Format::Tchecker => tbt_uppaal::tchecker::to_tck(&nta, &name).map_err(context),
-        Format::Dot => {
-            let mut s = tbt_uppaal::dot::tree_to_dot(&tree);
-            s.push_str(&tbt_uppaal::dot::nta_to_dot(&nta).map_err(context)?);
-            Ok(s)
-        }
+        Format::Dot => tbt_uppaal::dot::to_dot(&tree, &nta).map_err(context),
         Format::DotTree => unreachable!("handled above"),
     }
 }
@@ -180,7 +176,8 @@ mod tests {
         let tck = export(&finish).unwrap();
         assert!(tck.lines().any(|l| l.starts_with("sync:env@close_send:")), "{tck}");
         let dot = export(&args(Some(&p), None, Format::Dot, Some(0.5))).unwrap();
-        assert!(dot.starts_with("digraph tree {") && dot.contains("digraph network {"), "{dot}");
+        assert!(dot.starts_with("digraph tbt {") && dot.matches("digraph").count() == 1, "{dot}");
+        assert!(dot.contains("\"cluster_tree\"") && dot.contains("\"cluster_network\""), "{dot}");
     }
 
     #[test]
