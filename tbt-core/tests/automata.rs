@@ -383,6 +383,33 @@ fn bad_traces_are_errors_with_positions() {
 }
 
 #[test]
+fn errors_are_kinds_with_fields_and_say_where_and_what() {
+    let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
+    let e = simulate(&t, &[0.0], &[]).unwrap_err();
+    assert_eq!(e, AutomataError::Trace { position: 0, problem: TraceProblem::Lengths { times: 1, valuations: 0 } });
+    assert_eq!(e.to_string(), "observation 0: 1 time stamps but 0 valuations");
+    let mut sim = Simulator::new(build(&t, 1.0).unwrap()).unwrap();
+    sim.finish().unwrap();
+    let e = sim.step(0.0, &[true]).unwrap_err();
+    assert_eq!(e, AutomataError::Trace { position: 0, problem: TraceProblem::AfterFinish });
+    let bounds = tree(Node::action(ev(0.3, 0.5, p("p"))));
+    let e = exact_time_unit(&bounds).unwrap_err();
+    assert!(matches!(&e, AutomataError::TooLarge(Limit::ExactTicks { bound, .. }) if *bound == 0.5), "{e:?}");
+    assert!(e.to_string().starts_with("node 0: interval bound = 0.5 in exact ticks of "), "{e}");
+    let many = Formula::Or((0..=MAX_LEAF_PROPS).map(|i| p(&format!("q{i}"))).collect());
+    let e = build(&tree(Node::action(many)), 1.0).unwrap_err();
+    assert!(matches!(e, AutomataError::TooLarge(Limit::LeafPropositions { count, .. }) if count == MAX_LEAF_PROPS + 1));
+    assert!(e.to_string().contains(&format!("at most {MAX_LEAF_PROPS} are supported")), "{e}");
+    // An inconsistent network is refused with what is wrong.
+    let mut nta = build(&t, 1.0).unwrap();
+    nta.clocks.push(nta.clocks[0].clone());
+    let name = nta.clocks[0].name.clone();
+    assert_eq!(nta.validate(), Err(ValidationError::DuplicateName { name: name.clone() }));
+    let e = Simulator::new(nta).unwrap_err();
+    assert_eq!(e.to_string(), format!("simulation: the name `{name}` is declared twice"));
+}
+
+#[test]
 fn trace_environment_plays_the_observations() {
     let t = tree(Node::action(ev(0.0, 3.0, p("p"))));
     let mut nta = build(&t, 0.5).unwrap();

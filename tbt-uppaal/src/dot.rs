@@ -145,12 +145,12 @@ pub fn nta_to_dot(nta: &Nta) -> Result<String, ExportError> {
 /// One template of the network as a DOT digraph named after it.
 ///
 /// # Errors
-/// [`ExportError::Invalid`] if the network is inconsistent or has no
-/// template `t`.
+/// [`ExportError::Invalid`] if the network is inconsistent,
+/// [`ExportError::NoTemplate`] if it has no template `t`.
 pub fn template_to_dot(nta: &Nta, t: TemplateId) -> Result<String, ExportError> {
     crate::check(nta)?;
     if t.index() >= nta.templates.len() {
-        return Err(ExportError::Invalid(format!("there is no template {}", t.0)));
+        return Err(ExportError::NoTemplate(t));
     }
     let names = Names::new(nta, &uppaal::rules());
     let mut out = format!(

@@ -46,10 +46,11 @@ pub mod tchecker;
 pub mod uppaal;
 
 use tbt_core::Tree;
-use tbt_core::automata::{self, AutomataError, Nta};
+use tbt_core::automata::{self, AutomataError, Nta, ValidationError};
 
 /// Why a network could not be exported.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExportError {
     /// The tree has no network (a leaf outside the supported fragment, a time
     /// bound that is not a multiple of the time unit, …).
@@ -57,7 +58,10 @@ pub enum ExportError {
     Automata(#[from] AutomataError),
     /// The network is inconsistent (a dangling id, a name declared twice, …).
     #[error("the network is inconsistent: {0}")]
-    Invalid(String),
+    Invalid(#[from] ValidationError),
+    /// A template asked for that the network does not have.
+    #[error("there is no template {}", .0.0)]
+    NoTemplate(automata::TemplateId),
     /// A name that the target format cannot use as an identifier.
     #[error("{what} `{name}` is not a valid {format} identifier{reason}")]
     Name {
@@ -94,6 +98,7 @@ pub const DEFAULT_TIME_UNITS: [f64; 4] = [1.0, 0.1, 0.01, 0.001];
 
 /// The environment [`network_with`] adds to the tree's automata.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Environment {
     /// Any valuation of the propositions at any time, strictly after the
     /// previous observation, forever ([`automata::add_free_environment`]).
@@ -170,5 +175,5 @@ pub(crate) fn process_index(nta: &Nta, t: automata::TemplateId) -> Option<usize>
 
 /// Checks the network's ids and names before printing.
 pub(crate) fn check(nta: &Nta) -> Result<(), ExportError> {
-    nta.validate().map_err(ExportError::Invalid)
+    Ok(nta.validate()?)
 }

@@ -9,10 +9,10 @@
 //! [`Interface::close`]. A network has at most one environment: adding one
 //! replaces the previous.
 
-use super::AutomataError;
 use super::model::*;
 use super::names::Names;
 use super::units::to_ticks;
+use super::{AutomataError, TraceProblem};
 
 /// Adds an environment that may make any observation at any time (strictly
 /// after the previous one), with any valuation of the propositions: for
@@ -234,13 +234,13 @@ fn check_trace(times: &[f64], valuations: &[Vec<bool>]) -> Result<(), AutomataEr
     if times.len() != valuations.len() {
         return Err(AutomataError::Trace {
             position: times.len().min(valuations.len()),
-            message: format!("{} time stamps but {} valuations", times.len(), valuations.len()),
+            problem: TraceProblem::Lengths { times: times.len(), valuations: valuations.len() },
         });
     }
     for (k, &t) in times.iter().enumerate() {
         let prev = if k == 0 { None } else { Some(times[k - 1]) };
         crate::trace::check_time(k, t, prev)
-            .map_err(|e| AutomataError::Trace { position: k, message: e.to_string() })?;
+            .map_err(|e| AutomataError::Trace { position: k, problem: TraceProblem::Time(e) })?;
     }
     Ok(())
 }

@@ -179,7 +179,18 @@ pub(crate) enum LeafError {
     /// The subformula (a temporal operator) whose operand is outside the fragment.
     Unsupported(String),
     /// Too many propositions, hold atoms or states.
-    TooLarge(String),
+    TooLarge(LeafLimit),
+}
+
+/// Which limit of a leaf automaton a formula exceeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LeafLimit {
+    /// It reads this many propositions (more than [`MAX_LEAF_PROPS`]).
+    Propositions(usize),
+    /// It has this many hold atoms (more than [`MAX_LEAF_HOLDS`]).
+    NestedOperators(usize),
+    /// It needs more than [`MAX_LEAF_STATES`] states.
+    Locations,
 }
 
 /// What an edge of a leaf automaton does.
@@ -454,10 +465,7 @@ impl LeafMachine {
         let skel = skeleton(f, &mut atoms)?;
         let props: Vec<String> = f.props().into_iter().map(str::to_string).collect();
         if props.len() > MAX_LEAF_PROPS {
-            return Err(LeafError::TooLarge(format!(
-                "the leaf `{f}` uses {} propositions (at most {MAX_LEAF_PROPS} are supported)",
-                props.len()
-            )));
+            return Err(LeafError::TooLarge(LeafLimit::Propositions(props.len())));
         }
         // `(atom index, d)` of every hold atom, by hold index.
         let holds: Vec<(usize, f64)> = atoms
@@ -469,10 +477,7 @@ impl LeafMachine {
             })
             .collect();
         if holds.len() > MAX_LEAF_HOLDS {
-            return Err(LeafError::TooLarge(format!(
-                "the leaf `{f}` has {} nested operators (at most {MAX_LEAF_HOLDS} are supported)",
-                holds.len()
-            )));
+            return Err(LeafError::TooLarge(LeafLimit::NestedOperators(holds.len())));
         }
         let consts = leaf_constants(&atoms);
         let timed = atoms.iter().any(|a| !matches!(a, Atom::Now(_)));
@@ -535,7 +540,7 @@ impl LeafMachine {
         let last = 2 * (consts.len() - 1) + 1;
         while states.len() < vectors.len() {
             if vectors.len() > MAX_LEAF_STATES {
-                return Err(LeafError::TooLarge(format!("the leaf `{f}` needs more than {MAX_LEAF_STATES} locations")));
+                return Err(LeafError::TooLarge(LeafLimit::Locations));
             }
             let v = vectors[states.len()].clone();
             // The hold atoms with a pending start, whose clock regions matter.

@@ -86,6 +86,7 @@
 
 pub mod builder;
 pub mod environment;
+mod error;
 mod events;
 mod guards;
 mod leaf;
@@ -98,7 +99,7 @@ pub mod units;
 pub use model::{
     AssignOp, Channel, ChannelId, ChannelKind, Clock, ClockConstraint, ClockId, CmpOp, Constraint, Edge, Guard,
     IntTerm, Interface, Location, LocationId, LocationKind, LocationRole, Nta, Process, Sync, SyncDir, Template,
-    TemplateId, Update, Var, VarId, VarKind,
+    TemplateId, Update, ValidationError, Var, VarId, VarKind,
 };
 
 pub use builder::{build, build_with_events};
@@ -110,50 +111,4 @@ pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
 pub use units::{exact_time_unit, to_ticks};
 
-use crate::tree::NodeId;
-
-/// Why a tree could not be turned into automata, or a network not simulated.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum AutomataError {
-    /// A leaf formula outside the supported fragment (temporal operators must
-    /// apply to propositional formulas, or be `eventually[a,b] always[0,d] p` or
-    /// `always[a,b] eventually[0,d] p` with `p` propositional; Boolean
-    /// combinations of such operators are fine).
-    #[error(
-        "{node}: the subformula `{subformula}` is outside the supported fragment: temporal operators must apply to propositional formulas, except `eventually[a, b] always[0, d] p` and `always[a, b] eventually[0, d] p` with `p` propositional"
-    )]
-    Unsupported {
-        /// The leaf.
-        node: NodeId,
-        /// The offending subformula, printed in the grammar.
-        subformula: String,
-    },
-    /// A time bound that is not an integer multiple of the time unit.
-    #[error("{what} = {bound} is not an integer multiple of the time unit {unit}")]
-    TimeUnit {
-        /// Which bound (for example "node 3: interval upper bound").
-        what: String,
-        /// The bound.
-        bound: f64,
-        /// The time unit.
-        unit: f64,
-    },
-    /// A time unit that is not a positive finite number.
-    #[error("the time unit {0} is not a positive finite number")]
-    BadUnit(f64),
-    /// A count or bound too large for the model's integers.
-    #[error("{0} is too large for the automaton's integers")]
-    TooLarge(String),
-    /// The trace is malformed.
-    #[error("observation {position}: {message}")]
-    Trace {
-        /// The position of the bad observation.
-        position: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// The network does not behave as a deterministic closed system over the
-    /// trace (a network not built by this module, or a bug).
-    #[error("simulation: {0}")]
-    Simulation(String),
-}
+pub use error::{AutomataError, Limit, SimulationError, TraceProblem};

@@ -12,8 +12,14 @@
 //! ([`Nta::time_unit`]); a clock constraint `x <= n` means "the clock is at most
 //! `n · time_unit` in the spec's time unit".
 //!
+//! The enums of the expressions (guards, updates, variable, channel and
+//! location kinds) are closed on purpose: a printer must say something for
+//! every one, so a new kind is a compile error in every printer rather than a
+//! silent wildcard. What only describes the network ([`LocationRole`]) and
+//! the errors ([`ValidationError`]) may grow.
+//!
 //! All declarations (clocks, variables, channels) are global and their names
-//! are unique in the network; every template is instantiated exactly once, by
+//! are unique identifiers (letters, digits and `_`) in the network; every template is instantiated exactly once, by
 //! the process of the same index in [`Nta::system`].
 
 use std::fmt;
@@ -304,8 +310,10 @@ pub enum LocationKind {
 }
 
 /// What a location stands for in the tree it was built from (for layout,
-/// pictures and summaries; the semantics never reads it).
+/// pictures and summaries; the semantics never reads it). More roles may
+/// come with new node kinds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum LocationRole {
     /// A location with no particular role.
     Other,
@@ -496,105 +504,95 @@ impl Nta {
 
     /// Checks that every id refers to a declaration or location that exists,
     /// that names are unique, and that clock constraints use no `!=`.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        use ValidationError as E;
         let mut names: Vec<&str> = Vec::new();
-        for c in &self.clocks {
-            names.push(&c.name);
+        names.extend(self.clocks.iter().map(|c| c.name.as_str()));
+        names.extend(self.vars.iter().map(|v| v.name.as_str()));
+        names.extend(self.channels.iter().map(|c| c.name.as_str()));
+        names.extend(self.templates.iter().map(|t| t.name.as_str()));
+        names.extend(self.system.iter().map(|p| p.name.as_str()));
+        names.sort_unstable();
+        if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+            return Err(E::DuplicateName { name: w[0].to_string() });
         }
-        for v in &self.vars {
-            names.push(&v.name);
-        }
-        for c in &self.channels {
-            names.push(&c.name);
-        }
-        for t in &self.templates {
-            names.push(&t.name);
-        }
-        for p in &self.system {
-            names.push(&p.name);
-        }
-        let mut sorted = names.clone();
-        sorted.sort_unstable();
-        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-            return Err(format!("the name `{}` is declared twice", w[0]));
-        }
-        let clock = |c: ClockConstraint, what: &str| -> Result<(), String> {
-            if c.clock.index() >= self.clocks.len() {
-                return Err(format!("{what}: unknown clock {}", c.clock.0));
+        let clock = |c: ClockConstraint, scope: &dyn Fn() -> String| -> Result<(), ValidationError> {
+            match self.clocks.get(c.clock.index()) {
+                None => Err(E::UnknownClock { scope: scope(), clock: c.clock }),
+                Some(declared) if c.op == CmpOp::Ne => {
+                    Err(E::ClockInequality { scope: scope(), clock: declared.name.clone() })
+                }
+                Some(_) => Ok(()),
             }
-            if c.op == CmpOp::Ne {
-                return Err(format!("{what}: `!=` on the clock `{}`", self.clocks[c.clock.index()].name));
-            }
-            Ok(())
         };
-        let int = |v: VarId, what: &str| -> Result<(), String> {
+        let int = |v: VarId, scope: &dyn Fn() -> String| -> Result<(), ValidationError> {
             match self.vars.get(v.index()) {
                 Some(Var { kind: VarKind::Int { .. }, .. }) => Ok(()),
-                _ => Err(format!("{what}: {} is not an integer variable", v.0)),
+                _ => Err(E::NotAnInteger { scope: scope(), var: v }),
             }
         };
-        let boolean = |v: VarId, what: &str| -> Result<(), String> {
+        let boolean = |v: VarId, scope: &dyn Fn() -> String| -> Result<(), ValidationError> {
             match self.vars.get(v.index()) {
                 Some(Var { kind: VarKind::Bool { .. }, .. }) => Ok(()),
-                _ => Err(format!("{what}: {} is not a Boolean variable", v.0)),
+                _ => Err(E::NotABoolean { scope: scope(), var: v }),
             }
         };
         if self.system.len() != self.templates.len() {
-            return Err("the system line must instantiate every template once".into());
+            return Err(E::SystemLine);
         }
         for (i, p) in self.system.iter().enumerate() {
             if p.template.index() != i {
-                return Err(format!("process `{}` does not instantiate template {i}", p.name));
+                return Err(E::ProcessTemplate { process: p.name.clone(), template: TemplateId(i as u32) });
             }
         }
         for t in &self.templates {
             let n = t.locations.len();
-            let what = format!("template `{}`", t.name);
+            let scope = || format!("template `{}`", t.name);
             if t.initial.index() >= n {
-                return Err(format!("{what}: the initial location does not exist"));
+                return Err(E::MissingInitial { scope: scope() });
             }
-            let mut lnames: Vec<&str> = t.locations.iter().map(|l| l.name.as_str()).collect();
-            lnames.sort_unstable();
-            if let Some(w) = lnames.windows(2).find(|w| w[0] == w[1]) {
-                return Err(format!("{what}: two locations are named `{}`", w[0]));
+            let mut location_names: Vec<&str> = t.locations.iter().map(|l| l.name.as_str()).collect();
+            location_names.sort_unstable();
+            if let Some(w) = location_names.windows(2).find(|w| w[0] == w[1]) {
+                return Err(E::DuplicateLocation { scope: scope(), name: w[0].to_string() });
             }
             for l in &t.locations {
                 for &c in &l.invariant {
-                    clock(c, &what)?;
+                    clock(c, &scope)?;
                     if !matches!(c.op, CmpOp::Lt | CmpOp::Le) {
-                        return Err(format!("{what}: invariant of `{}` is not an upper bound", l.name));
+                        return Err(E::InvariantNotUpper { scope: scope(), location: l.name.clone() });
                     }
                 }
             }
             for e in &t.edges {
                 if e.source.index() >= n || e.target.index() >= n {
-                    return Err(format!("{what}: an edge refers to a missing location"));
+                    return Err(E::MissingLocation { scope: scope() });
                 }
                 for c in &e.guard.0 {
                     match *c {
-                        Constraint::Clock(c) => clock(c, &what)?,
+                        Constraint::Clock(c) => clock(c, &scope)?,
                         Constraint::Int { var, rhs, .. } => {
-                            int(var, &what)?;
+                            int(var, &scope)?;
                             if let IntTerm::Var(v) = rhs {
-                                int(v, &what)?;
+                                int(v, &scope)?;
                             }
                         }
-                        Constraint::Bool { var, .. } => boolean(var, &what)?,
+                        Constraint::Bool { var, .. } => boolean(var, &scope)?,
                     }
                 }
                 if let Some(s) = e.sync
                     && s.channel.index() >= self.channels.len()
                 {
-                    return Err(format!("{what}: unknown channel {}", s.channel.0));
+                    return Err(E::UnknownChannel { scope: scope(), channel: s.channel });
                 }
                 for u in &e.updates {
                     match *u {
                         Update::ResetClock(c) if c.index() >= self.clocks.len() => {
-                            return Err(format!("{what}: unknown clock {}", c.0));
+                            return Err(E::UnknownClock { scope: scope(), clock: c });
                         }
                         Update::ResetClock(_) => {}
-                        Update::Int { var, .. } => int(var, &what)?,
-                        Update::Bool { var, .. } => boolean(var, &what)?,
+                        Update::Int { var, .. } => int(var, &scope)?,
+                        Update::Bool { var, .. } => boolean(var, &scope)?,
                     }
                 }
             }
@@ -604,18 +602,117 @@ impl Nta {
             || i.close.index() >= self.channels.len()
             || i.root.index() >= self.templates.len()
         {
-            return Err("the interface refers to a missing channel or template".into());
+            return Err(E::InterfaceDeclaration);
         }
         let root = &self.templates[i.root.index()];
         if i.success.index() >= root.locations.len() || i.failure.index() >= root.locations.len() {
-            return Err("the interface refers to a missing location".into());
+            return Err(E::InterfaceLocation);
         }
+        let interface = || "interface".to_string();
         for &p in &i.props {
-            boolean(p, "interface")?;
+            boolean(p, &interface)?;
         }
-        boolean(i.finished, "interface")?;
+        boolean(i.finished, &interface)?;
         Ok(())
     }
+}
+
+/// Why a network is inconsistent ([`Nta::validate`]). `scope` says where
+/// ("template `T_mission`", "interface").
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ValidationError {
+    /// Two global declarations, templates or processes share a name.
+    #[error("the name `{name}` is declared twice")]
+    DuplicateName {
+        /// The name.
+        name: String,
+    },
+    /// A clock id that is not declared.
+    #[error("{scope}: unknown clock {}", clock.0)]
+    UnknownClock {
+        /// Where.
+        scope: String,
+        /// The id.
+        clock: ClockId,
+    },
+    /// A clock compared with `!=`.
+    #[error("{scope}: `!=` on the clock `{clock}`")]
+    ClockInequality {
+        /// Where.
+        scope: String,
+        /// The clock's name.
+        clock: String,
+    },
+    /// An integer operation on something else.
+    #[error("{scope}: {} is not an integer variable", var.0)]
+    NotAnInteger {
+        /// Where.
+        scope: String,
+        /// The id.
+        var: VarId,
+    },
+    /// A Boolean operation on something else.
+    #[error("{scope}: {} is not a Boolean variable", var.0)]
+    NotABoolean {
+        /// Where.
+        scope: String,
+        /// The id.
+        var: VarId,
+    },
+    /// Not one process per template.
+    #[error("the system line must instantiate every template once")]
+    SystemLine,
+    /// A process that does not instantiate the template of its index.
+    #[error("process `{process}` does not instantiate template {}", template.0)]
+    ProcessTemplate {
+        /// The process.
+        process: String,
+        /// The template it should instantiate.
+        template: TemplateId,
+    },
+    /// A template whose initial location does not exist.
+    #[error("{scope}: the initial location does not exist")]
+    MissingInitial {
+        /// Where.
+        scope: String,
+    },
+    /// Two locations of one template share a name.
+    #[error("{scope}: two locations are named `{name}`")]
+    DuplicateLocation {
+        /// Where.
+        scope: String,
+        /// The name.
+        name: String,
+    },
+    /// An invariant that is not an upper bound.
+    #[error("{scope}: invariant of `{location}` is not an upper bound")]
+    InvariantNotUpper {
+        /// Where.
+        scope: String,
+        /// The location.
+        location: String,
+    },
+    /// An edge to or from a location that does not exist.
+    #[error("{scope}: an edge refers to a missing location")]
+    MissingLocation {
+        /// Where.
+        scope: String,
+    },
+    /// A synchronisation on a channel that is not declared.
+    #[error("{scope}: unknown channel {}", channel.0)]
+    UnknownChannel {
+        /// Where.
+        scope: String,
+        /// The id.
+        channel: ChannelId,
+    },
+    /// The interface names a channel or template that does not exist.
+    #[error("the interface refers to a missing channel or template")]
+    InterfaceDeclaration,
+    /// The interface names a location that does not exist.
+    #[error("the interface refers to a missing location")]
+    InterfaceLocation,
 }
 
 impl fmt::Display for ClockId {

@@ -24,10 +24,10 @@
 
 use std::sync::Arc;
 
-use super::AutomataError;
 use super::builder::build_ranked;
 use super::events::{EdgeEvent, EdgeEvents};
 use super::model::*;
+use super::{AutomataError, SimulationError, TraceProblem};
 use crate::monitor::{NodeStatus, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
@@ -76,7 +76,7 @@ impl Statuses {
             }
             EdgeEvent::Decide(id, value) => {
                 let NodeStatus::Running { since } = self.nodes[id.index()] else {
-                    return Err(AutomataError::Simulation(format!("observation {k}: {id} decides but is not running")));
+                    return Err(AutomataError::Simulation(SimulationError::DecidesIdle { position: k, node: id }));
                 };
                 self.nodes[id.index()] = NodeStatus::Done { value, start: since, at: k };
                 let end = self.tree.node(id).subtree_end().index();
@@ -101,7 +101,7 @@ impl Simulator {
     /// A simulator of `nta` in its initial state. The environment template, if
     /// any, is not run: the simulator plays the environment.
     pub fn new(nta: Nta) -> Result<Simulator, AutomataError> {
-        nta.validate().map_err(AutomataError::Simulation)?;
+        nta.validate().map_err(|e| AutomataError::Simulation(e.into()))?;
         let locs = nta.templates.iter().map(|t| t.initial).collect();
         let vals = nta
             .vars
@@ -271,10 +271,8 @@ impl Simulator {
                         match new {
                             Some(n) if (min..=max).contains(&n) => self.vals[var.index()] = n,
                             _ => {
-                                return Err(AutomataError::Simulation(format!(
-                                    "`{}` leaves its range [{min}, {max}]",
-                                    self.nta.vars[var.index()].name
-                                )));
+                                let var = self.nta.vars[var.index()].name.clone();
+                                return Err(AutomataError::Simulation(SimulationError::OutOfRange { var, min, max }));
                             }
                         }
                     }
@@ -351,12 +349,10 @@ impl Simulator {
     pub fn step(&mut self, t: f64, valuation: &[bool]) -> Result<Verdict, AutomataError> {
         let k = self.next;
         if self.finished {
-            return Err(AutomataError::Trace {
-                position: k,
-                message: "the trace is finished: no observation follows `finish()`".into(),
-            });
+            return Err(AutomataError::Trace { position: k, problem: TraceProblem::AfterFinish });
         }
-        check_time(k, t, self.last).map_err(|e| AutomataError::Trace { position: k, message: e.to_string() })?;
+        check_time(k, t, self.last)
+            .map_err(|e| AutomataError::Trace { position: k, problem: TraceProblem::Time(e) })?;
         if self.last.is_none() {
             self.resets.iter_mut().for_each(|r| *r = t);
         }
@@ -389,11 +385,10 @@ impl Simulator {
         if !self.verdict.is_decided() {
             let i = &self.nta.interface;
             let tpl = self.nta.template(i.root);
-            return Err(AutomataError::Simulation(format!(
-                "`{}` has not decided at the end of the trace (it is in `{}`)",
-                tpl.name,
-                tpl.location(self.locs[i.root.index()]).name
-            )));
+            return Err(AutomataError::Simulation(SimulationError::Undecided {
+                template: tpl.name.clone(),
+                location: tpl.location(self.locs[i.root.index()]).name.clone(),
+            }));
         }
         Ok(self.verdict)
     }
@@ -427,20 +422,18 @@ impl Simulator {
                 (_, None) => break,
                 (0, Some(p)) => {
                     let tpl = &self.nta.templates[p];
-                    return Err(AutomataError::Simulation(format!(
-                        "observation {k}: `{}` is stuck in the committed location `{}`",
-                        tpl.name,
-                        tpl.location(self.locs[p]).name
-                    )));
+                    return Err(AutomataError::Simulation(SimulationError::Stuck {
+                        position: k,
+                        template: tpl.name.clone(),
+                        location: tpl.location(self.locs[p]).name.clone(),
+                    }));
                 }
                 (1, _) => self.apply(&moves[0], now, k)?,
                 (_, Some(_)) => return Err(self.choice(moves[0].parts[0].0)),
             }
             steps += 1;
             if steps > MAX_CASCADE {
-                return Err(AutomataError::Simulation(format!(
-                    "observation {k}: more than {MAX_CASCADE} transitions without coming to rest"
-                )));
+                return Err(AutomataError::Simulation(SimulationError::NoRest { position: k, limit: MAX_CASCADE }));
             }
         }
         if self.verdict.at.is_none() {
@@ -482,11 +475,12 @@ impl Simulator {
         let by_location = self.running_by_location(&st.tree);
         for (i, s) in st.nodes.iter().enumerate() {
             if matches!(s, NodeStatus::Running { .. }) != by_location[i] {
-                return Err(AutomataError::Simulation(format!(
-                    "observation {k}: {} is {s} but the locations say it {}",
-                    NodeId(i as u32),
-                    if by_location[i] { "runs" } else { "does not run" }
-                )));
+                return Err(AutomataError::Simulation(SimulationError::StatusDisagrees {
+                    position: k,
+                    node: NodeId(i as u32),
+                    status: *s,
+                    runs: by_location[i],
+                }));
             }
         }
         let root = match st.nodes[0] {
@@ -494,22 +488,22 @@ impl Simulator {
             _ => Verdict::RUNNING,
         };
         if root != self.verdict {
-            return Err(AutomataError::Simulation(format!(
-                "observation {k}: the root's status says {root}, its location {}",
-                self.verdict
-            )));
+            return Err(AutomataError::Simulation(SimulationError::RootDisagrees {
+                position: k,
+                status: root,
+                location: self.verdict,
+            }));
         }
         Ok(())
     }
 
     fn choice(&self, p: usize) -> AutomataError {
         let tpl = &self.nta.templates[p];
-        AutomataError::Simulation(format!(
-            "observation {}: `{}` has a choice in `{}`: the network is not deterministic",
-            self.next - 1,
-            tpl.name,
-            tpl.location(self.locs[p]).name
-        ))
+        AutomataError::Simulation(SimulationError::Choice {
+            position: self.next - 1,
+            template: tpl.name.clone(),
+            location: tpl.location(self.locs[p]).name.clone(),
+        })
     }
 }
 
@@ -547,7 +541,7 @@ pub fn simulate_run(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Res
     if times.len() != valuations.len() {
         return Err(AutomataError::Trace {
             position: times.len().min(valuations.len()),
-            message: format!("{} time stamps but {} valuations", times.len(), valuations.len()),
+            problem: TraceProblem::Lengths { times: times.len(), valuations: valuations.len() },
         });
     }
     let mut sim = Simulator::for_tree(tree)?;

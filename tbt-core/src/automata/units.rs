@@ -18,7 +18,7 @@
 //!
 //! [`Nta::time_unit`]: super::Nta::time_unit
 
-use super::AutomataError;
+use super::{AutomataError, Limit};
 use crate::tree::{NodeKind, Tree};
 
 /// Converts a time bound to ticks of `unit`: `round(b / unit)` if
@@ -29,7 +29,7 @@ pub fn to_ticks(b: f64, unit: f64, what: &str) -> Result<i64, AutomataError> {
     }
     let n = (b / unit).round();
     if !n.is_finite() || n.abs() >= 9.0e15 {
-        return Err(AutomataError::TooLarge(format!("{what} = {b} in ticks of {unit}")));
+        return Err(AutomataError::TooLarge(Limit::Ticks { what: what.to_string(), bound: b, unit }));
     }
     if (b - n * unit).abs() > 1e-9 * b.abs().max(unit) {
         return Err(AutomataError::TimeUnit { what: what.to_string(), bound: b, unit });
@@ -81,7 +81,7 @@ pub fn exact_time_unit(tree: &Tree) -> Result<f64, AutomataError> {
     let unit = pow2(lowest);
     for (b, what) in nonzero {
         if (b / unit).abs() >= 9.0e15 {
-            return Err(AutomataError::TooLarge(format!("{what} = {b} in exact ticks of {unit}")));
+            return Err(AutomataError::TooLarge(Limit::ExactTicks { what: what.clone(), bound: *b, unit }));
         }
     }
     Ok(unit)

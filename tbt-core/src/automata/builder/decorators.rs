@@ -11,9 +11,9 @@
 use super::Builder;
 use super::continuation::{Continuation, Exits};
 use super::template::TemplateBuilder;
-use crate::automata::AutomataError;
 use crate::automata::guards::negate;
 use crate::automata::model::*;
+use crate::automata::{AutomataError, Limit};
 use crate::tree::{NodeId, NodeKind};
 
 /// The clock of a Timeout and its bound in ticks.
@@ -53,8 +53,8 @@ impl Builder<'_> {
 
     /// The counter of Retry or Repeat `id` with `attempts >= 2`.
     pub(super) fn allocate_attempts(&mut self, id: NodeId, attempts: u64) -> Result<AttemptCounter, AutomataError> {
-        let last =
-            i64::try_from(attempts - 1).map_err(|_| AutomataError::TooLarge(format!("{id}: count {attempts}")))?;
+        let last = i64::try_from(attempts - 1)
+            .map_err(|_| AutomataError::TooLarge(Limit::Count { node: id, count: attempts }))?;
         let base = self.node_name(id);
         let count = self.var(&format!("r_{base}"), VarKind::Int { min: 0, max: last, init: 0 });
         Ok(AttemptCounter { count, clock: self.clock(&format!("z_{base}")), last })

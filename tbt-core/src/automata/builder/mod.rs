@@ -94,12 +94,12 @@ mod leaf;
 mod parallel;
 mod template;
 
-use super::AutomataError;
 use super::events::{EdgeEvent, EdgeEvents};
-use super::leaf::{LeafError, LeafMachine};
+use super::leaf::{LeafError, LeafLimit, LeafMachine, MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
 use super::model::*;
 use super::names::Names;
 use super::units::ClockScale;
+use super::{AutomataError, Limit};
 use crate::tree::{NodeId, NodeKind, Tree};
 use continuation::{Continuation, Exits};
 use decorators::{AttemptCounter, TimeoutClock};
@@ -352,6 +352,15 @@ fn build_scaled(tree: &Tree, scale: ClockScale) -> Result<(Nta, EdgeEvents), Aut
     Ok((nta, events))
 }
 
+/// The limit a leaf exceeds, as the error says it.
+fn leaf_limit(node: NodeId, leaf: String, limit: LeafLimit) -> Limit {
+    match limit {
+        LeafLimit::Propositions(count) => Limit::LeafPropositions { node, leaf, count, max: MAX_LEAF_PROPS },
+        LeafLimit::NestedOperators(count) => Limit::LeafNestedOperators { node, leaf, count, max: MAX_LEAF_HOLDS },
+        LeafLimit::Locations => Limit::LeafLocations { node, leaf, max: MAX_LEAF_STATES },
+    }
+}
+
 impl<'a> Builder<'a> {
     /// A builder with the leaves of `tree` compiled, the proposition
     /// variables and `finished` declared, and the nodes named.
@@ -361,7 +370,7 @@ impl<'a> Builder<'a> {
             leaves.push(match n.kind() {
                 NodeKind::Action(f) | NodeKind::Condition(f) => Some(LeafMachine::new(f).map_err(|e| match e {
                     LeafError::Unsupported(subformula) => AutomataError::Unsupported { node: id, subformula },
-                    LeafError::TooLarge(s) => AutomataError::TooLarge(format!("{id}: {s}")),
+                    LeafError::TooLarge(limit) => AutomataError::TooLarge(leaf_limit(id, f.to_string(), limit)),
                 })?),
                 _ => None,
             });
