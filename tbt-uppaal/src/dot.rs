@@ -162,18 +162,18 @@ pub fn template_to_dot(nta: &Nta, t: TemplateId) -> Result<String, ExportError> 
     Ok(out)
 }
 
-fn template_body(out: &mut String, nta: &Nta, names: &Names, tid: TemplateId, pad: &str) {
-    let ti = tid.index();
-    let t = nta.template(tid);
-    let title = match crate::process_index(nta, tid) {
-        Some(p) => format!("{} (process {})", names.templates[ti], names.processes[p]),
-        None => names.templates[ti].clone(),
+fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: TemplateId, pad: &str) {
+    let template_index = template_id.index();
+    let t = nta.template(template_id);
+    let title = match crate::process_index(nta, template_id) {
+        Some(p) => format!("{} (process {})", names.templates[template_index], names.processes[p]),
+        None => names.templates[template_index].clone(),
     };
     let _ = writeln!(out, "{pad}label={};", quote(&title));
-    let node = |l: usize| quote(&format!("t{ti}_l{l}"));
+    let node = |l: usize| quote(&format!("t{template_index}_l{l}"));
     let i = &nta.interface;
-    for (li, loc) in t.locations.iter().enumerate() {
-        let mut lines = vec![names.locations[ti][li].clone()];
+    for (location_index, loc) in t.locations.iter().enumerate() {
+        let mut lines = vec![names.locations[template_index][location_index].clone()];
         let mut attrs: Vec<String> = Vec::new();
         match loc.kind {
             LocationKind::Normal => {}
@@ -191,12 +191,13 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, tid: TemplateId, pa
                 loc.invariant.iter().map(|c| uppaal::clock_constraint(c, names)).collect::<Vec<_>>().join(" && "),
             );
         }
-        let terminal = tid == i.root && (li == i.success.index() || li == i.failure.index());
+        let terminal =
+            template_id == i.root && (location_index == i.success.index() || location_index == i.failure.index());
         attrs.insert(0, format!("shape={}", if terminal { "doublecircle" } else { "ellipse" }));
         attrs.push(format!("label={}", quote(&lines.join("\n"))));
-        let _ = writeln!(out, "{pad}{} [{}];", node(li), attrs.join(", "));
+        let _ = writeln!(out, "{pad}{} [{}];", node(location_index), attrs.join(", "));
     }
-    let start = quote(&format!("t{ti}_start"));
+    let start = quote(&format!("t{template_index}_start"));
     let _ = writeln!(out, "{pad}{start} [shape=point, label=\"\"];");
     let _ = writeln!(out, "{pad}{start} -> {};", node(t.initial.index()));
     for e in &t.edges {

@@ -38,9 +38,10 @@ pub fn summary(nta: &Nta) -> String {
         .collect();
     let _ = writeln!(out, "channels: {}", list(channels));
     let i = &nta.interface;
-    for (ti, t) in nta.templates.iter().enumerate() {
+    for (template_index, t) in nta.templates.iter().enumerate() {
         let count = |k: LocationKind| t.locations.iter().filter(|l| l.kind == k).count();
-        let process = crate::process_index(nta, TemplateId(ti as u32)).map_or("-", |p| nta.system[p].name.as_str());
+        let process =
+            crate::process_index(nta, TemplateId(template_index as u32)).map_or("-", |p| nta.system[p].name.as_str());
         let node = t.node.map_or(String::new(), |n| format!(", {n}"));
         let _ = writeln!(
             out,
@@ -52,7 +53,7 @@ pub fn summary(nta: &Nta) -> String {
             t.edges.len(),
             t.locations.get(t.initial.index()).map_or("?", |l| l.name.as_str()),
         );
-        if TemplateId(ti as u32) == i.root {
+        if TemplateId(template_index as u32) == i.root {
             let name = |l: usize| t.locations.get(l).map_or("?", |l| l.name.as_str());
             let _ = writeln!(
                 out,
@@ -61,7 +62,7 @@ pub fn summary(nta: &Nta) -> String {
                 name(i.failure.index())
             );
         }
-        if Some(TemplateId(ti as u32)) == i.environment {
+        if Some(TemplateId(template_index as u32)) == i.environment {
             let _ = writeln!(out, "  environment");
         }
     }

@@ -162,13 +162,13 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     }
     let mut parts: Vec<Partners> =
         nta.channels.iter().map(|_| Partners { senders: BTreeSet::new(), receivers: BTreeSet::new() }).collect();
-    for (ti, t) in nta.templates.iter().enumerate() {
+    for (template_index, t) in nta.templates.iter().enumerate() {
         for e in &t.edges {
             if let Some(s) = e.sync {
                 let p = &mut parts[s.channel.index()];
                 match s.dir {
-                    SyncDir::Send => p.senders.insert(process_of[ti]),
-                    SyncDir::Receive => p.receivers.insert(process_of[ti]),
+                    SyncDir::Send => p.senders.insert(process_of[template_index]),
+                    SyncDir::Receive => p.receivers.insert(process_of[template_index]),
                 };
             }
         }
@@ -179,13 +179,13 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     let tau = names.add_global("tau");
     let mut send_event = vec![None; nta.channels.len()];
     let mut recv_event = vec![None; nta.channels.len()];
-    for (ci, p) in parts.iter().enumerate() {
-        let base = names.channels[ci].clone();
+    for (channel_index, p) in parts.iter().enumerate() {
+        let base = names.channels[channel_index].clone();
         if !p.senders.is_empty() {
-            send_event[ci] = Some(names.add_global(&format!("{base}_send")));
+            send_event[channel_index] = Some(names.add_global(&format!("{base}_send")));
         }
         if !p.receivers.is_empty() {
-            recv_event[ci] = Some(names.add_global(&format!("{base}_recv")));
+            recv_event[channel_index] = Some(names.add_global(&format!("{base}_recv")));
         }
     }
 
@@ -196,8 +196,8 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     let _ = writeln!(out, "system:{name}");
     let _ = writeln!(out);
     let _ = writeln!(out, "event:{tau}");
-    for ci in 0..nta.channels.len() {
-        for ev in [&send_event[ci], &recv_event[ci]].into_iter().flatten() {
+    for channel_index in 0..nta.channels.len() {
+        for ev in [&send_event[channel_index], &recv_event[channel_index]].into_iter().flatten() {
             let _ = writeln!(out, "event:{ev}");
         }
     }
@@ -213,15 +213,15 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         let _ = writeln!(out, "int:1:{lo}:{hi}:{init}:{}", names.vars[i]);
     }
     let root = nta.interface.root.index();
-    for (pi, p) in nta.system.iter().enumerate() {
-        let ti = p.template.index();
-        let t = &nta.templates[ti];
-        let pname = &names.processes[pi];
+    for (process_index, p) in nta.system.iter().enumerate() {
+        let template_index = p.template.index();
+        let t = &nta.templates[template_index];
+        let process_name = &names.processes[process_index];
         let _ = writeln!(out);
-        let _ = writeln!(out, "process:{pname}");
-        for (li, loc) in t.locations.iter().enumerate() {
+        let _ = writeln!(out, "process:{process_name}");
+        for (location_index, loc) in t.locations.iter().enumerate() {
             let mut attrs: Vec<String> = Vec::new();
-            if li == t.initial.index() {
+            if location_index == t.initial.index() {
                 attrs.push("initial:".into());
             }
             match loc.kind {
@@ -230,16 +230,21 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 LocationKind::Committed => attrs.push("committed:".into()),
             }
             if !loc.invariant.is_empty() {
-                let inv: Vec<String> = loc.invariant.iter().map(|c| clock_constraint(c, &names)).collect();
-                attrs.push(format!("invariant:{}", inv.join("&&")));
+                let invariant: Vec<String> = loc.invariant.iter().map(|c| clock_constraint(c, &names)).collect();
+                attrs.push(format!("invariant:{}", invariant.join("&&")));
             }
-            if ti == root && li == nta.interface.success.index() {
+            if template_index == root && location_index == nta.interface.success.index() {
                 attrs.push(format!("labels:{SUCCESS_LABEL}"));
             }
-            if ti == root && li == nta.interface.failure.index() {
+            if template_index == root && location_index == nta.interface.failure.index() {
                 attrs.push(format!("labels:{FAILURE_LABEL}"));
             }
-            let _ = writeln!(out, "location:{pname}:{}{{{}}}", names.locations[ti][li], attrs.join(" : "));
+            let _ = writeln!(
+                out,
+                "location:{process_name}:{}{{{}}}",
+                names.locations[template_index][location_index],
+                attrs.join(" : ")
+            );
         }
         for e in &t.edges {
             let (event, fires) = match e.sync {
@@ -250,7 +255,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                         SyncDir::Send => send_event[s.channel.index()].as_deref(),
                         SyncDir::Receive => recv_event[s.channel.index()].as_deref(),
                     };
-                    (ev.unwrap_or(""), can_fire(c.kind, s.dir, pi, &parts[s.channel.index()]))
+                    (ev.unwrap_or(""), can_fire(c.kind, s.dir, process_index, &parts[s.channel.index()]))
                 }
             };
             let mut attrs: Vec<String> = Vec::new();
@@ -263,9 +268,9 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 attrs.push(format!("do:{}", u.join(";")));
             }
             let line = format!(
-                "edge:{pname}:{}:{}:{event}{{{}}}",
-                names.locations[ti][e.source.index()],
-                names.locations[ti][e.target.index()],
+                "edge:{process_name}:{}:{}:{event}{{{}}}",
+                names.locations[template_index][e.source.index()],
+                names.locations[template_index][e.target.index()],
                 attrs.join(" : ")
             );
             if fires {
@@ -276,24 +281,24 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         }
     }
     let mut syncs = Vec::new();
-    for (ci, c) in nta.channels.iter().enumerate() {
-        let p = &parts[ci];
-        let (Some(snd), Some(rcv)) = (&send_event[ci], &recv_event[ci]) else { continue };
+    for (channel_index, c) in nta.channels.iter().enumerate() {
+        let p = &parts[channel_index];
+        let (Some(send), Some(receive)) = (&send_event[channel_index], &recv_event[channel_index]) else { continue };
         for &s in &p.senders {
             let others: Vec<usize> = p.receivers.iter().copied().filter(|&r| r != s).collect();
             match c.kind {
                 ChannelKind::Binary => {
                     for r in others {
-                        syncs.push(format!("sync:{}@{snd}:{}@{rcv}", names.processes[s], names.processes[r]));
+                        syncs.push(format!("sync:{}@{send}:{}@{receive}", names.processes[s], names.processes[r]));
                     }
                 }
                 ChannelKind::Broadcast => {
                     if others.is_empty() {
                         continue;
                     }
-                    let mut line = format!("sync:{}@{snd}", names.processes[s]);
+                    let mut line = format!("sync:{}@{send}", names.processes[s]);
                     for r in others {
-                        let _ = write!(line, ":{}@{rcv}?", names.processes[r]);
+                        let _ = write!(line, ":{}@{receive}?", names.processes[r]);
                     }
                     syncs.push(line);
                 }
@@ -309,17 +314,17 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     Ok(out)
 }
 
-fn edge_name(names: &Names, ti: usize, e: &Edge) -> String {
+fn edge_name(names: &Names, template_index: usize, e: &Edge) -> String {
     format!(
         "the edge {} -> {} of `{}`",
-        names.locations[ti][e.source.index()],
-        names.locations[ti][e.target.index()],
-        names.templates[ti]
+        names.locations[template_index][e.source.index()],
+        names.locations[template_index][e.target.index()],
+        names.templates[template_index]
     )
 }
 
 fn check_broadcast_guards(nta: &Nta, names: &Names) -> Result<(), ExportError> {
-    for (ti, t) in nta.templates.iter().enumerate() {
+    for (template_index, t) in nta.templates.iter().enumerate() {
         for e in &t.edges {
             if let Some(s) = e.sync
                 && s.dir == SyncDir::Receive
@@ -330,7 +335,7 @@ fn check_broadcast_guards(nta: &Nta, names: &Names) -> Result<(), ExportError> {
                     format: FORMAT,
                     message: format!(
                         "{} receives on the broadcast channel `{}` under a guard (weakly synchronised edges take no guard)",
-                        edge_name(names, ti, e),
+                        edge_name(names, template_index, e),
                         names.channels[s.channel.index()]
                     ),
                 });
@@ -354,8 +359,10 @@ fn writes(e: &Edge) -> Vec<(VarId, bool)> {
 
 /// Do two edges write a variable in a way whose result depends on the order?
 fn conflict(a: &Edge, b: &Edge) -> Option<VarId> {
-    let (wa, wb) = (writes(a), writes(b));
-    wa.iter().find_map(|&(v, ca)| wb.iter().find(|&&(w, cb)| w == v && !(ca && cb)).map(|_| v))
+    let (writes_a, writes_b) = (writes(a), writes(b));
+    writes_a.iter().find_map(|&(v, commutes_a)| {
+        writes_b.iter().find(|&&(w, commutes_b)| w == v && !(commutes_a && commutes_b)).map(|_| v)
+    })
 }
 
 /// The synchronising edges of every channel: `(template, edge)` per

@@ -324,11 +324,11 @@ fn declarations(nta: &Nta, names: &Names) -> String {
         }
     }
     for (i, c) in nta.channels.iter().enumerate() {
-        let kw = match c.kind {
+        let keyword = match c.kind {
             ChannelKind::Binary => "chan",
             ChannelKind::Broadcast => "broadcast chan",
         };
-        s.push_str(&format!("{kw} {};\n", names.channels[i]));
+        s.push_str(&format!("{keyword} {};\n", names.channels[i]));
     }
     s
 }
@@ -347,25 +347,25 @@ fn location_id(t: usize, l: usize) -> String {
     format!("id{t}_{l}")
 }
 
-fn write_template(w: &mut Xml, nta: &Nta, names: &Names, tid: TemplateId) -> std::io::Result<()> {
-    let ti = tid.index();
-    let t = nta.template(tid);
-    let lay = layout::layout(t);
+fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId) -> std::io::Result<()> {
+    let template_index = template_id.index();
+    let t = nta.template(template_id);
+    let layout = layout::layout(t);
     w.create_element("template").write_inner_content(|w| {
-        w.create_element("name").write_text_content(BytesText::new(&names.templates[ti]))?;
-        for (li, loc) in t.locations.iter().enumerate() {
-            let p = lay.locations[li];
+        w.create_element("name").write_text_content(BytesText::new(&names.templates[template_index]))?;
+        for (location_index, loc) in t.locations.iter().enumerate() {
+            let p = layout.locations[location_index];
             w.create_element("location")
-                .with_attribute(("id", location_id(ti, li).as_str()))
+                .with_attribute(("id", location_id(template_index, location_index).as_str()))
                 .with_attribute(("x", p.x.to_string().as_str()))
                 .with_attribute(("y", p.y.to_string().as_str()))
                 .write_inner_content(|w| {
                     coords(w.create_element("name"), Point { x: p.x - 20, y: p.y - 34 })
-                        .write_text_content(BytesText::new(&names.locations[ti][li]))?;
+                        .write_text_content(BytesText::new(&names.locations[template_index][location_index]))?;
                     if !loc.invariant.is_empty() {
-                        let inv =
+                        let invariant =
                             loc.invariant.iter().map(|c| clock_constraint(c, names)).collect::<Vec<_>>().join(" && ");
-                        label(w, "invariant", &inv, Point { x: p.x - 20, y: p.y + 17 })?;
+                        label(w, "invariant", &invariant, Point { x: p.x - 20, y: p.y + 17 })?;
                     }
                     match loc.kind {
                         LocationKind::Normal => {}
@@ -379,22 +379,24 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, tid: TemplateId) -> std
                     Ok(())
                 })?;
         }
-        w.create_element("init").with_attribute(("ref", location_id(ti, t.initial.index()).as_str())).write_empty()?;
-        for (ei, e) in t.edges.iter().enumerate() {
-            let el = &lay.edges[ei];
+        w.create_element("init")
+            .with_attribute(("ref", location_id(template_index, t.initial.index()).as_str()))
+            .write_empty()?;
+        for (edge_index, e) in t.edges.iter().enumerate() {
+            let edge_layout = &layout.edges[edge_index];
             w.create_element("transition").write_inner_content(|w| {
                 w.create_element("source")
-                    .with_attribute(("ref", location_id(ti, e.source.index()).as_str()))
+                    .with_attribute(("ref", location_id(template_index, e.source.index()).as_str()))
                     .write_empty()?;
                 w.create_element("target")
-                    .with_attribute(("ref", location_id(ti, e.target.index()).as_str()))
+                    .with_attribute(("ref", location_id(template_index, e.target.index()).as_str()))
                     .write_empty()?;
-                let mut at = el.label;
+                let mut at = edge_layout.label;
                 for (kind, text) in edge_labels(e, names) {
                     label(w, kind, &text, at)?;
                     at.y += LINE;
                 }
-                for n in &el.nails {
+                for n in &edge_layout.nails {
                     coords(w.create_element("nail"), *n).write_empty()?;
                 }
                 Ok(())

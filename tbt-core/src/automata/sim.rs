@@ -42,8 +42,8 @@ pub const MAX_CASCADE: usize = 1_000_000;
 #[derive(Clone, Debug)]
 pub struct Simulator {
     nta: Nta,
-    locs: Vec<LocationId>,
-    vals: Vec<i64>,
+    locations: Vec<LocationId>,
+    values: Vec<i64>,
     resets: Vec<f64>,
     last: Option<f64>,
     /// The bound every clock constant stands for, when the constants are
@@ -102,8 +102,8 @@ impl Simulator {
     /// any, is not run: the simulator plays the environment.
     pub fn new(nta: Nta) -> Result<Simulator, AutomataError> {
         nta.validate().map_err(|e| AutomataError::Simulation(e.into()))?;
-        let locs = nta.templates.iter().map(|t| t.initial).collect();
-        let vals = nta
+        let locations = nta.templates.iter().map(|t| t.initial).collect();
+        let values = nta
             .vars
             .iter()
             .map(|v| match v.kind {
@@ -114,8 +114,8 @@ impl Simulator {
         Ok(Simulator {
             resets: vec![0.0; nta.clocks.len()],
             nta,
-            locs,
-            vals,
+            locations,
+            values,
             last: None,
             constants: None,
             next: 0,
@@ -164,7 +164,7 @@ impl Simulator {
     /// # Panics
     /// If `t` is not a template of the network.
     pub fn location(&self, t: TemplateId) -> LocationId {
-        self.locs[t.index()]
+        self.locations[t.index()]
     }
 
     /// The root's verdict now: decided once the root template is in its success
@@ -222,11 +222,11 @@ impl Simulator {
             Constraint::Int { var, op, rhs } => {
                 let r = match rhs {
                     IntTerm::Const(z) => z,
-                    IntTerm::Var(v) => self.vals[v.index()],
+                    IntTerm::Var(v) => self.values[v.index()],
                 };
-                op.holds(self.vals[var.index()].cmp(&r))
+                op.holds(self.values[var.index()].cmp(&r))
             }
-            Constraint::Bool { var, value } => (self.vals[var.index()] != 0) == value,
+            Constraint::Bool { var, value } => (self.values[var.index()] != 0) == value,
         })
     }
 
@@ -240,26 +240,26 @@ impl Simulator {
         t.edges
             .iter()
             .enumerate()
-            .filter(|(_, e)| e.source == self.locs[p] && e.sync == sync && self.holds(&e.guard, now))
+            .filter(|(_, e)| e.source == self.locations[p] && e.sync == sync && self.holds(&e.guard, now))
             .map(|(i, _)| i)
             .collect()
     }
 
     fn apply(&mut self, m: &Move, now: f64, k: usize) -> Result<(), AutomataError> {
         for &(p, e) in &m.parts {
-            if let Some(st) = self.statuses.as_mut() {
-                let events = Arc::clone(&st.events);
+            if let Some(statuses) = self.statuses.as_mut() {
+                let events = Arc::clone(&statuses.events);
                 for &ev in events.get(p).map_or(&[][..], |t| &t[e]) {
-                    st.apply(ev, k)?;
+                    statuses.apply(ev, k)?;
                 }
             }
             let edge = &self.nta.templates[p].edges[e];
             for u in &edge.updates {
                 match *u {
                     Update::ResetClock(c) => self.resets[c.index()] = now,
-                    Update::Bool { var, value } => self.vals[var.index()] = i64::from(value),
+                    Update::Bool { var, value } => self.values[var.index()] = i64::from(value),
                     Update::Int { var, op, value } => {
-                        let cur = self.vals[var.index()];
+                        let cur = self.values[var.index()];
                         let new = match op {
                             AssignOp::Set => Some(value),
                             AssignOp::Add => cur.checked_add(value),
@@ -269,7 +269,7 @@ impl Simulator {
                             unreachable!("validated");
                         };
                         match new {
-                            Some(n) if (min..=max).contains(&n) => self.vals[var.index()] = n,
+                            Some(n) if (min..=max).contains(&n) => self.values[var.index()] = n,
                             _ => {
                                 let var = self.nta.vars[var.index()].name.clone();
                                 return Err(AutomataError::Simulation(SimulationError::OutOfRange { var, min, max }));
@@ -278,7 +278,7 @@ impl Simulator {
                     }
                 }
             }
-            self.locs[p] = edge.target;
+            self.locations[p] = edge.target;
         }
         Ok(())
     }
@@ -287,13 +287,13 @@ impl Simulator {
     fn committed_moves(&self, now: f64) -> Vec<Move> {
         let n = self.nta.templates.len();
         let committed: Vec<bool> = (0..n)
-            .map(|p| self.runs(p) && self.nta.templates[p].location(self.locs[p]).kind == LocationKind::Committed)
+            .map(|p| self.runs(p) && self.nta.templates[p].location(self.locations[p]).kind == LocationKind::Committed)
             .collect();
         let mut out = Vec::new();
         for p in (0..n).filter(|&p| self.runs(p)) {
             let t = &self.nta.templates[p];
             for (i, e) in t.edges.iter().enumerate() {
-                if e.source != self.locs[p] || !self.holds(&e.guard, now) {
+                if e.source != self.locations[p] || !self.holds(&e.guard, now) {
                     continue;
                 }
                 match e.sync {
@@ -315,12 +315,12 @@ impl Simulator {
                                 let mut parts = vec![(p, i)];
                                 let mut any = committed[p];
                                 for q in (0..n).filter(|&q| q != p && self.runs(q)) {
-                                    let en = self.enabled(q, recv, now);
-                                    if let Some(&j) = en.first() {
+                                    let enabled_edges = self.enabled(q, recv, now);
+                                    if let Some(&j) = enabled_edges.first() {
                                         // Several enabled receivers in one process:
                                         // reported as a choice by the caller.
-                                        if en.len() > 1 {
-                                            out.push(Move { parts: vec![(q, en[1])] });
+                                        if enabled_edges.len() > 1 {
+                                            out.push(Move { parts: vec![(q, enabled_edges[1])] });
                                         }
                                         any |= committed[q];
                                         parts.push((q, j));
@@ -359,7 +359,7 @@ impl Simulator {
         self.last = Some(t);
         self.next += 1;
         for (i, &v) in self.nta.interface.props.clone().iter().enumerate() {
-            self.vals[v.index()] = i64::from(valuation.get(i).copied().unwrap_or(false));
+            self.values[v.index()] = i64::from(valuation.get(i).copied().unwrap_or(false));
         }
         // The environment's broadcast: every process that can receive does.
         self.broadcast(self.nta.interface.observe, t, k)?;
@@ -379,15 +379,15 @@ impl Simulator {
         self.finished = true;
         let Some(t) = self.last else { return Ok(self.verdict) };
         let n = self.next - 1;
-        self.vals[self.nta.interface.finished.index()] = 1;
+        self.values[self.nta.interface.finished.index()] = 1;
         self.broadcast(self.nta.interface.close, t, n)?;
         self.settle(t, n)?;
         if !self.verdict.is_decided() {
             let i = &self.nta.interface;
-            let tpl = self.nta.template(i.root);
+            let template = self.nta.template(i.root);
             return Err(AutomataError::Simulation(SimulationError::Undecided {
-                template: tpl.name.clone(),
-                location: tpl.location(self.locs[i.root.index()]).name.clone(),
+                template: template.name.clone(),
+                location: template.location(self.locations[i.root.index()]).name.clone(),
             }));
         }
         Ok(self.verdict)
@@ -398,11 +398,11 @@ impl Simulator {
         let recv = Some(Sync::receive(channel));
         let mut parts = Vec::new();
         for p in (0..self.nta.templates.len()).filter(|&p| self.runs(p)) {
-            let en = self.enabled(p, recv, now);
-            if en.len() > 1 {
+            let enabled_edges = self.enabled(p, recv, now);
+            if enabled_edges.len() > 1 {
                 return Err(self.choice(p));
             }
-            if let Some(&e) = en.first() {
+            if let Some(&e) = enabled_edges.first() {
                 parts.push((p, e));
             }
         }
@@ -416,16 +416,16 @@ impl Simulator {
         loop {
             let moves = self.committed_moves(now);
             let stuck = (0..self.nta.templates.len()).find(|&p| {
-                self.runs(p) && self.nta.templates[p].location(self.locs[p]).kind == LocationKind::Committed
+                self.runs(p) && self.nta.templates[p].location(self.locations[p]).kind == LocationKind::Committed
             });
             match (moves.len(), stuck) {
                 (_, None) => break,
                 (0, Some(p)) => {
-                    let tpl = &self.nta.templates[p];
+                    let template = &self.nta.templates[p];
                     return Err(AutomataError::Simulation(SimulationError::Stuck {
                         position: k,
-                        template: tpl.name.clone(),
-                        location: tpl.location(self.locs[p]).name.clone(),
+                        template: template.name.clone(),
+                        location: template.location(self.locations[p]).name.clone(),
                     }));
                 }
                 (1, _) => self.apply(&moves[0], now, k)?,
@@ -438,7 +438,7 @@ impl Simulator {
         }
         if self.verdict.at.is_none() {
             let i = &self.nta.interface;
-            let root = self.locs[i.root.index()];
+            let root = self.locations[i.root.index()];
             if root == i.success {
                 self.verdict = Verdict { value: Ternary::Success, at: Some(k) };
             } else if root == i.failure {
@@ -454,12 +454,12 @@ impl Simulator {
     fn running_by_location(&self, tree: &Tree) -> Vec<bool> {
         let mut running = vec![false; tree.len()];
         // Child templates come after the template of their Parallel.
-        for (p, tpl) in self.nta.templates.iter().enumerate() {
-            let Some(top) = tpl.node.filter(|_| self.runs(p)) else { continue };
+        for (p, template) in self.nta.templates.iter().enumerate() {
+            let Some(top) = template.node.filter(|_| self.runs(p)) else { continue };
             if tree.node(top).parent().is_some_and(|q| !running[q.index()]) {
                 continue;
             }
-            let mut cur = tpl.location(self.locs[p]).node;
+            let mut cur = template.location(self.locations[p]).node;
             while let Some(x) = cur {
                 running[x.index()] = true;
                 cur = if x == top { None } else { tree.node(x).parent() };
@@ -471,9 +471,9 @@ impl Simulator {
     /// Checks that the recorded statuses agree with the locations and the
     /// verdict.
     fn check_statuses(&self, k: usize) -> Result<(), AutomataError> {
-        let Some(st) = &self.statuses else { return Ok(()) };
-        let by_location = self.running_by_location(&st.tree);
-        for (i, s) in st.nodes.iter().enumerate() {
+        let Some(statuses) = &self.statuses else { return Ok(()) };
+        let by_location = self.running_by_location(&statuses.tree);
+        for (i, s) in statuses.nodes.iter().enumerate() {
             if matches!(s, NodeStatus::Running { .. }) != by_location[i] {
                 return Err(AutomataError::Simulation(SimulationError::StatusDisagrees {
                     position: k,
@@ -483,7 +483,7 @@ impl Simulator {
                 }));
             }
         }
-        let root = match st.nodes[0] {
+        let root = match statuses.nodes[0] {
             NodeStatus::Done { value, at, .. } => Verdict { value, at: Some(at) },
             _ => Verdict::RUNNING,
         };
@@ -498,11 +498,11 @@ impl Simulator {
     }
 
     fn choice(&self, p: usize) -> AutomataError {
-        let tpl = &self.nta.templates[p];
+        let template = &self.nta.templates[p];
         AutomataError::Simulation(SimulationError::Choice {
             position: self.next - 1,
-            template: tpl.name.clone(),
-            location: tpl.location(self.locs[p]).name.clone(),
+            template: template.name.clone(),
+            location: template.location(self.locations[p]).name.clone(),
         })
     }
 }
