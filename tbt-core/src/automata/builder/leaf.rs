@@ -64,8 +64,9 @@ impl Builder<'_> {
         exits: &Exits,
     ) -> Result<(), AutomataError> {
         let machine = self.leaves[id.index()].clone().expect("compiled");
-        let wiring =
-            LeafWiring { builder: self, id, leaf, exits, machine: &machine, closing_now: closing_now(template) };
+        let vars = machine.props.iter().map(|p| self.prop_vars[p.as_str()]).collect();
+        let closing_now = closing_now(template);
+        let wiring = LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now };
         for edge in &machine.entry {
             let next = wiring.target(edge.outcome, &edge.resets, true);
             template.emit(leaf.entry, wiring.literals(&edge.cube), None, vec![], &next);
@@ -105,21 +106,16 @@ struct LeafWiring<'b, 'a> {
     leaf: &'b LeafLocations,
     exits: &'b Exits,
     machine: &'b LeafMachine,
+    /// The variable of every proposition of the leaf, in the order of its
+    /// automaton's propositions.
+    vars: Vec<VarId>,
     closing_now: Constraint,
 }
 
 impl LeafWiring<'_, '_> {
     /// The guard of a cube of literals over the leaf's propositions.
     fn literals(&self, cube: &[(usize, bool)]) -> Guard {
-        let tree = self.builder.tree;
-        Guard(
-            cube.iter()
-                .map(|&(i, value)| {
-                    let p = tree.prop_index(&self.machine.props[i]).expect("a tree lists its propositions");
-                    Constraint::Bool { var: self.builder.props[p], value }
-                })
-                .collect(),
-        )
+        Guard(cube.iter().map(|&(i, value)| Constraint::Bool { var: self.vars[i], value }).collect())
     }
 
     /// The clock constraint `clock op bound`, the bound in ticks.

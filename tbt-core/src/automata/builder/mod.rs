@@ -87,6 +87,8 @@
 //! words a model checker reserves is left to its printer (`tbt-uppaal`),
 //! which renames what its target cannot read.
 
+use std::collections::HashMap;
+
 mod continuation;
 mod control;
 mod decorators;
@@ -137,6 +139,8 @@ struct Builder<'a> {
     templates: Vec<Option<(Template, Vec<Vec<EdgeEvent>>)>>,
     /// The variable of every proposition, in the order of [`Tree::props`].
     props: Vec<VarId>,
+    /// The variable of every proposition, by name.
+    prop_vars: HashMap<&'a str, VarId>,
     /// The automaton of every leaf (by node index).
     leaves: Vec<Option<LeafMachine>>,
     /// What every node was allocated (by node index).
@@ -378,9 +382,11 @@ impl<'a> Builder<'a> {
         let mut names = Names::default();
         let mut vars = Vec::new();
         let mut props = Vec::new();
+        let mut prop_vars = HashMap::new();
         for p in tree.props() {
             vars.push(Var { name: names.fresh(p), kind: VarKind::Bool { init: false } });
             props.push(VarId(vars.len() as u32 - 1));
+            prop_vars.insert(p.as_str(), VarId(vars.len() as u32 - 1));
         }
         // Node names: the label, else `n<index>`; unique among node names.
         let mut unique = Names::default();
@@ -394,6 +400,7 @@ impl<'a> Builder<'a> {
             channels: vec![],
             templates: vec![],
             props,
+            prop_vars,
             leaves,
             allocations: vec![Allocation::Nothing; tree.len()],
             node_names,
