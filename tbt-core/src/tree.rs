@@ -322,7 +322,10 @@ impl Tree {
         let mut errors = Vec::new();
         // Iterative pre-order walk: (node, parent, depth).
         let mut stack: Vec<(Node, Option<NodeId>, usize)> = vec![(root, None, 0)];
-        let mut labels: Vec<(String, u32)> = Vec::new();
+        // The first node of every label, and the propositions seen: hashed,
+        // so that building takes time linear in the size of the tree.
+        let mut labels: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
+        let mut props_seen: std::collections::HashSet<String> = std::collections::HashSet::new();
         while let Some((node, parent, depth)) = stack.pop() {
             let id = NodeId(tree.nodes.len() as u32);
             let err = |kind| TreeError { node: id, label: node.label.clone(), kind };
@@ -370,15 +373,15 @@ impl Tree {
             if let Some(l) = &node.label {
                 if l.is_empty() {
                     errors.push(err(TreeErrorKind::EmptyLabel));
-                } else if let Some((_, first)) = labels.iter().find(|(x, _)| x == l) {
+                } else if let Some(first) = labels.get(l) {
                     errors.push(err(TreeErrorKind::DuplicateLabel { label: l.clone(), first: *first }));
                 } else {
-                    labels.push((l.clone(), id.0));
+                    labels.insert(l.clone(), id.0);
                 }
             }
             if let NodeKind::Action(f) | NodeKind::Condition(f) = &node.kind {
                 for p in f.props() {
-                    if !tree.props.iter().any(|q| q == p) {
+                    if props_seen.insert(p.to_string()) {
                         tree.props.push(p.to_string());
                     }
                 }
