@@ -275,20 +275,33 @@ fn networks_are_deterministic_and_valid() {
 }
 
 #[test]
-fn names_never_collide_with_model_checker_keywords() {
-    // Propositions and labels named like keywords of UPPAAL (declarations,
-    // queries, built-in functions, one-letter tokens) or of TChecker.
-    let words = ["xor", "guard", "assign", "sqrt", "X", "A", "then", "nop", "location", "sup", "before_update"];
+fn names_are_unique_identifiers_and_keywords_are_left_to_the_printers() {
+    // Labels and propositions that are not identifiers, or are keywords of a
+    // model checker: the network makes them identifiers, unique, and keeps
+    // keywords (each printer renames what its target reserves).
+    let words = ["xor", "then", "reach-a", "reach_a", "9lives"];
     let leaves = words.iter().map(|w| Node::action(ev(0.0, 2.0, p(w))).label(*w));
     let t = tree(Node::sequence(leaves).label("int"));
     let nta = build(&t, 1.0).unwrap();
     let vars: Vec<&str> = nta.vars.iter().map(|v| v.name.as_str()).collect();
-    for w in words {
-        assert!(vars.contains(&format!("{w}_2").as_str()), "{w}: {vars:?}");
-        assert!(!vars.contains(&w), "{w}");
-    }
+    assert_eq!(vars[..5], ["xor", "then", "reach_a", "reach_a_2", "_9lives"]);
     let processes: Vec<&str> = nta.system.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(processes, ["int_2"]);
+    assert_eq!(processes, ["int"]);
+    let is_identifier = |s: &str| {
+        s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    let mut globals: Vec<&str> = nta.clocks.iter().map(|c| c.name.as_str()).collect();
+    globals.extend(&vars);
+    globals.extend(nta.channels.iter().map(|c| c.name.as_str()));
+    globals.extend(nta.templates.iter().map(|t| t.name.as_str()));
+    globals.extend(&processes);
+    assert!(globals.iter().all(|n| is_identifier(n)), "{globals:?}");
+    let count = globals.len();
+    globals.sort_unstable();
+    globals.dedup();
+    assert_eq!(globals.len(), count);
+    assert!(nta.templates.iter().flat_map(|t| &t.locations).all(|l| is_identifier(&l.name)));
     assert_eq!(nta.validate(), Ok(()));
 }
 
@@ -322,6 +335,37 @@ fn decimal_time_stamps_agree_with_exact_arithmetic() {
 }
 
 #[test]
+fn decimal_bounds_and_time_stamps_need_no_common_time_unit() {
+    // A flat spec with the bounds 0.3 and 0.5 sampled every 0.1 s: the
+    // largest power of two that divides both bounds is 2^-54, in which 0.5
+    // is 2^53 ticks, beyond the model's integers; the simulation needs no
+    // such unit and decides where the monitor does.
+    let reach = Node::action(ev(0.3, 0.5, p("p"))).label("reach");
+    let t = tree(Node::sequence([Node::condition(p("q")).label("ready"), reach]));
+    assert!(matches!(exact_time_unit(&t), Err(AutomataError::TooLarge(_))));
+    let times: Vec<f64> = (0..8).map(|k| k as f64 * 0.1).collect();
+    let vals = |hit: usize| -> Vec<Vec<bool>> { (0..8).map(|k| vec![true, k == hit]).collect() };
+    for hit in 0..8 {
+        let expected = {
+            let mut m = tbt_core::Monitor::new(t.clone(), tbt_core::Props::indexed(t.props())).unwrap();
+            let verdicts: Vec<Verdict> =
+                times.iter().zip(vals(hit)).map(|(&x, v)| m.step(x, &v[..]).unwrap()).collect();
+            (verdicts, m.finish())
+        };
+        let run = simulate_run(&t, &times, &vals(hit)).unwrap();
+        assert_eq!((run.verdicts, run.finish), expected, "p at observation {hit}");
+    }
+    // 0.1 * 3 = 0.30000000000000004 > 0.3 and 0.1 * 5 = 0.5: observations 3
+    // to 5 lie in the window, and at 5 it has ended.
+    let single = tree(Node::action(ev(0.3, 0.5, p("p"))));
+    for (hit, decided) in [(2, (F, Some(5))), (3, (S, Some(3))), (5, (S, Some(5))), (6, (F, Some(5)))] {
+        let vals: Vec<Vec<bool>> = (0..8).map(|k| vec![k == hit]).collect();
+        let r = simulate(&single, &times, &vals).unwrap();
+        assert_eq!((r[7].value, r[7].at), decided, "p at observation {hit}");
+    }
+}
+
+#[test]
 fn bad_traces_are_errors_with_positions() {
     let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
     let e = simulate(&t, &[0.0, 1.0, 1.0], &[vec![false], vec![false], vec![false]]).unwrap_err();
@@ -336,6 +380,33 @@ fn bad_traces_are_errors_with_positions() {
     assert!(sim.step(-1.0, &[true]).is_err());
     assert_eq!(sim.len(), 1);
     assert_eq!(sim.step(0.5, &[true]).unwrap(), Verdict { value: S, at: Some(1) });
+}
+
+#[test]
+fn errors_are_kinds_with_fields_and_say_where_and_what() {
+    let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
+    let e = simulate(&t, &[0.0], &[]).unwrap_err();
+    assert_eq!(e, AutomataError::Trace { position: 0, problem: TraceProblem::Lengths { times: 1, valuations: 0 } });
+    assert_eq!(e.to_string(), "observation 0: 1 time stamps but 0 valuations");
+    let mut sim = Simulator::new(build(&t, 1.0).unwrap()).unwrap();
+    sim.finish().unwrap();
+    let e = sim.step(0.0, &[true]).unwrap_err();
+    assert_eq!(e, AutomataError::Trace { position: 0, problem: TraceProblem::AfterFinish });
+    let bounds = tree(Node::action(ev(0.3, 0.5, p("p"))));
+    let e = exact_time_unit(&bounds).unwrap_err();
+    assert!(matches!(&e, AutomataError::TooLarge(Limit::ExactTicks { bound, .. }) if *bound == 0.5), "{e:?}");
+    assert!(e.to_string().starts_with("node 0: interval bound = 0.5 in exact ticks of "), "{e}");
+    let many = Formula::Or((0..=MAX_LEAF_PROPS).map(|i| p(&format!("q{i}"))).collect());
+    let e = build(&tree(Node::action(many)), 1.0).unwrap_err();
+    assert!(matches!(e, AutomataError::TooLarge(Limit::LeafPropositions { count, .. }) if count == MAX_LEAF_PROPS + 1));
+    assert!(e.to_string().contains(&format!("at most {MAX_LEAF_PROPS} are supported")), "{e}");
+    // An inconsistent network is refused with what is wrong.
+    let mut nta = build(&t, 1.0).unwrap();
+    nta.clocks.push(nta.clocks[0].clone());
+    let name = nta.clocks[0].name.clone();
+    assert_eq!(nta.validate(), Err(ValidationError::DuplicateName { name: name.clone() }));
+    let e = Simulator::new(nta).unwrap_err();
+    assert_eq!(e.to_string(), format!("simulation: the name `{name}` is declared twice"));
 }
 
 #[test]

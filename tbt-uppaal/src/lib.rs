@@ -8,7 +8,9 @@
 //! * [`tchecker`]: the same network in TChecker's `.tck` file format;
 //! * [`dot`]: Graphviz pictures of a tree and of a network;
 //! * [`summary`]: a compact text summary of a network (counts per template),
-//!   for snapshot tests.
+//!   for snapshot tests;
+//! * [`names`]: how each printer maps the network's names to names its
+//!   target reads (each target's reserved words are in its printer).
 //!
 //! [`network`] builds the network that the command line exports: the tree's
 //! automata and a free environment that may make any observation at any
@@ -38,16 +40,17 @@
 
 pub mod dot;
 mod layout;
-mod names;
+pub mod names;
 pub mod summary;
 pub mod tchecker;
 pub mod uppaal;
 
 use tbt_core::Tree;
-use tbt_core::automata::{self, AutomataError, Nta};
+use tbt_core::automata::{self, AutomataError, Nta, ValidationError};
 
 /// Why a network could not be exported.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExportError {
     /// The tree has no network (a leaf outside the supported fragment, a time
     /// bound that is not a multiple of the time unit, …).
@@ -55,7 +58,10 @@ pub enum ExportError {
     Automata(#[from] AutomataError),
     /// The network is inconsistent (a dangling id, a name declared twice, …).
     #[error("the network is inconsistent: {0}")]
-    Invalid(String),
+    Invalid(#[from] ValidationError),
+    /// A template asked for that the network does not have.
+    #[error("there is no template {}", .0.0)]
+    NoTemplate(automata::TemplateId),
     /// A name that the target format cannot use as an identifier.
     #[error("{what} `{name}` is not a valid {format} identifier{reason}")]
     Name {
@@ -92,6 +98,7 @@ pub const DEFAULT_TIME_UNITS: [f64; 4] = [1.0, 0.1, 0.01, 0.001];
 
 /// The environment [`network_with`] adds to the tree's automata.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Environment {
     /// Any valuation of the propositions at any time, strictly after the
     /// previous observation, forever ([`automata::add_free_environment`]).
@@ -160,12 +167,13 @@ fn build_default_unit(tree: &Tree) -> Result<Nta, ExportError> {
 }
 
 /// The index in the system line of the process that instantiates template
-/// `t` (every template of a network is instantiated exactly once).
+/// `t`: every template of a valid network is instantiated exactly once, by
+/// the process of the same index ([`Nta::validate`]).
 pub(crate) fn process_index(nta: &Nta, t: automata::TemplateId) -> Option<usize> {
-    nta.system.iter().position(|p| p.template == t)
+    nta.system.get(t.index()).filter(|p| p.template == t).map(|_| t.index())
 }
 
 /// Checks the network's ids and names before printing.
 pub(crate) fn check(nta: &Nta) -> Result<(), ExportError> {
-    nta.validate().map_err(ExportError::Invalid)
+    Ok(nta.validate()?)
 }

@@ -45,15 +45,16 @@
 //!   is an error ([`ExportError::Unsupported`]); networks built from trees
 //!   never do that.
 //!
-//! Names that TChecker reserves, or that would clash, get a suffix `_2`, …
-//! (networks built from trees avoid them, so their names are kept).
+//! Names that TChecker reserves ([`is_reserved`]), or that would clash, get
+//! the first free suffix `_2`, `_3`, … everywhere they occur; every other
+//! name is the network's.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use tbt_core::automata::{
-    AssignOp, ChannelId, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, Update,
-    VarId, VarKind,
+    AssignOp, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, Update, VarId,
+    VarKind,
 };
 
 use crate::ExportError;
@@ -61,15 +62,53 @@ use crate::names::{Names, Rules};
 
 const FORMAT: &str = "TChecker";
 
-/// Words TChecker reserves (declaration and statement keywords).
+/// Words TChecker reserves: the keywords of its declarations (`clock`,
+/// `edge`, `event`, `int`, `location`, `process`, `sync`, `system`), of its
+/// statements (`do`, `else`, `end`, `if`, `local`, `nop`, `then`, `while`),
+/// and the attribute keys of locations and edges (`committed`, `initial`,
+/// `invariant`, `labels`, `provided`, `urgent`). Sorted.
 const RESERVED: &[&str] = &[
-    "clock", "do", "edge", "else", "end", "event", "if", "int", "local", "location", "nop", "process", "sync",
-    "system", "then", "while",
+    "clock",
+    "committed",
+    "do",
+    "edge",
+    "else",
+    "end",
+    "event",
+    "if",
+    "initial",
+    "int",
+    "invariant",
+    "labels",
+    "local",
+    "location",
+    "nop",
+    "process",
+    "provided",
+    "sync",
+    "system",
+    "then",
+    "urgent",
+    "while",
 ];
 
-/// `true` for a word TChecker reserves.
+/// `true` for a word TChecker reserves ([`RESERVED`]): a name of the network
+/// that is one gets a suffix in the `.tck` file.
 pub fn is_reserved(word: &str) -> bool {
-    RESERVED.contains(&word)
+    RESERVED.binary_search(&word).is_ok()
+}
+
+/// `name` (a spec or file name, any text) as a name for the `system:` line:
+/// made an identifier ([`crate::names::identifier`]), with the suffix `_2`
+/// if it is a reserved word.
+///
+/// ```
+/// use tbt_uppaal::tchecker::system_name;
+/// assert_eq!(system_name("my spec-1"), "my_spec_1");
+/// assert_eq!(system_name("system"), "system_2");
+/// ```
+pub fn system_name(name: &str) -> String {
+    crate::names::unreserved(name, is_reserved)
 }
 
 /// The label of the root's success location.
@@ -107,7 +146,7 @@ fn can_fire(kind: ChannelKind, dir: SyncDir, p: usize, parts: &Partners) -> bool
 /// documentation).
 pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     crate::check(nta)?;
-    if !is_identifier(name) || is_reserved(name) {
+    if crate::names::identifier(name) != name || is_reserved(name) {
         return Err(ExportError::Name {
             what: "system".into(),
             name: name.into(),
@@ -123,13 +162,13 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     }
     let mut parts: Vec<Partners> =
         nta.channels.iter().map(|_| Partners { senders: BTreeSet::new(), receivers: BTreeSet::new() }).collect();
-    for (ti, t) in nta.templates.iter().enumerate() {
+    for (template_index, t) in nta.templates.iter().enumerate() {
         for e in &t.edges {
             if let Some(s) = e.sync {
                 let p = &mut parts[s.channel.index()];
                 match s.dir {
-                    SyncDir::Send => p.senders.insert(process_of[ti]),
-                    SyncDir::Receive => p.receivers.insert(process_of[ti]),
+                    SyncDir::Send => p.senders.insert(process_of[template_index]),
+                    SyncDir::Receive => p.receivers.insert(process_of[template_index]),
                 };
             }
         }
@@ -140,13 +179,13 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     let tau = names.add_global("tau");
     let mut send_event = vec![None; nta.channels.len()];
     let mut recv_event = vec![None; nta.channels.len()];
-    for (ci, p) in parts.iter().enumerate() {
-        let base = names.channels[ci].clone();
+    for (channel_index, p) in parts.iter().enumerate() {
+        let base = names.channels[channel_index].clone();
         if !p.senders.is_empty() {
-            send_event[ci] = Some(names.add_global(&format!("{base}_send")));
+            send_event[channel_index] = Some(names.add_global(&format!("{base}_send")));
         }
         if !p.receivers.is_empty() {
-            recv_event[ci] = Some(names.add_global(&format!("{base}_recv")));
+            recv_event[channel_index] = Some(names.add_global(&format!("{base}_recv")));
         }
     }
 
@@ -157,8 +196,8 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     let _ = writeln!(out, "system:{name}");
     let _ = writeln!(out);
     let _ = writeln!(out, "event:{tau}");
-    for ci in 0..nta.channels.len() {
-        for ev in [&send_event[ci], &recv_event[ci]].into_iter().flatten() {
+    for channel_index in 0..nta.channels.len() {
+        for ev in [&send_event[channel_index], &recv_event[channel_index]].into_iter().flatten() {
             let _ = writeln!(out, "event:{ev}");
         }
     }
@@ -174,15 +213,15 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         let _ = writeln!(out, "int:1:{lo}:{hi}:{init}:{}", names.vars[i]);
     }
     let root = nta.interface.root.index();
-    for (pi, p) in nta.system.iter().enumerate() {
-        let ti = p.template.index();
-        let t = &nta.templates[ti];
-        let pname = &names.processes[pi];
+    for (process_index, p) in nta.system.iter().enumerate() {
+        let template_index = p.template.index();
+        let t = &nta.templates[template_index];
+        let process_name = &names.processes[process_index];
         let _ = writeln!(out);
-        let _ = writeln!(out, "process:{pname}");
-        for (li, loc) in t.locations.iter().enumerate() {
+        let _ = writeln!(out, "process:{process_name}");
+        for (location_index, loc) in t.locations.iter().enumerate() {
             let mut attrs: Vec<String> = Vec::new();
-            if li == t.initial.index() {
+            if location_index == t.initial.index() {
                 attrs.push("initial:".into());
             }
             match loc.kind {
@@ -191,16 +230,21 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 LocationKind::Committed => attrs.push("committed:".into()),
             }
             if !loc.invariant.is_empty() {
-                let inv: Vec<String> = loc.invariant.iter().map(|c| clock_constraint(c, &names)).collect();
-                attrs.push(format!("invariant:{}", inv.join("&&")));
+                let invariant: Vec<String> = loc.invariant.iter().map(|c| clock_constraint(c, &names)).collect();
+                attrs.push(format!("invariant:{}", invariant.join("&&")));
             }
-            if ti == root && li == nta.interface.success.index() {
+            if template_index == root && location_index == nta.interface.success.index() {
                 attrs.push(format!("labels:{SUCCESS_LABEL}"));
             }
-            if ti == root && li == nta.interface.failure.index() {
+            if template_index == root && location_index == nta.interface.failure.index() {
                 attrs.push(format!("labels:{FAILURE_LABEL}"));
             }
-            let _ = writeln!(out, "location:{pname}:{}{{{}}}", names.locations[ti][li], attrs.join(" : "));
+            let _ = writeln!(
+                out,
+                "location:{process_name}:{}{{{}}}",
+                names.locations[template_index][location_index],
+                attrs.join(" : ")
+            );
         }
         for e in &t.edges {
             let (event, fires) = match e.sync {
@@ -211,7 +255,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                         SyncDir::Send => send_event[s.channel.index()].as_deref(),
                         SyncDir::Receive => recv_event[s.channel.index()].as_deref(),
                     };
-                    (ev.unwrap_or(""), can_fire(c.kind, s.dir, pi, &parts[s.channel.index()]))
+                    (ev.unwrap_or(""), can_fire(c.kind, s.dir, process_index, &parts[s.channel.index()]))
                 }
             };
             let mut attrs: Vec<String> = Vec::new();
@@ -224,9 +268,9 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 attrs.push(format!("do:{}", u.join(";")));
             }
             let line = format!(
-                "edge:{pname}:{}:{}:{event}{{{}}}",
-                names.locations[ti][e.source.index()],
-                names.locations[ti][e.target.index()],
+                "edge:{process_name}:{}:{}:{event}{{{}}}",
+                names.locations[template_index][e.source.index()],
+                names.locations[template_index][e.target.index()],
                 attrs.join(" : ")
             );
             if fires {
@@ -237,24 +281,24 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         }
     }
     let mut syncs = Vec::new();
-    for (ci, c) in nta.channels.iter().enumerate() {
-        let p = &parts[ci];
-        let (Some(snd), Some(rcv)) = (&send_event[ci], &recv_event[ci]) else { continue };
+    for (channel_index, c) in nta.channels.iter().enumerate() {
+        let p = &parts[channel_index];
+        let (Some(send), Some(receive)) = (&send_event[channel_index], &recv_event[channel_index]) else { continue };
         for &s in &p.senders {
             let others: Vec<usize> = p.receivers.iter().copied().filter(|&r| r != s).collect();
             match c.kind {
                 ChannelKind::Binary => {
                     for r in others {
-                        syncs.push(format!("sync:{}@{snd}:{}@{rcv}", names.processes[s], names.processes[r]));
+                        syncs.push(format!("sync:{}@{send}:{}@{receive}", names.processes[s], names.processes[r]));
                     }
                 }
                 ChannelKind::Broadcast => {
                     if others.is_empty() {
                         continue;
                     }
-                    let mut line = format!("sync:{}@{snd}", names.processes[s]);
+                    let mut line = format!("sync:{}@{send}", names.processes[s]);
                     for r in others {
-                        let _ = write!(line, ":{}@{rcv}?", names.processes[r]);
+                        let _ = write!(line, ":{}@{receive}?", names.processes[r]);
                     }
                     syncs.push(line);
                 }
@@ -270,22 +314,17 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
     Ok(out)
 }
 
-fn is_identifier(s: &str) -> bool {
-    s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-        && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
-
-fn edge_name(names: &Names, ti: usize, e: &Edge) -> String {
+fn edge_name(names: &Names, template_index: usize, e: &Edge) -> String {
     format!(
         "the edge {} -> {} of `{}`",
-        names.locations[ti][e.source.index()],
-        names.locations[ti][e.target.index()],
-        names.templates[ti]
+        names.locations[template_index][e.source.index()],
+        names.locations[template_index][e.target.index()],
+        names.templates[template_index]
     )
 }
 
 fn check_broadcast_guards(nta: &Nta, names: &Names) -> Result<(), ExportError> {
-    for (ti, t) in nta.templates.iter().enumerate() {
+    for (template_index, t) in nta.templates.iter().enumerate() {
         for e in &t.edges {
             if let Some(s) = e.sync
                 && s.dir == SyncDir::Receive
@@ -296,7 +335,7 @@ fn check_broadcast_guards(nta: &Nta, names: &Names) -> Result<(), ExportError> {
                     format: FORMAT,
                     message: format!(
                         "{} receives on the broadcast channel `{}` under a guard (weakly synchronised edges take no guard)",
-                        edge_name(names, ti, e),
+                        edge_name(names, template_index, e),
                         names.channels[s.channel.index()]
                     ),
                 });
@@ -320,32 +359,64 @@ fn writes(e: &Edge) -> Vec<(VarId, bool)> {
 
 /// Do two edges write a variable in a way whose result depends on the order?
 fn conflict(a: &Edge, b: &Edge) -> Option<VarId> {
-    let (wa, wb) = (writes(a), writes(b));
-    wa.iter().find_map(|&(v, ca)| wb.iter().find(|&&(w, cb)| w == v && !(ca && cb)).map(|_| v))
+    let (writes_a, writes_b) = (writes(a), writes(b));
+    writes_a.iter().find_map(|&(v, commutes_a)| {
+        writes_b.iter().find(|&&(w, commutes_b)| w == v && !(commutes_a && commutes_b)).map(|_| v)
+    })
 }
 
+/// The synchronising edges of every channel: `(template, edge)` per
+/// channel, senders and receivers apart, in template and edge order.
+struct EdgesOn<'n> {
+    senders: Vec<Vec<(usize, &'n Edge)>>,
+    receivers: Vec<Vec<(usize, &'n Edge)>>,
+}
+
+impl<'n> EdgesOn<'n> {
+    fn new(nta: &'n Nta) -> EdgesOn<'n> {
+        let mut on = EdgesOn { senders: vec![vec![]; nta.channels.len()], receivers: vec![vec![]; nta.channels.len()] };
+        for (template, t) in nta.templates.iter().enumerate() {
+            for edge in &t.edges {
+                if let Some(s) = edge.sync {
+                    let list = match s.dir {
+                        SyncDir::Send => &mut on.senders,
+                        SyncDir::Receive => &mut on.receivers,
+                    };
+                    list[s.channel.index()].push((template, edge));
+                }
+            }
+        }
+        on
+    }
+}
+
+/// Refuses a synchronisation whose updates TChecker would apply in another
+/// order than UPPAAL (a receiver listed before its sender writing a variable
+/// the sender writes too). Only edges that write variables are paired.
 fn check_update_order(nta: &Nta, names: &Names, process_of: &[usize], parts: &[Partners]) -> Result<(), ExportError> {
-    let edges_on = |c: ChannelId, dir: SyncDir| {
-        nta.templates.iter().enumerate().flat_map(move |(ti, t)| {
-            t.edges.iter().filter(move |e| e.sync.is_some_and(|s| s.channel == c && s.dir == dir)).map(move |e| (ti, e))
-        })
-    };
-    for (ci, p) in parts.iter().enumerate() {
+    fn writing<'n>(list: &[(usize, &'n Edge)]) -> Vec<(usize, &'n Edge)> {
+        list.iter().copied().filter(|(_, e)| !writes(e).is_empty()).collect()
+    }
+    let edges = EdgesOn::new(nta);
+    for (channel, p) in parts.iter().enumerate() {
         if p.senders.is_empty() || p.receivers.is_empty() {
             continue;
         }
-        let c = ChannelId(ci as u32);
-        for (st, se) in edges_on(c, SyncDir::Send) {
-            for (rt, re) in edges_on(c, SyncDir::Receive) {
-                if process_of[rt] < process_of[st]
-                    && let Some(v) = conflict(se, re)
+        let receivers = writing(&edges.receivers[channel]);
+        if receivers.is_empty() {
+            continue;
+        }
+        for (sender_template, sender_edge) in writing(&edges.senders[channel]) {
+            for &(receiver_template, receiver_edge) in &receivers {
+                if process_of[receiver_template] < process_of[sender_template]
+                    && let Some(v) = conflict(sender_edge, receiver_edge)
                 {
                     return Err(ExportError::Unsupported {
                         format: FORMAT,
                         message: format!(
                             "{} and {} both write `{}` in one synchronisation, and TChecker would apply them in another order than UPPAAL",
-                            edge_name(names, st, se),
-                            edge_name(names, rt, re),
+                            edge_name(names, sender_template, sender_edge),
+                            edge_name(names, receiver_template, receiver_edge),
                             names.vars[v.index()]
                         ),
                     });

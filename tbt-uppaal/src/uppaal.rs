@@ -58,10 +58,179 @@ pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.6//EN' 
 
 const FORMAT: &str = "UPPAAL";
 
-/// `true` for a word UPPAAL reserves (the builder's list of UTAP and
-/// TChecker keywords, [`tbt_core::automata::is_reserved`]).
+/// Words no name of the document may be: every keyword of UTAP (the UPPAAL
+/// parser, `keywords.cpp`: declarations, the new syntax, queries and
+/// built-in functions, whatever the syntax mode), the one-letter tokens of
+/// its lexer (`A`, `E`, `U`, `R`, `W`, …), and a few more words of its
+/// languages. Sorted.
+const KEYWORDS: &[&str] = &[
+    "A",
+    "E",
+    "IO",
+    "M",
+    "Pmax",
+    "Pr",
+    "R",
+    "U",
+    "W",
+    "X",
+    "abs",
+    "acos",
+    "acosh",
+    "after_update",
+    "and",
+    "any",
+    "asin",
+    "asinh",
+    "assert",
+    "assign",
+    "atan",
+    "atan2",
+    "atanh",
+    "before_update",
+    "bool",
+    "bounds",
+    "branchpoint",
+    "break",
+    "broadcast",
+    "case",
+    "cbrt",
+    "ceil",
+    "chan",
+    "clock",
+    "commit",
+    "committed",
+    "const",
+    "continue",
+    "control",
+    "control_t",
+    "copysign",
+    "cos",
+    "cosh",
+    "deadlock",
+    "default",
+    "do",
+    "double",
+    "dynamic",
+    "edge",
+    "else",
+    "erf",
+    "erfc",
+    "event",
+    "exists",
+    "exit",
+    "exp",
+    "exp2",
+    "expm1",
+    "fabs",
+    "false",
+    "fdim",
+    "fint",
+    "floor",
+    "fma",
+    "fmax",
+    "fmin",
+    "fmod",
+    "for",
+    "forall",
+    "foreach",
+    "fpclassify",
+    "gantt",
+    "guard",
+    "hybrid",
+    "hypot",
+    "if",
+    "ilogb",
+    "imitate",
+    "imply",
+    "import",
+    "inf",
+    "init",
+    "initial",
+    "int",
+    "invariant",
+    "io",
+    "isfinite",
+    "isinf",
+    "isnan",
+    "isnormal",
+    "isunordered",
+    "ldexp",
+    "lgamma",
+    "ln",
+    "loadStrategy",
+    "location",
+    "log",
+    "log10",
+    "log1p",
+    "log2",
+    "logb",
+    "maxE",
+    "maxPr",
+    "meta",
+    "minE",
+    "minPr",
+    "nextafter",
+    "nop",
+    "not",
+    "numOf",
+    "or",
+    "pow",
+    "priority",
+    "probability",
+    "process",
+    "progress",
+    "query",
+    "random",
+    "random_arcsine",
+    "random_beta",
+    "random_gamma",
+    "random_normal",
+    "random_poisson",
+    "random_tri",
+    "random_weibull",
+    "return",
+    "round",
+    "sat",
+    "saveStrategy",
+    "scalar",
+    "select",
+    "signbit",
+    "simulate",
+    "simulation",
+    "sin",
+    "sinh",
+    "spawn",
+    "sqrt",
+    "state",
+    "strategy",
+    "string",
+    "struct",
+    "sum",
+    "sup",
+    "switch",
+    "sync",
+    "system",
+    "tan",
+    "tanh",
+    "template",
+    "tgamma",
+    "then",
+    "trans",
+    "true",
+    "trunc",
+    "typedef",
+    "under",
+    "urgent",
+    "void",
+    "while",
+    "xor",
+];
+
+/// `true` for a word UPPAAL reserves ([`KEYWORDS`]): a name of the network
+/// that is one gets a suffix in the document.
 pub fn is_reserved(word: &str) -> bool {
-    tbt_core::automata::is_reserved(word)
+    KEYWORDS.binary_search(&word).is_ok()
 }
 
 pub(crate) fn rules() -> Rules {
@@ -155,11 +324,11 @@ fn declarations(nta: &Nta, names: &Names) -> String {
         }
     }
     for (i, c) in nta.channels.iter().enumerate() {
-        let kw = match c.kind {
+        let keyword = match c.kind {
             ChannelKind::Binary => "chan",
             ChannelKind::Broadcast => "broadcast chan",
         };
-        s.push_str(&format!("{kw} {};\n", names.channels[i]));
+        s.push_str(&format!("{keyword} {};\n", names.channels[i]));
     }
     s
 }
@@ -178,25 +347,25 @@ fn location_id(t: usize, l: usize) -> String {
     format!("id{t}_{l}")
 }
 
-fn write_template(w: &mut Xml, nta: &Nta, names: &Names, tid: TemplateId) -> std::io::Result<()> {
-    let ti = tid.index();
-    let t = nta.template(tid);
-    let lay = layout::layout(t);
+fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId) -> std::io::Result<()> {
+    let template_index = template_id.index();
+    let t = nta.template(template_id);
+    let layout = layout::layout(t);
     w.create_element("template").write_inner_content(|w| {
-        w.create_element("name").write_text_content(BytesText::new(&names.templates[ti]))?;
-        for (li, loc) in t.locations.iter().enumerate() {
-            let p = lay.locations[li];
+        w.create_element("name").write_text_content(BytesText::new(&names.templates[template_index]))?;
+        for (location_index, loc) in t.locations.iter().enumerate() {
+            let p = layout.locations[location_index];
             w.create_element("location")
-                .with_attribute(("id", location_id(ti, li).as_str()))
+                .with_attribute(("id", location_id(template_index, location_index).as_str()))
                 .with_attribute(("x", p.x.to_string().as_str()))
                 .with_attribute(("y", p.y.to_string().as_str()))
                 .write_inner_content(|w| {
                     coords(w.create_element("name"), Point { x: p.x - 20, y: p.y - 34 })
-                        .write_text_content(BytesText::new(&names.locations[ti][li]))?;
+                        .write_text_content(BytesText::new(&names.locations[template_index][location_index]))?;
                     if !loc.invariant.is_empty() {
-                        let inv =
+                        let invariant =
                             loc.invariant.iter().map(|c| clock_constraint(c, names)).collect::<Vec<_>>().join(" && ");
-                        label(w, "invariant", &inv, Point { x: p.x - 20, y: p.y + 17 })?;
+                        label(w, "invariant", &invariant, Point { x: p.x - 20, y: p.y + 17 })?;
                     }
                     match loc.kind {
                         LocationKind::Normal => {}
@@ -210,22 +379,24 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, tid: TemplateId) -> std
                     Ok(())
                 })?;
         }
-        w.create_element("init").with_attribute(("ref", location_id(ti, t.initial.index()).as_str())).write_empty()?;
-        for (ei, e) in t.edges.iter().enumerate() {
-            let el = &lay.edges[ei];
+        w.create_element("init")
+            .with_attribute(("ref", location_id(template_index, t.initial.index()).as_str()))
+            .write_empty()?;
+        for (edge_index, e) in t.edges.iter().enumerate() {
+            let edge_layout = &layout.edges[edge_index];
             w.create_element("transition").write_inner_content(|w| {
                 w.create_element("source")
-                    .with_attribute(("ref", location_id(ti, e.source.index()).as_str()))
+                    .with_attribute(("ref", location_id(template_index, e.source.index()).as_str()))
                     .write_empty()?;
                 w.create_element("target")
-                    .with_attribute(("ref", location_id(ti, e.target.index()).as_str()))
+                    .with_attribute(("ref", location_id(template_index, e.target.index()).as_str()))
                     .write_empty()?;
-                let mut at = el.label;
+                let mut at = edge_layout.label;
                 for (kind, text) in edge_labels(e, names) {
                     label(w, kind, &text, at)?;
                     at.y += LINE;
                 }
-                for n in &el.nails {
+                for n in &edge_layout.nails {
                     coords(w.create_element("nail"), *n).write_empty()?;
                 }
                 Ok(())
@@ -309,6 +480,7 @@ mod tests {
 
     #[test]
     fn reserved_words_are_sorted() {
-        assert!(is_reserved("deadlock") && is_reserved("sqrt") && !is_reserved("at_a"));
+        assert!(KEYWORDS.windows(2).all(|w| w[0] < w[1]));
+        assert!(is_reserved("deadlock") && is_reserved("sqrt") && is_reserved("A") && !is_reserved("at_a"));
     }
 }

@@ -6,9 +6,10 @@
 //!   and committed locations, typed guards, invariants and updates.
 //! * [`outer`]: the outer logic of each control node as an automaton over
 //!   `{F, R, S}` (Table 2, Lemmas 5.5–5.7).
-//! * [`build`](mod@build): the network of a tree (leaf automata generated from the
-//!   formulas, composed by Algorithms 1 and 2), time units, and environments
-//!   ([`add_trace_environment`], [`add_free_environment`]).
+//! * [`builder`]: the network of a tree (leaf automata generated from the
+//!   formulas, composed by Algorithms 1 and 2); [`units`]: time units and
+//!   clock constants in ticks; [`environment`]: the templates that make the
+//!   observations ([`add_trace_environment`], [`add_free_environment`]).
 //! * [`Simulator`] / [`simulate`] / [`simulate_run`]: the network run over a
 //!   concrete trace, and ended; it agrees with [`crate::Monitor`] on the
 //!   verdict and the decision position after every prefix and after `finish()`,
@@ -59,7 +60,7 @@
 //! [`Interface::finished`] and broadcasts [`Interface::close`] after the last
 //! observation, without letting time pass; every running node then decides as
 //! its own rule gives with `open` false, exactly as `Monitor::finish` does
-//! (SEMANTICS.md 4.2; the construction is described in [`build`](mod@build)).
+//! (SEMANTICS.md 4.2; the construction is described in [`builder`]).
 //! [`Simulator::finish`] plays it, and [`add_trace_environment_with_finish`] /
 //! [`add_free_environment_with_finish`] put it in an exported model.
 //!
@@ -83,69 +84,31 @@
 //! Every function here is deterministic: the same tree gives the same network,
 //! with the same ids, names and orders.
 
-pub mod build;
+pub mod builder;
+pub mod environment;
+mod error;
+mod events;
+mod guards;
 mod leaf;
 pub mod model;
+mod names;
 pub mod outer;
 pub mod sim;
+pub mod units;
 
 pub use model::{
     AssignOp, Channel, ChannelId, ChannelKind, Clock, ClockConstraint, ClockId, CmpOp, Constraint, Edge, Guard,
     IntTerm, Interface, Location, LocationId, LocationKind, LocationRole, Nta, Process, Sync, SyncDir, Template,
-    TemplateId, Update, Var, VarId, VarKind,
+    TemplateId, Update, ValidationError, Var, VarId, VarKind,
 };
 
-pub use build::{
-    EdgeEvent, EdgeEvents, add_free_environment, add_free_environment_with_finish, add_trace_environment,
-    add_trace_environment_with_finish, build, build_with_events, exact_time_unit, identifier, is_reserved, to_ticks,
+pub use builder::{build, build_with_events};
+pub use environment::{
+    add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
 };
+pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
 pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
+pub use units::{exact_time_unit, to_ticks};
 
-use crate::tree::NodeId;
-
-/// Why a tree could not be turned into automata, or a network not simulated.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum AutomataError {
-    /// A leaf formula outside the supported fragment (temporal operators must
-    /// apply to propositional formulas, or be `eventually[a,b] always[0,d] p` or
-    /// `always[a,b] eventually[0,d] p` with `p` propositional; Boolean
-    /// combinations of such operators are fine).
-    #[error(
-        "{node}: the subformula `{subformula}` is outside the supported fragment: temporal operators must apply to propositional formulas, except `eventually[a, b] always[0, d] p` and `always[a, b] eventually[0, d] p` with `p` propositional"
-    )]
-    Unsupported {
-        /// The leaf.
-        node: NodeId,
-        /// The offending subformula, printed in the grammar.
-        subformula: String,
-    },
-    /// A time bound that is not an integer multiple of the time unit.
-    #[error("{what} = {bound} is not an integer multiple of the time unit {unit}")]
-    TimeUnit {
-        /// Which bound (for example "node 3: interval upper bound").
-        what: String,
-        /// The bound.
-        bound: f64,
-        /// The time unit.
-        unit: f64,
-    },
-    /// A time unit that is not a positive finite number.
-    #[error("the time unit {0} is not a positive finite number")]
-    BadUnit(f64),
-    /// A count or bound too large for the model's integers.
-    #[error("{0} is too large for the automaton's integers")]
-    TooLarge(String),
-    /// The trace is malformed.
-    #[error("observation {position}: {message}")]
-    Trace {
-        /// The position of the bad observation.
-        position: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// The network does not behave as a deterministic closed system over the
-    /// trace (a network not built by this module, or a bug).
-    #[error("simulation: {0}")]
-    Simulation(String),
-}
+pub use error::{AutomataError, Limit, SimulationError, TraceProblem};
