@@ -19,6 +19,9 @@
 //! * [`monitor`]: the tree monitor ([`Monitor`]) and the signal monitor of one
 //!   formula ([`SignalMonitor`]).
 //! * [`offline`]: the same semantics computed over a whole trace at once.
+//! * [`robustness`]: the quantitative semantics (SEMANTICS.md 6): offline
+//!   robustness, online robustness intervals ([`RobustnessMonitor`]) and
+//!   the tree reward ([`robustness::Reward`]).
 //! * [`trace`]: observations and the errors of bad input.
 //! * [`automata`]: networks of timed automata built from a tree, and their
 //!   simulation over a trace.
@@ -70,6 +73,7 @@ pub mod interchange;
 pub mod monitor;
 pub mod offline;
 pub mod props;
+pub mod robustness;
 pub mod spec;
 #[cfg(feature = "syntax")]
 pub mod syntax;
@@ -81,7 +85,8 @@ pub mod tree;
 pub use formula::{Formula, Interval, IntervalError};
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
 pub use monitor::{BuildError, Decided, Monitor, NodeStatus, SignalMonitor, Verdict};
-pub use props::{MissingProp, Props};
+pub use props::{Comparison, MissingProp, Props};
+pub use robustness::{Bounds, RobustnessMonitor};
 pub use spec::{Spec, SpecError};
 pub use ternary::Ternary;
 pub use trace::{Observation, ObservationError};

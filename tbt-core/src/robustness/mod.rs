@@ -1,0 +1,166 @@
+//! Robustness: the quantitative semantics of leaf formulas (SEMANTICS.md 6),
+//! offline over a whole trace, online as intervals that narrow, and the
+//! tree reward of the paper's pick-and-place task.
+//!
+//! * [`signal`] / [`signal_of_values`]: `ρ(phi, i)` at every position of a
+//!   whole trace (like [`crate::offline::signal`] for verdicts).
+//! * [`RobustnessMonitor`]: after each observation the interval `[lo, hi]`
+//!   of every open position ([`RobustnessMonitor::open_bounds`]), and the
+//!   decided values handed out in position order as soon as they are final.
+//! * [`Reward`]: a tree's reward during an episode (paper Sec. 6.2).
+//!
+//! Where the numbers come from: each proposition's robustness on the state,
+//! given to [`Props`](crate::Props) with
+//! [`with_comparison`](crate::Props::with_comparison) or
+//! [`with_robustness`](crate::Props::with_robustness); a proposition given
+//! only a truth function is Boolean (`+∞` when it holds, `-∞` otherwise).
+//!
+//! ```
+//! use tbt_core::{Formula, Props, robustness::{self, RobustnessMonitor}};
+//! use tbt_core::props::Comparison::{Ge, Le};
+//! struct Arm { dist: f64 }
+//! // reach: within 5 s, get within 0.05 of the cube.
+//! let reach = Formula::eventually(0.0, 5.0, Formula::prop("near")).unwrap();
+//! let props = Props::new().with_comparison("near", |a: &Arm| a.dist, Le, |_: &Arm| 0.05);
+//! let trace: Vec<(f64, Arm)> =
+//!     [0.5, 0.3, 0.1, 0.04, 0.2].iter().enumerate().map(|(k, &d)| (k as f64, Arm { dist: d })).collect();
+//! // Offline: the value at every position.
+//! let rho = robustness::signal(&reach, &props, trace.iter().map(|(t, a)| (*t, a))).unwrap();
+//! assert!((rho[0] - 0.01).abs() < 1e-12 && (rho[4] + 0.15).abs() < 1e-12);
+//! // Online: the interval of position 0 narrows as observations come.
+//! let mut m = RobustnessMonitor::new(&reach, props).unwrap();
+//! let mut lows = Vec::new();
+//! for (t, a) in &trace {
+//!     m.step(*t, a).unwrap();
+//!     lows.push(m.open_bounds().bounds[0].lo);
+//! }
+//! assert!(lows.windows(2).all(|w| w[0] <= w[1]) && lows[3] > 0.0); // success seen at t = 3
+//! let last = m.finish();
+//! assert_eq!(last.values, &rho[..]);
+//! ```
+//!
+//! # Design
+//!
+//! **One table, two directions.** The robustness of SEMANTICS 6 is the
+//! Boolean table of 3.1 with `min`/`max` over reals. Offline, every node of
+//! the compiled formula becomes an array over positions, computed from its
+//! operands' arrays in one left-to-right pass. Online, every node is a
+//! stream: it hands its final values to its parent in position order, and a
+//! position is final as soon as every value it depends on is final and no
+//! later observation can fall into its window. Because finality only
+//! depends on time stamps, it comes in position order at every node, which
+//! is what makes the streams simple (unlike the Boolean monitor, where an
+//! early success can decide a later position first).
+//!
+//! **Why monotone deques.** The windows `[t_i + a, t_i + b]` only move right
+//! as `i` grows, so their maximum (`eventually`) or minimum (`always`) is a
+//! sliding-window aggregate: a deque of candidate positions whose values
+//! decrease from front to back holds the maximum at its front; a new value
+//! removes the candidates it dominates, and positions that left the window
+//! are popped from the front (Lemire's streaming maximum filter). Each
+//! position is pushed and popped once, so the work is amortized O(1) per
+//! observation whatever the window length, where a rescan of the window
+//! would cost O(window) per position. Window membership uses the exact
+//! comparisons of [`crate::time`] (SEMANTICS 1), so window edges are
+//! decided on the exact values of the time stamps.
+//!
+//! **Until.** `ρ(phi until[a,b] psi, i) = max_{l ∈ W(i)} min(ρ(psi,l),
+//! min_{i≤m<l} ρ(phi,m))` splits at the window's first position `lo(i)`:
+//! `min(P, G)` with `P = min phi[i .. lo)` (a sliding minimum) and
+//! `G = max_{lo≤l<hi} min(psi(l), min phi[lo..l))`. `G` is the composition
+//! `f_lo ∘ … ∘ f_{hi-1}` applied to `-∞` of the clamps
+//! `f_m(x) = max(psi(m), min(phi(m), x))`; clamps compose into clamps
+//! (`(l1,h1) ∘ (l2,h2) = (max(l1, min(h1,l2)), min(h1,h2))`), associatively
+//! but not commutatively, so the window is a queue of two stacks of partial
+//! compositions, again amortized O(1) per observation.
+//!
+//! **The until caveat.** Our until is the non-strict pointwise until of
+//! SEMANTICS 3.1: `phi` on `[i, l)`, not at `l`. rtamt's requires `phi`
+//! also at `l` (`i ≤ m ≤ l`). Its value is ours for
+//! `phi until[a,b] (phi && psi)`, which is how the cross-check against rtamt
+//! gets exact agreement.
+//!
+//! **Intervals.** After a prefix, the interval of a position is the same
+//! table in interval arithmetic (`min`, `max` and negation are monotone, so
+//! lower bounds come from lower bounds and upper from upper, negation
+//! swapping them), with `[-∞, +∞]` for every position of an open window
+//! that is not observed yet: an open `eventually` has `hi = +∞`, an open
+//! `always` has `lo = -∞`, an open `until` has `hi` at least
+//! `min phi[i .. k]`. Decided values are points; the open positions of each
+//! node are those after its last final one, at most a horizon's worth, and
+//! [`RobustnessMonitor::open_bounds`] computes their intervals on demand with
+//! one sliding-window pass per node over them (the work is linear in what it
+//! returns). The intervals only narrow as observations come, a position's
+//! interval is a point once `t_k - t_i >= H(phi)` (often sooner), and
+//! `finish()` closes every window.
+//!
+//! **Memory.** Each node keeps its final values only from the first position
+//! its parent's open window still needs, and the time stamps from the first
+//! undecided position of any temporal node: at most a horizon's worth of
+//! observations ([`RobustnessMonitor::retained`]), in buffers that grow by
+//! doubling and never shrink.
+//!
+//! No crate is used for the sliding windows: the two small structures
+//! (a monotone deque, a two-stack queue of clamps) are a few dozen lines,
+//! and the clamp composition of `until` is specific to this semantics.
+
+mod compile;
+mod offline;
+mod online;
+mod reward;
+mod window;
+
+pub use offline::{signal, signal_of_values};
+pub use online::{OpenBounds, Points, RobustnessMonitor};
+pub use reward::{Outcome, Reward, RewardError, RewardStep, Shaping, ShapingValue};
+
+use crate::monitor::BuildError;
+use crate::trace::ObservationError;
+
+/// A robustness interval `[lo, hi]` (bounds may be infinite).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// The least value the robustness can still take.
+    pub lo: f64,
+    /// The greatest value the robustness can still take.
+    pub hi: f64,
+}
+
+impl Bounds {
+    /// Nothing known: `[-∞, +∞]`.
+    pub const UNKNOWN: Bounds = Bounds { lo: f64::NEG_INFINITY, hi: f64::INFINITY };
+
+    /// The interval `[v, v]`.
+    pub fn point(v: f64) -> Bounds {
+        Bounds { lo: v, hi: v }
+    }
+
+    /// `true` if `lo == hi`.
+    pub fn is_point(&self) -> bool {
+        self.lo == self.hi
+    }
+
+    /// `true` if `v` lies in the interval.
+    pub fn contains(&self, v: f64) -> bool {
+        self.lo <= v && v <= self.hi
+    }
+}
+
+/// Why a robustness computation failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RobustnessError {
+    /// A proposition has no function.
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    /// A bad time stamp.
+    #[error(transparent)]
+    Observation(#[from] ObservationError),
+    /// The robustness values given do not match the propositions.
+    #[error("expected {expected} robustness values, got {got}")]
+    Shape {
+        /// How many values were expected.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
+}
