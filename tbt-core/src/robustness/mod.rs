@@ -75,10 +75,12 @@
 //! compositions, again amortized O(1) per observation.
 //!
 //! **The until caveat.** Our until is the non-strict pointwise until of
-//! SEMANTICS 3.1: `phi` on `[i, l)`, not at `l`. rtamt's requires `phi`
-//! also at `l` (`i ≤ m ≤ l`). Its value is ours for
-//! `phi until[a,b] (phi && psi)`, which is how the cross-check against rtamt
-//! gets exact agreement.
+//! SEMANTICS 3.1: `phi` on `[i, l)`, not at `l`. Definitions that require
+//! `phi` also at `l` (`i ≤ m ≤ l`, as SEMANTICS 6 warns for rtamt) give
+//! ours for `phi until[a,b] (phi && psi)`. rtamt 0.4.10's discrete-time
+//! offline evaluator in fact takes `phi` on `[i, l)` too: the cross-check
+//! (`tests/rtamt.rs`) agrees exactly on both `F3` of BENCH.md and its
+//! `phi && psi` variant, which differ on that trace.
 //!
 //! **Intervals.** After a prefix, the interval of a position is the same
 //! table in interval arithmetic (`min`, `max` and negation are monotone, so
