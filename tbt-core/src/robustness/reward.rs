@@ -30,7 +30,10 @@
 //!   root's decision ends it.
 //!
 //! When several action leaves run at once (a Parallel), the active one is
-//! the one with the least reward (ties: the first in pre-order).
+//! the one with the least reward (ties: the first in pre-order). When none
+//! runs after the observation, it is the leaf that failed at it, else the
+//! last (in pre-order) that decided at it: in a Sequence, the one whose
+//! success completed the cascade.
 //!
 //! ```
 //! use tbt_core::{Formula, Node, Props, Tree};
@@ -346,7 +349,7 @@ impl<S: ?Sized> Reward<S> {
         let pick = |xs: &[(usize, Bounds, f64)]| xs.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
         let chosen = match (outcome, failed) {
             (Some(Outcome::Failure), Some(f)) => Some((f.0, f.1, f.2)),
-            _ => pick(&running).or_else(|| pick(&decided.iter().map(|d| (d.0, d.1, d.2)).collect::<Vec<_>>())),
+            _ => pick(&running).or_else(|| decided.last().map(|d| (d.0, d.1, d.2))),
         };
         let successes = self
             .leaves
