@@ -139,3 +139,18 @@ pub fn tree_node() -> Node {
 pub fn tree() -> Tree {
     Tree::new(tree_node()).expect("the workload tree is valid")
 }
+
+/// Every proposition of the workload with its robustness (SEMANTICS.md 6):
+/// `x >= c` has robustness `x - c`, `x <= c` (or `<`) has `c - x`.
+pub fn robust_props() -> Props<Xy> {
+    use tbt_core::props::Comparison::{Ge, Le, Lt};
+    let mut p = Props::new()
+        .with_comparison("x_le_095", |s: &Xy| s.x, Le, |_: &Xy| 0.95)
+        .with_comparison("y_ge_090", |s: &Xy| s.y, Ge, |_: &Xy| 0.9)
+        .with_comparison("x_lt_100", |s: &Xy| s.x, Lt, |_: &Xy| 1.0)
+        .with_comparison("x_ge_000", |s: &Xy| s.x, Ge, |_: &Xy| 0.0);
+    for th in F5_THRESHOLDS {
+        p = p.with_comparison(x_ge(th), |s: &Xy| s.x, Ge, move |_: &Xy| th);
+    }
+    p
+}
