@@ -165,6 +165,16 @@ fn pick_and_place_episode() {
     assert_eq!(steps[7].reward, 0.05);
     assert!(steps[..7].iter().all(|s| s.outcome.is_none()));
     assert!(matches!(reward.step(8.0, &scripted()[0]), Err(RewardError::Ended(Outcome::Success))));
+    // Each leaf's robustness at its start: reach from 0, grasp from 3, place from 5.
+    let leaves = reward.leaves();
+    assert_eq!(
+        leaves.iter().map(|l| (l.node, l.start)).collect::<Vec<_>>(),
+        [(reach, Some(0)), (grasp, Some(3)), (place, Some(5))]
+    );
+    // Windows still open: not decided, but their intervals are known.
+    assert!(leaves.iter().all(|l| l.rho.is_none()));
+    assert_eq!(leaves[2].bounds.map(|b| b.lo), Some(0.05));
+    assert_eq!(leaves[1].bounds.map(|b| (b.lo, b.hi)), Some((0.1, f64::INFINITY)));
     // A new episode starts from scratch.
     reward.reset();
     assert_eq!(reward.step(0.0, &scripted()[0]).unwrap().active, Some(reach));
@@ -261,4 +271,6 @@ fn parallel_leaves_give_the_least_and_bad_time_stamps_change_nothing() {
     assert_eq!((s.outcome, s.active), (Some(Outcome::Failure), Some(b)));
     assert_eq!(s.reward, -1.0);
     assert!(r.finish().is_none());
+    let rho: Vec<_> = r.leaves().iter().map(|l| l.rho).collect();
+    assert_eq!(rho, [Some(1.0), Some(-1.0)]);
 }

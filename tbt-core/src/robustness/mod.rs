@@ -114,7 +114,7 @@ mod window;
 
 pub use offline::{signal, signal_of_values};
 pub use online::{OpenBounds, Points, RobustnessMonitor};
-pub use reward::{Outcome, Reward, RewardError, RewardStep, Shaping, ShapingValue};
+pub use reward::{LeafRobustness, Outcome, Reward, RewardError, RewardStep, Shaping, ShapingValue};
 
 use crate::monitor::BuildError;
 use crate::trace::ObservationError;

@@ -145,6 +145,19 @@ pub struct RewardStep {
     pub outcome: Option<Outcome>,
 }
 
+/// One action leaf's robustness at its (latest) start position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeafRobustness {
+    /// The action leaf.
+    pub node: NodeId,
+    /// Its start position (of its latest attempt), `None` if it never started.
+    pub start: Option<usize>,
+    /// `ρ(phi, start)` once decided (always after [`Reward::finish`]).
+    pub rho: Option<f64>,
+    /// Its robustness interval at its start, on the observations it saw.
+    pub bounds: Option<Bounds>,
+}
+
 /// Why a reward step was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RewardError {
@@ -232,6 +245,22 @@ impl<S: ?Sized> Reward<S> {
     /// How the episode ended, if it did.
     pub fn outcome(&self) -> Option<Outcome> {
         self.ended
+    }
+
+    /// Every action leaf's robustness at its start position, in pre-order.
+    pub fn leaves(&self) -> Vec<LeafRobustness> {
+        self.leaves
+            .iter()
+            .map(|leaf| match &leaf.run {
+                None => LeafRobustness { node: leaf.node, start: None, rho: None, bounds: None },
+                Some(run) => LeafRobustness {
+                    node: leaf.node,
+                    start: Some(run.start),
+                    rho: run.value,
+                    bounds: Some(Self::leaf_bounds(run, ShapingValue::Lower).0),
+                },
+            })
+            .collect()
     }
 
     /// Starts a new episode.
