@@ -63,7 +63,9 @@ impl Buffer {
     /// Forgets the positions below `keep`.
     fn trim(&mut self, keep: usize) {
         let drop = keep.saturating_sub(self.base).min(self.vals.len());
-        self.vals.drain(..drop);
+        for _ in 0..drop {
+            self.vals.pop_front();
+        }
         self.base += drop;
     }
 }
@@ -437,7 +439,8 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         let root = self.compiled.root();
         let buf = &mut self.bufs[root];
         self.out.clear();
-        self.out.extend(buf.vals.drain(..));
+        self.out.extend(buf.vals.iter());
+        buf.vals.clear();
         let first = buf.base;
         buf.base += self.out.len();
         Points { first, values: &self.out }
