@@ -29,11 +29,12 @@ fn offline(f: &Formula, props: &Props<Xy>, trace: &[Xy]) -> f64 {
 fn online(f: &Formula, props: &Props<Xy>, trace: &[Xy], intervals: bool) -> f64 {
     let mut m = RobustnessMonitor::new(f, props.clone()).expect("every proposition is defined");
     let mut sum = 0.0;
+    let mut open = Vec::new();
     for (i, s) in trace.iter().enumerate() {
         sum += m.step(i as f64, s).expect("increasing time stamps").values.iter().sum::<f64>();
         if intervals {
-            let open = m.open_bounds();
-            sum += open.bounds.first().map_or(0.0, |b| b.lo.max(-1.0)) + open.bounds.len() as f64;
+            m.open_bounds_into(&mut open);
+            sum += open.first().map_or(0.0, |b| b.lo.max(-1.0)) + open.len() as f64;
         }
     }
     sum + m.finish().values.iter().sum::<f64>()

@@ -92,7 +92,11 @@
 //! node are those after its last final one, at most a horizon's worth, and
 //! [`RobustnessMonitor::open_bounds`] computes their intervals on demand with
 //! one sliding-window pass per node over them (the work is linear in what it
-//! returns). The intervals only narrow as observations come, a position's
+//! returns). When a window starts at `a = 0` and holds every observation
+//! from the first open position on (the usual case), its aggregates are
+//! suffix aggregates and the pass runs backwards with no deque at all; for
+//! `until` the suffix form is the recurrence
+//! `G_i = max(psi_i, min(phi_i, G_{i+1}))`. The intervals only narrow as observations come, a position's
 //! interval is a point once `t_k - t_i >= H(phi)` (often sooner), and
 //! `finish()` closes every window.
 //!

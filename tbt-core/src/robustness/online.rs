@@ -450,8 +450,18 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     /// observation (computed on demand: one sliding-window pass over the
     /// open positions of each node).
     pub fn open_bounds(&self) -> OpenBounds {
+        let mut bounds = Vec::new();
+        let first = self.open_bounds_into(&mut bounds);
+        OpenBounds { first, bounds }
+    }
+
+    /// [`open_bounds`](RobustnessMonitor::open_bounds) into a buffer the
+    /// caller keeps (replacing its contents); returns the first open position.
+    pub fn open_bounds_into(&self, bounds: &mut Vec<Bounds>) -> usize {
         let root = self.compiled.root();
-        OpenBounds { first: self.bufs[root].done(), bounds: self.open_of(root, self.finished) }
+        bounds.clear();
+        self.open_into(root, self.finished, bounds);
+        self.bufs[root].done()
     }
 
     /// What the open positions' values would be if the trace ended now
@@ -472,62 +482,111 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     /// The intervals of node `j`'s open positions (`closed`: as if no
     /// observation followed).
     fn open_of(&self, j: usize, closed: bool) -> Vec<Bounds> {
+        let mut out = Vec::new();
+        self.open_into(j, closed, &mut out);
+        out
+    }
+
+    /// `true` if the window `[t_i, t_i + b]` of every position from `first`
+    /// on holds every observation from it on (`a = 0`, and the last
+    /// observation is within `b` of `first`): then the window aggregates
+    /// are suffix aggregates, computed in one backward pass.
+    fn covers(&self, iv: Interval, first: usize) -> bool {
+        iv.lo() == 0.0 && diff_le(self.time(self.len - 1), self.time(first), iv.hi())
+    }
+
+    /// Appends the intervals of node `j`'s open positions to `out`.
+    fn open_into(&self, j: usize, closed: bool, out: &mut Vec<Bounds>) {
         let n = self.len;
         let first = self.bufs[j].done();
+        if first >= n {
+            return;
+        }
+        let base = out.len();
+        let is_open = |i: usize, b: f64| !closed && !diff_ge(self.time(n - 1), self.time(i), b);
         match &self.compiled.ops[j] {
-            Op::Const(_) | Op::Prop(_) => Vec::new(),
-            Op::Not(a) => self.open_of(*a, closed).into_iter().map(|b| Bounds { lo: -b.hi, hi: -b.lo }).collect(),
+            Op::Const(_) | Op::Prop(_) => {}
+            Op::Not(a) => {
+                self.open_into(*a, closed, out);
+                for b in &mut out[base..] {
+                    *b = Bounds { lo: -b.hi, hi: -b.lo };
+                }
+            }
             Op::Junction { and, parts } => {
                 let opens: Vec<Vec<Bounds>> = parts.iter().map(|&p| self.open_of(p, closed)).collect();
-                (first..n)
-                    .map(|l| {
-                        let it = parts.iter().zip(&opens).map(|(&p, o)| self.at(p, o, l));
-                        if *and {
-                            it.fold(Bounds::point(f64::INFINITY), |x, y| Bounds {
-                                lo: x.lo.min(y.lo),
-                                hi: x.hi.min(y.hi),
-                            })
-                        } else {
-                            it.fold(Bounds::point(f64::NEG_INFINITY), |x, y| Bounds {
-                                lo: x.lo.max(y.lo),
-                                hi: x.hi.max(y.hi),
-                            })
-                        }
-                    })
-                    .collect()
+                out.extend((first..n).map(|l| {
+                    let it = parts.iter().zip(&opens).map(|(&p, o)| self.at(p, o, l));
+                    if *and {
+                        it.fold(Bounds::point(f64::INFINITY), |x, y| Bounds { lo: x.lo.min(y.lo), hi: x.hi.min(y.hi) })
+                    } else {
+                        it.fold(Bounds::point(f64::NEG_INFINITY), |x, y| Bounds {
+                            lo: x.lo.max(y.lo),
+                            hi: x.hi.max(y.hi),
+                        })
+                    }
+                }));
             }
             Op::Window { max, iv, child } => {
                 let open = self.open_of(*child, closed);
-                let (mut dlo, mut dhi) = (MonoDeque::new(*max), MonoDeque::new(*max));
                 let empty = if *max { f64::NEG_INFINITY } else { f64::INFINITY };
+                let finish = |l: f64, h: f64, open_now: bool| match (*max, open_now) {
+                    (true, true) => Bounds { lo: l, hi: f64::INFINITY },
+                    (false, true) => Bounds { lo: f64::NEG_INFINITY, hi: h },
+                    _ => Bounds { lo: l, hi: h },
+                };
+                if self.covers(*iv, first) {
+                    out.resize(base + (n - first), Bounds::UNKNOWN);
+                    let (mut l, mut h) = (empty, empty);
+                    for i in (first..n).rev() {
+                        let b = self.at(*child, &open, i);
+                        if *max {
+                            l = l.max(b.lo);
+                            h = h.max(b.hi);
+                        } else {
+                            l = l.min(b.lo);
+                            h = h.min(b.hi);
+                        }
+                        out[base + i - first] = finish(l, h, is_open(i, iv.hi()));
+                    }
+                    return;
+                }
+                let (mut dlo, mut dhi) = (MonoDeque::new(*max), MonoDeque::new(*max));
                 let (mut lo, mut hi) = (first, first);
-                (first..n)
-                    .map(|i| {
-                        let ti = self.time(i);
-                        while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
-                            lo += 1;
-                        }
-                        dlo.pop_below(lo);
-                        dhi.pop_below(lo);
-                        hi = hi.max(lo);
-                        while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
-                            let b = self.at(*child, &open, hi);
-                            dlo.push(hi, b.lo);
-                            dhi.push(hi, b.hi);
-                            hi += 1;
-                        }
-                        let is_open = !closed && !diff_ge(self.time(n - 1), ti, iv.hi());
-                        let (l, h) = (dlo.get(empty), dhi.get(empty));
-                        match (*max, is_open) {
-                            (true, true) => Bounds { lo: l, hi: f64::INFINITY },
-                            (false, true) => Bounds { lo: f64::NEG_INFINITY, hi: h },
-                            _ => Bounds { lo: l, hi: h },
-                        }
-                    })
-                    .collect()
+                for i in first..n {
+                    let ti = self.time(i);
+                    while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
+                        lo += 1;
+                    }
+                    dlo.pop_below(lo);
+                    dhi.pop_below(lo);
+                    hi = hi.max(lo);
+                    while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
+                        let b = self.at(*child, &open, hi);
+                        dlo.push(hi, b.lo);
+                        dhi.push(hi, b.hi);
+                        hi += 1;
+                    }
+                    out.push(finish(dlo.get(empty), dhi.get(empty), is_open(i, iv.hi())));
+                }
             }
             Op::Until { iv, phi, psi } => {
                 let (ophi, opsi) = (self.open_of(*phi, closed), self.open_of(*psi, closed));
+                if self.covers(*iv, first) {
+                    // G_i = max(psi_i, min(phi_i, G_{i+1})), G_n = -inf, for
+                    // the lower and the upper bounds; the open term is the
+                    // least upper bound of phi on [i, n).
+                    out.resize(base + (n - first), Bounds::UNKNOWN);
+                    let (mut gl, mut gh, mut phi_hi) = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+                    for i in (first..n).rev() {
+                        let (p, q) = (self.at(*phi, &ophi, i), self.at(*psi, &opsi, i));
+                        gl = q.lo.max(p.lo.min(gl));
+                        gh = q.hi.max(p.hi.min(gh));
+                        phi_hi = phi_hi.min(p.hi);
+                        let h = if is_open(i, iv.hi()) { gh.max(phi_hi) } else { gh };
+                        out[base + i - first] = Bounds { lo: gl, hi: h };
+                    }
+                    return;
+                }
                 let phis: Vec<Bounds> = (first..n).map(|l| self.at(*phi, &ophi, l)).collect();
                 // suffix[m - first] = min of phi's upper bounds on [m, n).
                 let mut suffix = vec![f64::INFINITY; phis.len() + 1];
@@ -537,44 +596,41 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 let (mut blo, mut bhi) = (MonoDeque::new(false), MonoDeque::new(false));
                 let (mut qlo, mut qhi) = (ClampQueue::new(), ClampQueue::new());
                 let (mut lo, mut hi, mut pushed) = (first, first, first);
-                (first..n)
-                    .map(|i| {
-                        let ti = self.time(i);
-                        lo = lo.max(i);
-                        while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
-                            lo += 1;
-                        }
-                        while pushed < lo {
-                            let b = phis[pushed - first];
-                            blo.push(pushed, b.lo);
-                            bhi.push(pushed, b.hi);
-                            pushed += 1;
-                        }
-                        blo.pop_below(i);
-                        bhi.pop_below(i);
-                        qlo.pop_below(lo);
-                        qhi.pop_below(lo);
-                        hi = hi.max(lo);
-                        while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
-                            let (p, s) = (phis[hi - first], self.at(*psi, &opsi, hi));
-                            qlo.push(hi, Clamp { l: s.lo, h: p.lo });
-                            qhi.push(hi, Clamp { l: s.hi, h: p.hi });
-                            hi += 1;
-                        }
-                        let (mut l, mut h) = if qlo.len() == 0 {
-                            (f64::NEG_INFINITY, f64::NEG_INFINITY)
-                        } else {
-                            (blo.get(f64::INFINITY).min(qlo.get().l), bhi.get(f64::INFINITY).min(qhi.get().l))
-                        };
-                        if !closed && !diff_ge(self.time(n - 1), ti, iv.hi()) {
-                            // A later observation in the window: psi unknown
-                            // there, phi on [i, n) as seen.
-                            h = h.max(suffix[i - first]);
-                            l = l.max(f64::NEG_INFINITY);
-                        }
-                        Bounds { lo: l, hi: h }
-                    })
-                    .collect()
+                for i in first..n {
+                    let ti = self.time(i);
+                    lo = lo.max(i);
+                    while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
+                        lo += 1;
+                    }
+                    while pushed < lo {
+                        let b = phis[pushed - first];
+                        blo.push(pushed, b.lo);
+                        bhi.push(pushed, b.hi);
+                        pushed += 1;
+                    }
+                    blo.pop_below(i);
+                    bhi.pop_below(i);
+                    qlo.pop_below(lo);
+                    qhi.pop_below(lo);
+                    hi = hi.max(lo);
+                    while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
+                        let (p, s) = (phis[hi - first], self.at(*psi, &opsi, hi));
+                        qlo.push(hi, Clamp { l: s.lo, h: p.lo });
+                        qhi.push(hi, Clamp { l: s.hi, h: p.hi });
+                        hi += 1;
+                    }
+                    let (l, mut h) = if qlo.len() == 0 {
+                        (f64::NEG_INFINITY, f64::NEG_INFINITY)
+                    } else {
+                        (blo.get(f64::INFINITY).min(qlo.get().l), bhi.get(f64::INFINITY).min(qhi.get().l))
+                    };
+                    if is_open(i, iv.hi()) {
+                        // A later observation in the window: psi unknown
+                        // there, phi on [i, n) as seen.
+                        h = h.max(suffix[i - first]);
+                    }
+                    out.push(Bounds { lo: l, hi: h });
+                }
             }
         }
     }

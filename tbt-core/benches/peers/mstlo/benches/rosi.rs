@@ -34,9 +34,11 @@ fn mstlo_formulas() -> [(&'static str, String); 5] {
 fn tbt_intervals(f: &tbt_core::Formula, trace: &[Xy]) -> usize {
     let mut m = RobustnessMonitor::new(f, workload::robust_props()).expect("every proposition");
     let mut count = 0;
+    let mut open = Vec::new();
     for (i, s) in trace.iter().enumerate() {
         count += m.step(i as f64, s).expect("increasing").values.len();
-        count += m.open_bounds().bounds.len();
+        m.open_bounds_into(&mut open);
+        count += open.len();
     }
     count + m.finish().values.len()
 }
