@@ -7,7 +7,7 @@ For each of F1-F5 of BENCH.md it computes the robustness at every position
 of the SplitMix64 trace (period 1):
 
 * rtamt (PyPI `rtamt`): offline discrete-time evaluation of the whole trace,
-  N observations (default 10^5);
+  N observations (default 2 * 10^4);
 * stlrom (PyPI `stlrom`, piecewise-constant interpolation): every sample
   added, then the robustness evaluated at every position, M observations
   (default 2000: its evaluation at one time scans the signal from there);
@@ -148,7 +148,7 @@ def available(module):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--n", type=int, default=100_000)
+    ap.add_argument("--n", type=int, default=20_000)
     ap.add_argument("--stlrom-n", type=int, default=2000)
     ap.add_argument("--criterion", default="target/criterion")
     ap.add_argument("--formulas", default="F1,F2,F3,F4,F5")

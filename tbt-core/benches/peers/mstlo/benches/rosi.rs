@@ -43,12 +43,15 @@ fn tbt_intervals(f: &tbt_core::Formula, trace: &[Xy]) -> usize {
     count + m.finish().values.len()
 }
 
-fn mstlo_rosi(text: &str, steps: &[Step<f64>]) -> usize {
-    let mut m: StlMonitor<f64, RobustnessInterval> = StlMonitor::builder()
-        .formula(parse_stl(text).expect("mstlo parses it"))
-        .semantics(Rosi)
-        .build()
-        .expect("mstlo builds it");
+/// mstlo's RoSI monitor over `steps`; a formula over both signals has them
+/// defined from `t = 0` by `initial` (its steps then start at `t = 1`).
+fn mstlo_rosi(text: &str, initial: Option<Xy>, steps: &[Step<f64>]) -> usize {
+    let builder = StlMonitor::builder().formula(parse_stl(text).expect("mstlo parses it")).semantics(Rosi);
+    let builder = match initial {
+        Some(s) => builder.initialize_signals([("x", s.x), ("y", s.y)]),
+        None => builder,
+    };
+    let mut m: StlMonitor<f64, RobustnessInterval> = builder.build().expect("mstlo builds it");
     let mut count = 0;
     for s in steps {
         count += m.update(s).verdicts().len();
@@ -63,9 +66,11 @@ fn bench(c: &mut Criterion) {
     group.sampling_mode(SamplingMode::Flat);
     for ((name, f), (_, text)) in workload::formulas().into_iter().zip(mstlo_formulas()) {
         let uses_y = name == "F3";
+        let initial = uses_y.then_some(trace[0]);
         let steps: Vec<Step<f64>> = trace
             .iter()
             .enumerate()
+            .skip(usize::from(uses_y))
             .flat_map(|(i, s)| {
                 let t = Duration::from_secs(i as u64);
                 let x = Step::new("x", s.x, t);
@@ -74,7 +79,9 @@ fn bench(c: &mut Criterion) {
             })
             .collect();
         group.bench_function(format!("tbt/{name}"), |b| b.iter(|| tbt_intervals(black_box(&f), black_box(&trace))));
-        group.bench_function(format!("mstlo/{name}"), |b| b.iter(|| mstlo_rosi(black_box(&text), black_box(&steps))));
+        group.bench_function(format!("mstlo/{name}"), |b| {
+            b.iter(|| mstlo_rosi(black_box(&text), initial, black_box(&steps)))
+        });
     }
     group.finish();
 }
