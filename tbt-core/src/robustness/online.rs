@@ -513,9 +513,16 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 }
             }
             Op::Junction { and, parts } => {
-                let opens: Vec<Vec<Bounds>> = parts.iter().map(|&p| self.open_of(p, closed)).collect();
+                // The operands' open intervals, one after the other in one buffer.
+                let mut flat = Vec::new();
+                let mut starts = Vec::with_capacity(parts.len() + 1);
+                for &p in parts {
+                    starts.push(flat.len());
+                    self.open_into(p, closed, &mut flat);
+                }
+                starts.push(flat.len());
                 out.extend((first..n).map(|l| {
-                    let it = parts.iter().zip(&opens).map(|(&p, o)| self.at(p, o, l));
+                    let it = parts.iter().enumerate().map(|(k, &p)| self.at(p, &flat[starts[k]..starts[k + 1]], l));
                     if *and {
                         it.fold(Bounds::point(f64::INFINITY), |x, y| Bounds { lo: x.lo.min(y.lo), hi: x.hi.min(y.hi) })
                     } else {
