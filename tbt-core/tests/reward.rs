@@ -263,7 +263,7 @@ fn parallel_leaves_give_the_least_and_bad_time_stamps_change_nothing() {
         r.step(0.0, &[1.0, 1.0, 0.0]),
         Err(RewardError::Observation(ObservationError::NotIncreasing { .. }))
     ));
-    assert_eq!(r.monitor().len(), 1);
+    assert_eq!(r.len(), 1);
     let s = r.step(1.0, &[1.0, -1.0, 0.0]).unwrap();
     assert_eq!((s.active, s.reward), (Some(b), -1.0));
     // finish closes the episode: b never succeeded, the Parallel fails.

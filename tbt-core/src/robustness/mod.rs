@@ -120,7 +120,7 @@ pub use offline::{signal, signal_of_values};
 pub use online::{OpenBounds, Points, RobustnessMonitor};
 pub use reward::{LeafRobustness, Outcome, Reward, RewardError, RewardStep, Shaping, ShapingValue};
 
-use crate::monitor::BuildError;
+use crate::props::BuildError;
 use crate::trace::ObservationError;
 
 /// A robustness interval `[lo, hi]` (bounds may be infinite).

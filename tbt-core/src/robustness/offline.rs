@@ -4,7 +4,7 @@ use super::RobustnessError;
 use super::compile::{Compiled, Op};
 use super::window::{Clamp, ClampQueue, MonoDeque};
 use crate::formula::{Formula, Interval};
-use crate::monitor::BuildError;
+use crate::props::BuildError;
 use crate::props::Props;
 use crate::time::{diff_gt, diff_lt};
 use crate::trace::check_time;

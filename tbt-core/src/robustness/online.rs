@@ -8,8 +8,7 @@ use super::compile::{Compiled, Op};
 use super::window::{Clamp, ClampQueue, MonoDeque};
 use super::{Bounds, RobustnessError};
 use crate::formula::{Formula, Interval};
-use crate::monitor::BuildError;
-use crate::props::{BoundProps, Props};
+use crate::props::{BoundProps, BuildError, Props};
 use crate::time::{diff_ge, diff_gt, diff_le, diff_lt};
 use crate::trace::{ObservationError, check_time};
 

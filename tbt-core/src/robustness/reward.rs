@@ -1,7 +1,7 @@
 //! The tree reward of the paper's pick-and-place task (Sec. 6.2,
 //! SEMANTICS.md 6 last paragraph).
 //!
-//! The tree is executed as the [`Monitor`] executes it. At each observation
+//! The tree is executed as the [`Monitor`](crate::Monitor) executes it. At each observation
 //! the **active leaf** is the action leaf running after the observation (or,
 //! if none runs any more, the one that decided at it); the reward is that
 //! leaf's robustness at its start position, on the observations from its
@@ -64,10 +64,10 @@
 use std::sync::Arc;
 
 use super::{Bounds, RobustnessMonitor};
+use crate::execute::Executor;
 use crate::formula::Formula;
-use crate::monitor::{BuildError, Monitor, NodeStatus};
-use crate::props::Props;
-use crate::spec::Spec;
+use crate::props::{BoundProps, BuildError, Props};
+use crate::status::NodeStatus;
 use crate::ternary::Ternary;
 use crate::trace::ObservationError;
 use crate::tree::{NodeId, NodeKind, Tree};
@@ -185,8 +185,10 @@ struct LeafRun<S: ?Sized> {
 
 /// The reward of a tree during an episode (see the module docs).
 pub struct Reward<S: ?Sized> {
-    monitor: Monitor<S>,
-    fresh: Monitor<S>,
+    monitor: Executor,
+    fresh: Executor,
+    bound: BoundProps<S>,
+    valuation: Vec<bool>,
     props: Props<S>,
     leaves: Vec<Leaf<S>>,
     shaping: Shaping,
@@ -204,7 +206,8 @@ impl<S: ?Sized> Reward<S> {
     /// `props`, with the default [`Shaping`].
     pub fn new(tree: impl Into<Arc<Tree>>, props: Props<S>) -> Result<Reward<S>, BuildError> {
         let tree = tree.into();
-        let monitor = Monitor::new(Arc::clone(&tree), props.clone())?;
+        let bound = props.bind(tree.props())?;
+        let monitor = Executor::new(Arc::clone(&tree));
         let leaves = tree
             .iter()
             .filter_map(|(id, n)| match n.kind() {
@@ -212,12 +215,16 @@ impl<S: ?Sized> Reward<S> {
                 _ => None,
             })
             .collect();
-        Ok(Reward { fresh: monitor.clone(), monitor, props, leaves, shaping: Shaping::default(), ended: None })
-    }
-
-    /// The reward of a spec ([`Spec::tree`], [`Spec::props`]).
-    pub fn of_spec<P: Spec<State = S>>() -> Result<Reward<S>, BuildError> {
-        Reward::new(P::tree(), P::props())
+        Ok(Reward {
+            fresh: monitor.clone(),
+            monitor,
+            valuation: vec![false; bound.len()],
+            bound,
+            props,
+            leaves,
+            shaping: Shaping::default(),
+            ended: None,
+        })
     }
 
     /// The same with other shaping choices.
@@ -237,9 +244,22 @@ impl<S: ?Sized> Reward<S> {
         self.monitor.tree()
     }
 
-    /// The tree monitor of the episode.
-    pub fn monitor(&self) -> &Monitor<S> {
-        &self.monitor
+    /// The status of `node` in the episode's execution of the tree.
+    ///
+    /// # Panics
+    /// If `node` is not a node of the tree.
+    pub fn status(&self, node: NodeId) -> NodeStatus {
+        self.monitor.status(node)
+    }
+
+    /// Number of observations of the episode.
+    pub fn len(&self) -> usize {
+        self.monitor.len()
+    }
+
+    /// `true` before the episode's first observation.
+    pub fn is_empty(&self) -> bool {
+        self.monitor.len() == 0
     }
 
     /// How the episode ended, if it did.
@@ -278,7 +298,9 @@ impl<S: ?Sized> Reward<S> {
         if let Some(o) = self.ended {
             return Err(RewardError::Ended(o));
         }
-        let verdict = self.monitor.step(t, state)?;
+        self.monitor.check(t)?;
+        self.bound.eval(state, &mut self.valuation);
+        let verdict = self.monitor.step_checked(t, &self.valuation);
         let k = self.monitor.len() - 1;
         for leaf in &mut self.leaves {
             let status = self.monitor.status(leaf.node);
@@ -312,7 +334,7 @@ impl<S: ?Sized> Reward<S> {
     /// closed and the reward computed on closed windows. `None` if the
     /// episode had already ended or is empty.
     pub fn finish(&mut self) -> Option<RewardStep> {
-        if self.ended.is_some() || self.monitor.is_empty() {
+        if self.ended.is_some() || self.monitor.len() == 0 {
             return None;
         }
         let k = self.monitor.len() - 1;
