@@ -66,26 +66,49 @@ pub fn signal_of_values(formula: &Formula, times: &[f64], values: &[f64]) -> Res
 }
 
 /// The robustness of every node at every position; returns the root's.
+/// Each node's table is consumed by its parent (every node has one), so at
+/// most a few tables are alive at a time and negation and junctions work in
+/// place.
 pub(crate) fn evaluate(c: &Compiled, times: &[f64], values: &[f64]) -> Vec<f64> {
     let n = times.len();
     let m = c.names.len();
     let mut tables: Vec<Vec<f64>> = Vec::with_capacity(c.ops.len());
+    let take = |tables: &mut Vec<Vec<f64>>, j: usize| std::mem::take(&mut tables[j]);
     for op in &c.ops {
         let table = match op {
             Op::Const(v) => vec![*v; n],
-            Op::Prop(p) => (0..n).map(|k| values[k * m + p]).collect(),
-            Op::Not(a) => tables[*a].iter().map(|v| -v).collect(),
+            Op::Prop(p) => values.iter().skip(*p).step_by(m.max(1)).take(n).copied().collect(),
+            Op::Not(a) => {
+                let mut t = take(&mut tables, *a);
+                for v in &mut t {
+                    *v = -*v;
+                }
+                t
+            }
             Op::Junction { and, parts } => {
-                let mut out = tables[parts[0]].clone();
+                let mut out = take(&mut tables, parts[0]);
                 for p in &parts[1..] {
-                    for (o, v) in out.iter_mut().zip(&tables[*p]) {
-                        *o = if *and { o.min(*v) } else { o.max(*v) };
+                    let other = take(&mut tables, *p);
+                    if *and {
+                        for (o, v) in out.iter_mut().zip(&other) {
+                            *o = o.min(*v);
+                        }
+                    } else {
+                        for (o, v) in out.iter_mut().zip(&other) {
+                            *o = o.max(*v);
+                        }
                     }
                 }
                 out
             }
-            Op::Window { max, iv, child } => window(&tables[*child], *max, *iv, times),
-            Op::Until { iv, phi, psi } => until(&tables[*phi], &tables[*psi], *iv, times),
+            Op::Window { max, iv, child } => {
+                let child = take(&mut tables, *child);
+                window(&child, *max, *iv, times)
+            }
+            Op::Until { iv, phi, psi } => {
+                let (phi, psi) = (take(&mut tables, *phi), take(&mut tables, *psi));
+                until(&phi, &psi, *iv, times)
+            }
         };
         tables.push(table);
     }
