@@ -11,7 +11,10 @@ of the SplitMix64 trace (period 1):
 * stlrom (PyPI `stlrom`, piecewise-constant interpolation): every sample
   added, then the robustness evaluated at every position, M observations
   (default 2000: its evaluation at one time scans the signal from there);
-  and, separately, one evaluation at time 0 after N samples.
+  and, separately, "stlrom once": N samples added and one value computed,
+  at time 0 (not the signal workload: shown for its cost of taking samples).
+  stlrom 0.3 crashes evaluating until at every position; such a cell reads
+  "crash".
 
 It prints samples per second (median of 3 runs) and, when criterion results
 of `cargo bench -p tbt-core --bench robustness` are found under DIR (default
@@ -23,6 +26,8 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
+import sys
 import time
 
 SEED = 42
@@ -119,6 +124,16 @@ def stlrom_once_rate(name, xs, ys):
     return n / median_time(run)
 
 
+def isolated(kind, name, n):
+    """Runs one stlrom measurement in a child process: stlrom 0.3 crashes
+    (bus error) evaluating until at every position, and a crash must not
+    end the table. Returns the rate, or the string "crash"."""
+    out = subprocess.run([sys.executable, __file__, "--one", kind, name, str(n)], capture_output=True, text=True)
+    if out.returncode != 0:
+        return "crash"
+    return float(out.stdout.strip().splitlines()[-1])
+
+
 def tbt_rate(criterion, group, name, n=1_000_000):
     path = os.path.join(criterion, group, name, "new", "estimates.json")
     try:
@@ -130,11 +145,15 @@ def tbt_rate(criterion, group, name, n=1_000_000):
 
 
 def fmt(rate):
+    if isinstance(rate, str):
+        return rate
     return "-" if rate is None else f"{rate:,.0f}"
 
 
 def ratio(a, b):
-    return "-" if a is None or b is None else f"{a / b:,.1f}x"
+    if a is None or b is None or isinstance(b, str):
+        return "-"
+    return f"{a / b:,.1f}x"
 
 
 def available(module):
@@ -152,23 +171,30 @@ def main():
     ap.add_argument("--stlrom-n", type=int, default=2000)
     ap.add_argument("--criterion", default="target/criterion")
     ap.add_argument("--formulas", default="F1,F2,F3,F4,F5")
+    ap.add_argument("--one", nargs=3, metavar=("KIND", "NAME", "N"), help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.one:
+        kind, name, n = args.one
+        xs, ys = trace(int(n))
+        rate = stlrom_signal_rate(name, xs, ys) if kind == "all" else stlrom_once_rate(name, xs, ys)
+        print(rate)
+        return
     xs, ys = trace(args.n)
     sx, sy = xs[: args.stlrom_n], ys[: args.stlrom_n]
     has_rtamt, has_stlrom = available("rtamt"), available("stlrom")
     print(f"samples/s; rtamt offline N={args.n}; stlrom at every position N={args.stlrom_n}, "
           f"stlrom once (t=0) N={args.n}; tbt N=10^6 (criterion median)")
     head = ["", "tbt offline", "tbt online", "rtamt", "stlrom all", "stlrom once",
-            "offline/rtamt", "offline/stlrom all", "online/stlrom once"]
+            "offline/rtamt", "offline/stlrom all"]
     print(" | ".join(head))
     for name in args.formulas.split(","):
         off = tbt_rate(args.criterion, "robustness_offline", name)
         onl = tbt_rate(args.criterion, "robustness_online", name)
         r = rtamt_rate(name, xs, ys) if has_rtamt else None
-        s_all = stlrom_signal_rate(name, sx, sy) if has_stlrom else None
-        s_once = stlrom_once_rate(name, xs, ys) if has_stlrom else None
+        s_all = isolated("all", name, len(sx)) if has_stlrom else None
+        s_once = isolated("once", name, len(xs)) if has_stlrom else None
         row = [name, fmt(off), fmt(onl), fmt(r), fmt(s_all), fmt(s_once),
-               ratio(off, r), ratio(off, s_all), ratio(onl, s_once)]
+               ratio(off, r), ratio(off, s_all)]
         print(" | ".join(row), flush=True)
 
 
