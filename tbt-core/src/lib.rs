@@ -27,7 +27,9 @@
 //! 5. Engines: [`monitor`] (the online [`Monitor`] and [`SignalMonitor`]),
 //!    [`offline`] (the same semantics over a whole trace at once), and
 //!    [`automata`] (networks of timed automata built from a tree, and their
-//!    simulation). Every engine takes a whole trace in one shape: an iterator
+//!    simulation), and [`robustness`] (the quantitative semantics of
+//!    SEMANTICS.md 6: offline robustness, online robustness intervals
+//!    ([`RobustnessMonitor`]) and the tree reward ([`robustness::Reward`])). Every engine takes a whole trace in one shape: an iterator
 //!    of `(time, &state)` with [`Props`] over the state type.
 //! 6. Formats: [`interchange`] (the JSON formats of trees, traces and
 //!    results) and [`csv`] (streaming CSV traces); formats parse and print,
@@ -81,6 +83,7 @@ pub mod monitor;
 pub mod offline;
 pub mod props;
 pub mod replay;
+pub mod robustness;
 pub mod spec;
 pub mod status;
 #[cfg(feature = "syntax")]
@@ -98,8 +101,9 @@ pub mod __private;
 pub use formula::{Formula, Interval, IntervalError};
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
 pub use monitor::{BuildError, Decided, Monitor, SignalMonitor};
-pub use props::{MissingProp, Props};
+pub use props::{Comparison, MissingProp, Props};
 pub use replay::ReplayError;
+pub use robustness::{Bounds, RobustnessMonitor};
 pub use spec::{Spec, SpecError};
 pub use status::{NodeStatus, Run, Snapshot, Verdict};
 pub use ternary::Ternary;
