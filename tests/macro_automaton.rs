@@ -60,13 +60,14 @@ fn the_mission_compiles_to_the_network_of_its_tree() {
                 .collect()
         })
         .collect();
-    let run = automata::simulate_run(&tree, &times, &valuations).unwrap();
+    let trace = times.iter().copied().zip(valuations.iter().map(Vec::as_slice));
+    let run = automata::simulate_run(&tree, &tbt::Props::indexed(tree.props()), trace).unwrap();
     let mut monitor = Mission::monitor();
     for (t, r) in times.iter().zip(&robots) {
         monitor.step(*t, r).unwrap();
     }
     assert_eq!(run.verdicts.last().copied(), Some(monitor.verdict()));
-    assert_eq!(run.statuses, monitor.statuses());
+    assert_eq!(run.last.status, Some(monitor.statuses()));
 }
 
 #[test]

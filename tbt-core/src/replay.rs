@@ -24,7 +24,7 @@ use crate::automata::AutomataError;
 use crate::interchange::{ReplayCase, ReplayOutcome, ReplayRecord};
 use crate::monitor::{BuildError, Monitor};
 use crate::props::Props;
-use crate::status::{Run, Snapshot, Verdict};
+use crate::status::{Run, Snapshot};
 use crate::trace::{Observation, ObservationError, check_time};
 use crate::tree::Tree;
 
@@ -82,23 +82,18 @@ pub fn replay(engine: Engine, tree: &Tree, trace: &[Observation]) -> Result<Run,
             Ok(Run { verdicts, last, finish: Snapshot::new(verdict, m.statuses()) })
         }
         Engine::Automata => {
-            let mut times = Vec::with_capacity(trace.len());
             let mut valuations = Vec::with_capacity(trace.len());
+            let mut previous = None;
             for (position, o) in trace.iter().enumerate() {
                 // Refuse bad time stamps exactly as the monitor does.
-                check_time(position, o.t, times.last().copied())?;
+                check_time(position, o.t, previous)?;
+                previous = Some(o.t);
                 let mut valuation = Vec::new();
                 valuation_into(tree, position, o, &mut valuation)?;
-                times.push(o.t);
                 valuations.push(valuation);
             }
-            let run = crate::automata::simulate_run(tree, &times, &valuations)?;
-            let last = run.verdicts.last().copied().unwrap_or(Verdict::RUNNING);
-            Ok(Run {
-                verdicts: run.verdicts,
-                last: Snapshot::new(last, run.statuses),
-                finish: Snapshot::new(run.finish, run.finish_statuses),
-            })
+            let observations = trace.iter().zip(&valuations).map(|(o, v)| (o.t, v.as_slice()));
+            Ok(crate::automata::simulate_run(tree, &Props::indexed(tree.props()), observations)?)
         }
     }
 }

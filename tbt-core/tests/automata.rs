@@ -4,6 +4,32 @@
 use tbt_core::automata::*;
 use tbt_core::{Formula, Node, Ternary, Tree, Verdict};
 
+/// The whole-trace simulation over valuations in [`Tree::props`] order, in the
+/// one trace shape of every engine: `(time, &valuation)` with indexed props.
+fn simulate(t: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<Vec<Verdict>, AutomataError> {
+    simulate_run(t, times, vals).map(|r| r.verdicts)
+}
+
+/// What a whole-trace simulation reports, with the statuses unwrapped.
+struct Simulated {
+    verdicts: Vec<Verdict>,
+    statuses: Vec<tbt_core::NodeStatus>,
+    finish: Verdict,
+    finish_statuses: Vec<tbt_core::NodeStatus>,
+}
+
+fn simulate_run(t: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<Simulated, AutomataError> {
+    assert_eq!(times.len(), vals.len(), "a test trace has one valuation per time stamp");
+    let trace = times.iter().copied().zip(vals.iter().map(Vec::as_slice));
+    let run = tbt_core::automata::simulate_run(t, &tbt_core::Props::indexed(t.props()), trace)?;
+    Ok(Simulated {
+        verdicts: run.verdicts,
+        statuses: run.last.status.expect("simulations report statuses"),
+        finish: run.finish.verdict,
+        finish_statuses: run.finish.status.expect("simulations report statuses"),
+    })
+}
+
 fn p(n: &str) -> Formula {
     Formula::prop(n)
 }
@@ -372,7 +398,6 @@ fn bad_traces_are_errors_with_positions() {
     assert!(matches!(e, AutomataError::Trace { position: 2, .. }), "{e}");
     assert!(e.to_string().contains("not greater than the previous time stamp 1"), "{e}");
     assert!(matches!(simulate(&t, &[f64::NAN], &[vec![false]]), Err(AutomataError::Trace { position: 0, .. })));
-    assert!(matches!(simulate(&t, &[0.0], &[]), Err(AutomataError::Trace { .. })));
     assert_eq!(simulate(&t, &[], &[]), Ok(vec![]));
     // A refused observation leaves the simulator as it was.
     let mut sim = Simulator::new(build(&t, 1.0).unwrap()).unwrap();
@@ -385,7 +410,8 @@ fn bad_traces_are_errors_with_positions() {
 #[test]
 fn errors_are_kinds_with_fields_and_say_where_and_what() {
     let t = tree(Node::action(ev(0.0, 1.0, p("p"))));
-    let e = simulate(&t, &[0.0], &[]).unwrap_err();
+    let mut nta = build(&t, 1.0).unwrap();
+    let e = add_trace_environment(&mut nta, &[0.0], &[]).unwrap_err();
     assert_eq!(e, AutomataError::Trace { position: 0, problem: TraceProblem::Lengths { times: 1, valuations: 0 } });
     assert_eq!(e.to_string(), "observation 0: 1 time stamps but 0 valuations");
     let mut sim = Simulator::new(build(&t, 1.0).unwrap()).unwrap();

@@ -2,6 +2,7 @@
 //! what, with fields, and prints a message that names both.
 
 use super::model::ValidationError;
+use crate::props::BuildError;
 use crate::status::{NodeStatus, Verdict};
 use crate::trace::ObservationError;
 use crate::tree::NodeId;
@@ -10,6 +11,9 @@ use crate::tree::NodeId;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum AutomataError {
+    /// A proposition of the tree has no function (simulating over states).
+    #[error(transparent)]
+    Build(#[from] BuildError),
     /// A leaf formula outside the supported fragment (temporal operators must
     /// apply to propositional formulas, or be `eventually[a,b] always[0,d] p` or
     /// `always[a,b] eventually[0,d] p` with `p` propositional; Boolean

@@ -68,17 +68,20 @@
 //!
 //! ```
 //! use tbt_core::automata::{build, simulate, simulate_run};
-//! use tbt_core::{Formula, Node, Ternary, Tree};
+//! use tbt_core::{Formula, Node, Props, Ternary, Tree};
 //! let reach = |p: &str| Formula::eventually(0.0, 10.0, Formula::prop(p)).unwrap();
 //! let tree = Tree::new(Node::sequence([Node::action(reach("at_a")), Node::action(reach("at_b"))])).unwrap();
 //! let nta = build(&tree, 1.0).unwrap();
 //! // Two leaves of three locations, idle, success, failure.
 //! assert_eq!(nta.size().0, 9);
-//! let v = simulate(&tree, &[0.0, 1.0, 2.0], &[vec![false, false], vec![true, false], vec![false, true]]).unwrap();
+//! // The trace shape of every engine: `(time, &state)` with props over the state.
+//! let props = Props::indexed(tree.props());
+//! let trace = [(0.0, &[false, false][..]), (1.0, &[true, false]), (2.0, &[false, true])];
+//! let v = simulate(&tree, &props, trace).unwrap();
 //! assert_eq!((v[2].value, v[2].at), (Ternary::Success, Some(2)));
 //! // Ended after the second observation, the second leaf (started there) fails.
-//! let r = simulate_run(&tree, &[0.0, 1.0], &[vec![false, false], vec![true, false]]).unwrap();
-//! assert_eq!((r.finish.value, r.finish.at), (Ternary::Failure, Some(1)));
+//! let r = simulate_run(&tree, &props, trace.into_iter().take(2)).unwrap();
+//! assert_eq!((r.finish.verdict.value, r.finish.verdict.at), (Ternary::Failure, Some(1)));
 //! ```
 //!
 //! Every function here is deterministic: the same tree gives the same network,
@@ -108,7 +111,7 @@ pub use environment::{
 };
 pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
-pub use sim::{MAX_CASCADE, SimulationRun, Simulator, simulate, simulate_run};
+pub use sim::{MAX_CASCADE, Simulator, simulate, simulate_run};
 pub use units::{exact_time_unit, to_ticks};
 
 pub use error::{AutomataError, Limit, SimulationError, TraceProblem};

@@ -28,7 +28,8 @@ use super::builder::build_ranked;
 use super::events::{EdgeEvent, EdgeEvents};
 use super::model::*;
 use super::{AutomataError, SimulationError, TraceProblem};
-use crate::status::{NodeStatus, Verdict};
+use crate::props::{BuildError, Props};
+use crate::status::{NodeStatus, Run, Snapshot, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
 use crate::trace::check_time;
@@ -507,47 +508,43 @@ impl Simulator {
     }
 }
 
-/// Runs the network of `tree` ([`Simulator::for_tree`]) over the trace
-/// and returns the root's verdict after every prefix, as `Monitor::step` would.
-///
-/// `valuations[k]` is the valuation of observation `k`, in the order of
-/// [`Tree::props`] (missing entries read `false`). A bad time stamp, or a
-/// length mismatch, is an [`AutomataError::Trace`] naming its position; a leaf
-/// outside the supported fragment is [`AutomataError::Unsupported`]. For the
-/// verdict after `finish()` and the node statuses, see [`simulate_run`].
-pub fn simulate(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<Vec<Verdict>, AutomataError> {
-    simulate_run(tree, times, valuations).map(|r| r.verdicts)
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over a whole trace
+/// of `(time, &state)`, its propositions computed by `props`, in the one
+/// trace shape every engine accepts: the root's verdict after every
+/// observation (as `Monitor::step` returns it). Errors: a leaf outside the
+/// fragment ([`AutomataError::Unsupported`]), a proposition without a
+/// function ([`AutomataError::Build`]), a bad time stamp
+/// ([`AutomataError::Trace`], naming the position). See [`simulate_run`] for
+/// the statuses and the end of the trace.
+pub fn simulate<'a, S: ?Sized + 'a>(
+    tree: &Tree,
+    props: &Props<S>,
+    trace: impl IntoIterator<Item = (f64, &'a S)>,
+) -> Result<Vec<Verdict>, AutomataError> {
+    simulate_run(tree, props, trace).map(|r| r.verdicts)
 }
 
-/// Everything a simulation of a whole trace reports.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SimulationRun {
-    /// The root's verdict after every prefix (as `Monitor::step` returns it).
-    pub verdicts: Vec<Verdict>,
-    /// Every node's status after the last observation, in pre-order (as
-    /// `Monitor::statuses`; all idle for an empty trace).
-    pub statuses: Vec<NodeStatus>,
-    /// The root's verdict after the end of the trace (as `Monitor::finish`
-    /// returns it): decided at the last position unless the trace is empty.
-    pub finish: Verdict,
-    /// Every node's status after the end of the trace.
-    pub finish_statuses: Vec<NodeStatus>,
-}
-
-/// Runs the network of `tree` ([`Simulator::for_tree`]) over the trace,
-/// then ends the trace ([`Simulator::finish`]), and reports the verdicts and
-/// node statuses. Errors as for [`simulate`].
-pub fn simulate_run(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<SimulationRun, AutomataError> {
-    if times.len() != valuations.len() {
-        return Err(AutomataError::Trace {
-            position: times.len().min(valuations.len()),
-            problem: TraceProblem::Lengths { times: times.len(), valuations: valuations.len() },
-        });
-    }
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over a whole trace,
+/// then ends the trace ([`Simulator::finish`]), and reports the [`Run`] every
+/// engine reports: the verdict after every observation, the verdict and every
+/// node's status after the last one and after the end of the trace. Errors as
+/// for [`simulate`].
+pub fn simulate_run<'a, S: ?Sized + 'a>(
+    tree: &Tree,
+    props: &Props<S>,
+    trace: impl IntoIterator<Item = (f64, &'a S)>,
+) -> Result<Run, AutomataError> {
+    let bound = props.bind(tree.props()).map_err(BuildError::from)?;
     let mut sim = Simulator::for_tree(tree)?;
-    let verdicts = times.iter().zip(valuations).map(|(&t, v)| sim.step(t, v)).collect::<Result<Vec<_>, _>>()?;
+    let mut valuation = vec![false; tree.props().len()];
+    let mut verdicts = Vec::new();
+    for (t, state) in trace {
+        bound.eval(state, &mut valuation);
+        verdicts.push(sim.step(t, &valuation)?);
+    }
     let statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
+    let last = Snapshot::new(sim.verdict(), statuses);
     let finish = sim.finish()?;
     let finish_statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
-    Ok(SimulationRun { verdicts, statuses, finish, finish_statuses })
+    Ok(Run { verdicts, last, finish: Snapshot::new(finish, finish_statuses) })
 }
