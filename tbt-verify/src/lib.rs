@@ -1,0 +1,187 @@
+//! # tbt-verify: can a Temporal Behavior Tree succeed, can it fail?
+//!
+//! A zone-based model checker over the networks of timed automata that
+//! [`tbt_core::automata`] builds from a tree, with the free environment that
+//! plays any trace (any valuation of the propositions, any increasing time
+//! stamps) and may end it (`finish()`, SEMANTICS.md 4.2). It answers the
+//! questions of SEMANTICS.md 7 and INTERCHANGE.md's `tbt check`:
+//!
+//! * can the root succeed (`E<> success`), can it fail (`E<> failure`;
+//!   `A[] not failure` is its negation, the failure witness its
+//!   counterexample), on a prefix or only in `finish()`;
+//! * for every node: can it start, can it succeed, can it fail (dead nodes);
+//! * deadlock freedom of the network (a construction check).
+//!
+//! A "yes" comes with a concrete trace, replayed through
+//! [`tbt_core::Monitor`] before it is reported; a "no" is a proof (the whole
+//! zone graph was explored). Trees with a leaf outside the automata fragment
+//! are answered by a bounded search with the monitor: a witness found is a
+//! "yes", anything else "unknown" with what was searched.
+//!
+//! ## Architecture (one job per module)
+//!
+//! * [`dbm`]: difference bound matrices (canonical form, delay, constraints,
+//!   resets, inclusion, LU extrapolation, subtraction), and why they are
+//!   written here rather than taken from a crate;
+//! * `network`: the symbolic semantics of a network (UPPAAL's: committed and
+//!   urgent locations, binary and broadcast channels, bounded integers and
+//!   Booleans, active clocks);
+//! * `explore`: the passed/waiting list with zone inclusion, breadth-first
+//!   by default, with limits and a progress hook;
+//! * `questions`: what the visitor of the exploration records, and the
+//!   answers;
+//! * `witness`: from a symbolic path to a concrete run with exact delays;
+//! * [`search`]: the bounded search with the monitor;
+//! * [`report`]: the answers as data, their JSON and their text.
+//!
+//! ## Example
+//!
+//! ```
+//! use tbt_core::{Formula, Node, Tree};
+//! use tbt_verify::{Options, Verdict, check};
+//! let reach = |p: &str| Formula::eventually(0.0, 30.0, Formula::prop(p)).unwrap();
+//! let tree = Tree::new(
+//!     Node::sequence([
+//!         Node::action(reach("at_a")).label("reach_a"),
+//!         Node::selector([
+//!             Node::condition(Formula::prop("charged")).label("enough"),
+//!             Node::action(reach("at_charger")).label("go_charge"),
+//!         ]),
+//!         Node::action(reach("at_b")).label("reach_b"),
+//!     ])
+//!     .label("mission"),
+//! )
+//! .unwrap();
+//! let report = check(&tree, &Options::default()).unwrap();
+//! assert_eq!(report.succeed.answer, Verdict::Yes);
+//! assert_eq!(report.fail.answer, Verdict::Yes);
+//! // The witness is a trace the monitor decides as claimed.
+//! let witness = report.succeed.witness.as_ref().unwrap();
+//! assert_eq!(report.succeed.at, Some(witness.trace.len() - 1));
+//! // Every node can start, succeed and fail.
+//! assert!(report.dead_nodes().is_empty());
+//! let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+//! assert_eq!(json["succeed"]["answer"], "yes");
+//! ```
+#![warn(missing_docs)]
+
+pub mod dbm;
+mod explore;
+mod network;
+mod questions;
+pub mod report;
+pub mod search;
+mod witness;
+
+use std::sync::Arc;
+use std::time::Duration;
+
+pub use report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+pub use search::SearchBounds;
+use tbt_core::Tree;
+use tbt_core::automata::AutomataError;
+
+/// Why a check could not run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// The tree has no network (a time bound too large for the automata, …).
+    #[error(transparent)]
+    Automata(#[from] AutomataError),
+    /// The network is outside what the checker handles (a broadcast receiver
+    /// with a clock guard, a constant out of range, …).
+    #[error("the network cannot be checked: {0}")]
+    Model(String),
+    /// An integer update leaves its declared range.
+    #[error("in `{template}`, an update takes `{var}` out of its range [{min}, {max}]")]
+    Range {
+        /// The variable.
+        var: String,
+        /// Its smallest value.
+        min: i64,
+        /// Its largest value.
+        max: i64,
+        /// The template of the edge.
+        template: String,
+    },
+    /// A disagreement between the automata and the monitor, or another
+    /// internal inconsistency (a bug: please report the spec).
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// The order in which states are explored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Order {
+    /// Breadth-first: witnesses are among the shortest in steps.
+    #[default]
+    BreadthFirst,
+    /// Depth-first.
+    DepthFirst,
+}
+
+/// How far an exploration has come, for a progress bar.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Symbolic states stored so far.
+    pub states: usize,
+    /// Seconds since the start.
+    pub seconds: f64,
+}
+
+/// A progress callback (called every few thousand states, and at the end).
+pub type ProgressHook = Arc<dyn Fn(Progress) + Send + Sync>;
+
+/// How a check runs.
+#[derive(Clone)]
+pub struct Options {
+    /// The most symbolic states to store; past it the open answers are
+    /// "unknown" with the reason.
+    pub max_states: usize,
+    /// The longest a check may run; past it the open answers are "unknown".
+    pub time_limit: Option<Duration>,
+    /// Breadth-first (default) or depth-first.
+    pub order: Order,
+    /// Also check deadlock freedom (which needs the whole zone graph).
+    pub deadlock: bool,
+    /// Called with the number of states explored so far.
+    pub progress: Option<ProgressHook>,
+    /// The family of traces searched for trees outside the automata fragment.
+    pub search: SearchBounds,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            max_states: 10_000_000,
+            time_limit: None,
+            order: Order::BreadthFirst,
+            deadlock: false,
+            progress: None,
+            search: SearchBounds::default(),
+        }
+    }
+}
+
+impl std::fmt::Debug for Options {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Options")
+            .field("max_states", &self.max_states)
+            .field("time_limit", &self.time_limit)
+            .field("order", &self.order)
+            .field("deadlock", &self.deadlock)
+            .field("progress", &self.progress.is_some())
+            .field("search", &self.search)
+            .finish()
+    }
+}
+
+/// Checks `tree`; the report's spec name is the root's label, or `spec`.
+pub fn check(tree: &Tree, options: &Options) -> Result<Report, Error> {
+    let name = tree.node(tbt_core::NodeId::ROOT).label().unwrap_or("spec").to_string();
+    check_named(&name, tree, options)
+}
+
+/// Checks `tree` as the spec named `spec` (the name in the report).
+pub fn check_named(spec: &str, tree: &Tree, options: &Options) -> Result<Report, Error> {
+    questions::check(spec, tree, options)
+}

@@ -1,0 +1,422 @@
+//! The questions of a check, answered from one exploration of the zone graph
+//! (or, outside the automata fragment, from a bounded search).
+//!
+//! The network is the tree's automata with the free environment that may
+//! also end the trace ([`add_free_environment_with_finish`]): what it reaches
+//! is what the monitor reports on some trace, on a prefix or in `finish()`.
+//! One breadth-first exploration sees every edge of the zone graph; on each
+//! transition taken the visitor notes
+//!
+//! * the root's template entering its success or failure location (`E<>
+//!   success`, `E<> failure`), separately before and after the environment
+//!   closed the trace (a prefix witness is preferred: `during_finish` is true
+//!   only if no prefix witness exists);
+//! * the events the edges stand for ([`EdgeEvent`]): a node starts, succeeds,
+//!   fails — the per-node questions;
+//! * with [`crate::Options::deadlock`], whether the target state (its exact
+//!   zone) has valuations that can take no transition ever, before the end of
+//!   the trace.
+//!
+//! The exploration stops early once everything asked is answered "yes".
+//! Every witness is turned into a concrete trace ([`crate::witness`]) and
+//! replayed through [`tbt_core::Monitor`]; a disagreement is an
+//! [`Error::Internal`], never a wrong answer.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use tbt_core::automata::{
+    AutomataError, EdgeEvent, EdgeEvents, Nta, SyncDir, TemplateId, add_free_environment_with_finish,
+    build_with_events, exact_time_unit,
+};
+use tbt_core::{Monitor, NodeId, NodeStatus, Props, Ternary, Tree};
+
+use crate::explore::{Control, Limit, explore};
+use crate::network::{Network, Part};
+use crate::report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+use crate::search::{SearchBounds, search};
+use crate::witness::concretize;
+use crate::{Error, Options};
+
+/// A transition that reaches a goal: from a stored state, by these parts.
+type Goal = (usize, Vec<Part>);
+
+/// A short description of a node for printing.
+fn describe(tree: &Tree, id: NodeId) -> String {
+    let n = tree.node(id);
+    match n.kind() {
+        tbt_core::NodeKind::Action(f) => format!("{f}"),
+        tbt_core::NodeKind::Condition(f) => format!("condition {f}"),
+        k => k.keyword().to_string(),
+    }
+}
+
+fn node_answers(tree: &Tree, flags: &[[Option<bool>; 3]]) -> Vec<NodeAnswer> {
+    tree.iter()
+        .map(|(id, n)| NodeAnswer {
+            node: id.index(),
+            label: n.label().map(str::to_string),
+            can_start: flags[id.index()][0],
+            can_succeed: flags[id.index()][1],
+            can_fail: flags[id.index()][2],
+            description: describe(tree, id),
+        })
+        .collect()
+}
+
+/// The time unit of a bounded search: the first of 1, 0.1, 0.01, 0.001 in
+/// which every bound is a whole number of units, else the exact power of two.
+fn search_unit(tree: &Tree) -> f64 {
+    for u in [1.0, 0.1, 0.01, 0.001] {
+        let ok = tree.iter().all(|(_, n)| match n.kind() {
+            tbt_core::NodeKind::Timeout(b) => whole(*b, u),
+            tbt_core::NodeKind::Action(f) | tbt_core::NodeKind::Condition(f) => bounds(f).iter().all(|b| whole(*b, u)),
+            _ => true,
+        });
+        if ok {
+            return u;
+        }
+    }
+    exact_time_unit(tree).unwrap_or(1.0)
+}
+
+fn whole(b: f64, u: f64) -> bool {
+    let n = (b / u).round();
+    (b - n * u).abs() <= 1e-9 * b.abs().max(u)
+}
+
+fn bounds(f: &tbt_core::Formula) -> Vec<f64> {
+    use tbt_core::Formula as F;
+    let mut out = vec![];
+    match f {
+        F::Eventually(i, _) | F::Always(i, _) | F::Until(i, _, _) => out.extend([i.lo(), i.hi()]),
+        _ => {}
+    }
+    for c in f.children() {
+        out.extend(bounds(c));
+    }
+    out
+}
+
+/// Replays a trace through the monitor: the verdict (after `finish()` if
+/// `close`) and the timeline of node changes.
+pub(crate) fn replay(
+    tree: &Tree,
+    trace: &[(f64, Vec<bool>)],
+    close: bool,
+) -> Result<(tbt_core::Verdict, Vec<Event>), Error> {
+    let mut m: Monitor<[bool]> = Monitor::new(Arc::new(tree.clone()), Props::indexed(tree.props()))
+        .map_err(|e| Error::Internal(e.to_string()))?;
+    let mut prev = vec![NodeStatus::Idle; tree.len()];
+    let mut timeline = vec![];
+    for (k, (t, v)) in trace.iter().enumerate() {
+        m.step(*t, v).map_err(|e| Error::Internal(format!("the witness is refused by the monitor: {e}")))?;
+        let now = m.statuses();
+        changes(&prev, &now, k, false, &mut timeline);
+        prev = now;
+    }
+    if close {
+        m.finish();
+        let now = m.statuses();
+        changes(&prev, &now, trace.len().saturating_sub(1), true, &mut timeline);
+    }
+    // Within one observation: starts top-down, then decisions bottom-up
+    // (a child decides before its parent), then halts.
+    let rank = |e: &Event| match e.change {
+        Change::Started => (e.position, e.during_finish, 0, i64::from(e.node.0)),
+        Change::Decided(_) => (e.position, e.during_finish, 1, -i64::from(e.node.0)),
+        Change::Halted => (e.position, e.during_finish, 2, i64::from(e.node.0)),
+    };
+    timeline.sort_by_key(rank);
+    Ok((m.verdict(), timeline))
+}
+
+fn changes(prev: &[NodeStatus], now: &[NodeStatus], k: usize, fin: bool, out: &mut Vec<Event>) {
+    let start_of = |s: &NodeStatus| match *s {
+        NodeStatus::Idle => None,
+        NodeStatus::Running { since } => Some((since, None)),
+        NodeStatus::Done { start, at, .. } | NodeStatus::Halted { start, at } => Some((start, Some(at))),
+    };
+    for (i, (p, n)) in prev.iter().zip(now).enumerate() {
+        if p == n {
+            continue;
+        }
+        let node = NodeId(i as u32);
+        let mut push = |change| out.push(Event { position: k, during_finish: fin, node, change });
+        let started_before = matches!(start_of(p), Some((s, None)) if Some(s) == start_of(n).map(|x| x.0));
+        if !started_before && start_of(n).is_some() {
+            push(Change::Started);
+        }
+        match *n {
+            NodeStatus::Done { value, .. } => push(Change::Decided(value)),
+            NodeStatus::Halted { .. } => push(Change::Halted),
+            _ => {}
+        }
+    }
+}
+
+/// Checks `tree` as the spec named `spec`.
+pub(crate) fn check(spec: &str, tree: &Tree, options: &Options) -> Result<Report, Error> {
+    let unit = exact_time_unit(tree)?;
+    match build_with_events(tree, unit) {
+        Ok((nta, events)) => zones(spec, tree, nta, events, options),
+        Err(AutomataError::Unsupported { node, subformula }) => {
+            let why = format!("{node}: `{subformula}` is outside the automata fragment");
+            Ok(bounded(spec, tree, &options.search, &why))
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// The answers of a bounded search: a witness is a yes, anything else unknown.
+pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str) -> Report {
+    let start = std::time::Instant::now();
+    let unit = search_unit(tree);
+    let out = search(tree, unit, bounds);
+    let answer = |found: &Option<crate::search::Found>| match found {
+        None => Answer::unknown(),
+        Some(f) => {
+            let trace: Vec<(f64, Vec<bool>)> = f.times.iter().copied().zip(f.valuations.iter().cloned()).collect();
+            let timeline = replay(tree, &trace, f.during_finish).map(|(_, t)| t).unwrap_or_default();
+            Answer {
+                answer: Verdict::Yes,
+                witness: Some(Witness {
+                    trace: observations(tree, &trace),
+                    exact_times: vec![],
+                    time_unit: unit,
+                    timeline,
+                }),
+                at: Some(f.at),
+                during_finish: f.during_finish,
+            }
+        }
+    };
+    let succeed = answer(&out.succeed);
+    let fail = answer(&out.fail);
+    let flags: Vec<[Option<bool>; 3]> =
+        out.nodes.iter().map(|f| f.map(|b| if b { Some(true) } else { None })).collect();
+    let reason = (succeed.answer == Verdict::Unknown || fail.answer == Verdict::Unknown).then(|| {
+        format!(
+            "{why}; no witness among the traces of at most {} observations with time stamps on a grid of {} up to {}{}",
+            bounds.max_observations,
+            bounds.grid * unit,
+            out.horizon,
+            if out.complete { String::new() } else { format!(" (stopped after {} monitor steps)", out.steps) }
+        )
+    });
+    Report {
+        spec: spec.to_string(),
+        succeed,
+        fail,
+        nodes: node_answers(tree, &flags),
+        explored: Explored {
+            states: usize::try_from(out.steps).unwrap_or(usize::MAX),
+            seconds: start.elapsed().as_secs_f64(),
+        },
+        reason,
+        deadlock: Deadlock::Unknown,
+        exhaustive: false,
+    }
+}
+
+fn observations(tree: &Tree, trace: &[(f64, Vec<bool>)]) -> Vec<Observation> {
+    trace
+        .iter()
+        .map(|(t, v)| Observation {
+            t: *t,
+            props: tree.props().iter().cloned().zip(v.iter().copied()).collect::<BTreeMap<_, _>>(),
+        })
+        .collect()
+}
+
+/// What the explorer's visitor collects.
+#[derive(Default)]
+struct Goals {
+    succeed: Option<Goal>,
+    succeed_finish: Option<Goal>,
+    fail: Option<Goal>,
+    fail_finish: Option<Goal>,
+    nodes: Vec<[bool; 3]>,
+    deadlock: Option<Option<Goal>>,
+}
+
+impl Goals {
+    fn all_found(&self, deadlock: bool) -> bool {
+        self.succeed.is_some()
+            && self.fail.is_some()
+            && self.nodes.iter().all(|f| f.iter().all(|&b| b))
+            && (!deadlock || self.deadlock.is_some())
+    }
+}
+
+/// A witness run of the network turned into observations.
+struct Run {
+    trace: Vec<(f64, Vec<bool>)>,
+    exact: Vec<(i64, i64)>,
+    closed: bool,
+}
+
+fn run_of(net: &Network, env: TemplateId, path: &[Vec<Part>], unit: f64) -> Result<Run, Error> {
+    let timed = concretize(net, path)?;
+    let i = &net.nta.interface;
+    let base = net.len();
+    let mut run = Run { trace: vec![], exact: vec![], closed: false };
+    for (k, parts) in path.iter().enumerate() {
+        let d = &timed.discrete[k];
+        for &part in parts.iter().filter(|p| p.0 as usize == env.index()) {
+            let e = net.edge(d, part);
+            if e.sync == Some((i.observe.index(), SyncDir::Send)) {
+                let t = timed.times[k];
+                let valuation = i.props.iter().map(|v| d[base + v.index()] != 0).collect();
+                run.trace.push((t as f64 / timed.scale as f64 * unit, valuation));
+                let g = gcd(t.abs(), timed.scale).max(1);
+                run.exact.push((t / g, timed.scale / g));
+            } else if e.sync == Some((i.close.index(), SyncDir::Send)) {
+                run.closed = true;
+            }
+        }
+    }
+    Ok(run)
+}
+
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Options) -> Result<Report, Error> {
+    let env = add_free_environment_with_finish(&mut nta);
+    let finished = nta
+        .template(env)
+        .find("finished")
+        .ok_or_else(|| Error::Model("the free environment has no `finished` location".into()))?
+        .0 as i64;
+    let unit = nta.time_unit;
+    let (root, success, failure) =
+        (nta.interface.root.index(), nta.interface.success.0 as i64, nta.interface.failure.0 as i64);
+    let net = Network::new(nta)?;
+    let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], ..Goals::default() };
+    let ask_deadlock = options.deadlock;
+    let exploration = {
+        let goals = &mut goals;
+        let net = &net;
+        let initial = |s: &crate::network::State| -> Result<Control, Error> {
+            let _ = s;
+            Ok(Control::Continue)
+        };
+        explore(net, options, initial, |i, source, succ| {
+            for &(p, e) in &succ.parts {
+                for ev in events.get(p as usize).and_then(|t| t.get(e as usize)).map_or(&[][..], |v| &v[..]) {
+                    match *ev {
+                        EdgeEvent::Start(n) => goals.nodes[n.index()][0] = true,
+                        EdgeEvent::Decide(n, Ternary::Success) => goals.nodes[n.index()][1] = true,
+                        EdgeEvent::Decide(n, Ternary::Failure) => goals.nodes[n.index()][2] = true,
+                        _ => {}
+                    }
+                }
+            }
+            let d = &succ.state.discrete;
+            let closed = d[env.index()] == finished;
+            let entered = |loc: i64| d[root] == loc && source.discrete[root] != loc;
+            let goal = || Some((i, succ.parts.clone()));
+            if entered(success) {
+                let slot = if closed { &mut goals.succeed_finish } else { &mut goals.succeed };
+                if slot.is_none() {
+                    *slot = goal();
+                }
+            }
+            if entered(failure) {
+                let slot = if closed { &mut goals.fail_finish } else { &mut goals.fail };
+                if slot.is_none() {
+                    *slot = goal();
+                }
+            }
+            if ask_deadlock
+                && goals.deadlock.is_none()
+                && !closed
+                && net.has_deadlock(d, &succ.state.active, &succ.exact)?
+            {
+                goals.deadlock = Some(goal());
+            }
+            Ok(if goals.all_found(ask_deadlock) { Control::Stop } else { Control::Continue })
+        })?
+    };
+    let complete = exploration.limit.is_none();
+    let witness = |goal: &Goal| -> Result<Answer, Error> {
+        let mut path = exploration.path(goal.0);
+        path.push(goal.1.clone());
+        let run = run_of(&net, env, &path, unit)?;
+        let at =
+            run.trace.len().checked_sub(1).ok_or_else(|| Error::Internal("a witness without observations".into()))?;
+        Ok(Answer {
+            answer: Verdict::Yes,
+            witness: Some(Witness {
+                trace: observations(tree, &run.trace),
+                exact_times: run.exact,
+                time_unit: unit,
+                timeline: vec![],
+            }),
+            at: Some(at),
+            during_finish: run.closed,
+        })
+    };
+    let answer = |prefix: &Option<Goal>, finish: &Option<Goal>, value: Ternary| -> Result<Answer, Error> {
+        let Some(goal) = prefix.as_ref().or(finish.as_ref()) else {
+            return Ok(if complete { Answer::no() } else { Answer::unknown() });
+        };
+        let mut a = witness(goal)?;
+        let w = a.witness.as_mut().expect("a yes has a witness");
+        let trace: Vec<(f64, Vec<bool>)> =
+            w.trace.iter().map(|o| (o.t, tree.props().iter().map(|p| o.props[p]).collect())).collect();
+        let (verdict, timeline) = replay(tree, &trace, a.during_finish)?;
+        if verdict.value != value || verdict.at != a.at {
+            return Err(Error::Internal(format!(
+                "the monitor refutes a witness: it says {verdict} where the automata say {value} at {:?}{}",
+                a.at,
+                if a.during_finish { " in finish()" } else { "" }
+            )));
+        }
+        w.timeline = timeline;
+        Ok(a)
+    };
+    let succeed = answer(&goals.succeed, &goals.succeed_finish, Ternary::Success)?;
+    let fail = answer(&goals.fail, &goals.fail_finish, Ternary::Failure)?;
+    let flags: Vec<[Option<bool>; 3]> = goals
+        .nodes
+        .iter()
+        .map(|f| {
+            f.map(|b| {
+                if b {
+                    Some(true)
+                } else if complete {
+                    Some(false)
+                } else {
+                    None
+                }
+            })
+        })
+        .collect();
+    let deadlock = match &goals.deadlock {
+        Some(Some(goal)) => {
+            let mut path = exploration.path(goal.0);
+            path.push(goal.1.clone());
+            Deadlock::Found(observations(tree, &run_of(&net, env, &path, unit)?.trace))
+        }
+        Some(None) => Deadlock::Unknown,
+        None if complete && ask_deadlock && !exploration.stopped => Deadlock::Free,
+        None => Deadlock::Unknown,
+    };
+    let reason = exploration.limit.as_ref().map(|l| match l {
+        Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
+        Limit::Time(s) => format!("the time limit of {s} s was reached"),
+    });
+    Ok(Report {
+        spec: spec.to_string(),
+        succeed,
+        fail,
+        nodes: node_answers(tree, &flags),
+        explored: Explored { states: exploration.stored.len(), seconds: exploration.seconds },
+        reason,
+        deadlock,
+        exhaustive: true,
+    })
+}

@@ -1,0 +1,328 @@
+//! The answers of a check, as data: serialized to the JSON object of
+//! INTERCHANGE.md's `tbt check` section, and printed for people by
+//! [`Report`]'s `Display`.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
+use tbt_core::{NodeId, Ternary};
+
+/// `yes`, `no` or `unknown`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Proved reachable, with a witness.
+    Yes,
+    /// Proved unreachable (the exhaustive exploration of the automata).
+    No,
+    /// Neither: a leaf outside the automata fragment, or a limit was hit.
+    Unknown,
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Verdict::Yes => "yes",
+            Verdict::No => "no",
+            Verdict::Unknown => "unknown",
+        })
+    }
+}
+
+/// One observation of a witness.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Observation {
+    /// The time stamp, in the spec's time unit.
+    pub t: f64,
+    /// The value of every proposition of the spec, by its declared name.
+    pub props: BTreeMap<String, bool>,
+}
+
+/// What happened to a node on a witness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Change {
+    /// The node started (or restarted).
+    Started,
+    /// The node decided.
+    Decided(Ternary),
+    /// The node was halted by an ancestor's decision.
+    Halted,
+}
+
+/// One entry of a witness's timeline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// The observation at which it happened.
+    pub position: usize,
+    /// `true` if it happened in `finish()`.
+    pub during_finish: bool,
+    /// The node.
+    pub node: NodeId,
+    /// What happened.
+    pub change: Change,
+}
+
+/// A concrete run on which the monitor gives the claimed verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Witness {
+    /// The trace (INTERCHANGE JSON when serialized).
+    pub trace: Vec<Observation>,
+    /// The exact time stamps as fractions `(numerator, denominator)` of the
+    /// time unit ([`Witness::time_unit`]); empty for witnesses of the bounded
+    /// search, whose time stamps are exact grid points.
+    pub exact_times: Vec<(i64, i64)>,
+    /// The time unit of [`Witness::exact_times`], in the spec's time unit.
+    pub time_unit: f64,
+    /// Which node started, decided or was halted, when (read from the
+    /// monitor's statuses along the trace).
+    pub timeline: Vec<Event>,
+}
+
+impl Serialize for Witness {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.trace.serialize(s)
+    }
+}
+
+/// The answer to one question about the root.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Answer {
+    /// Yes, no or unknown.
+    pub answer: Verdict,
+    /// The witness, exactly when the answer is yes.
+    pub witness: Option<Witness>,
+    /// The position where the root decides on the witness.
+    pub at: Option<usize>,
+    /// Whether it decides only in `finish()`.
+    pub during_finish: bool,
+}
+
+impl Answer {
+    /// A "no".
+    pub fn no() -> Answer {
+        Answer { answer: Verdict::No, witness: None, at: None, during_finish: false }
+    }
+
+    /// An "unknown".
+    pub fn unknown() -> Answer {
+        Answer { answer: Verdict::Unknown, witness: None, at: None, during_finish: false }
+    }
+}
+
+/// What can happen to one node.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct NodeAnswer {
+    /// The node, in pre-order.
+    pub node: usize,
+    /// Its label.
+    pub label: Option<String>,
+    /// It can start (`null` when unknown: only after a bounded search).
+    pub can_start: Option<bool>,
+    /// It can succeed.
+    pub can_succeed: Option<bool>,
+    /// It can fail.
+    pub can_fail: Option<bool>,
+    /// The node's kind and parameters, for printing (`eventually[0, 30] at_a`).
+    #[serde(skip)]
+    pub description: String,
+}
+
+/// The size and duration of the search.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Explored {
+    /// Symbolic states stored (zone graph), or monitor steps (bounded search).
+    pub states: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+/// Whether the network can get stuck (no transition now or after any delay)
+/// before the end of the trace; not part of the JSON contract.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Deadlock {
+    /// Not asked, or not known (a limit, or a tree outside the fragment).
+    Unknown,
+    /// No reachable state is stuck.
+    Free,
+    /// A stuck state is reached by this run of observations (the run up to
+    /// the last observation before the stuck state).
+    Found(Vec<Observation>),
+}
+
+/// Everything a check answers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The spec's name.
+    pub spec: String,
+    /// Can the root succeed (`E<> success`)?
+    pub succeed: Answer,
+    /// Can the root fail (`E<> failure`)? `A[] not failure` holds exactly when
+    /// this is "no", and the witness is then its counterexample.
+    pub fail: Answer,
+    /// Per node, in pre-order.
+    pub nodes: Vec<NodeAnswer>,
+    /// How much was searched.
+    pub explored: Explored,
+    /// Why some answer is unknown.
+    pub reason: Option<String>,
+    /// Deadlock freedom of the network with its free environment.
+    pub deadlock: Deadlock,
+    /// `true` if the answers come from the zone graph (proofs); `false` if from
+    /// a bounded search with the monitor.
+    pub exhaustive: bool,
+}
+
+impl Report {
+    /// `A[] not failure`: yes if the root can never fail, no (with the failure
+    /// witness as counterexample) if it can.
+    pub fn never_fails(&self) -> Verdict {
+        match self.fail.answer {
+            Verdict::Yes => Verdict::No,
+            Verdict::No => Verdict::Yes,
+            Verdict::Unknown => Verdict::Unknown,
+        }
+    }
+
+    /// The nodes that can never start, succeed or fail (proved), with what
+    /// they cannot do.
+    pub fn dead_nodes(&self) -> Vec<(&NodeAnswer, Vec<&'static str>)> {
+        self.nodes
+            .iter()
+            .filter_map(|n| {
+                let mut never = vec![];
+                if n.can_start == Some(false) {
+                    never.push("start");
+                } else {
+                    if n.can_succeed == Some(false) {
+                        never.push("succeed");
+                    }
+                    if n.can_fail == Some(false) {
+                        never.push("fail");
+                    }
+                }
+                (!never.is_empty()).then_some((n, never))
+            })
+            .collect()
+    }
+
+    /// The report as the one-line JSON object of INTERCHANGE.md.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
+
+impl Serialize for Report {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("spec", &self.spec)?;
+        m.serialize_entry("succeed", &self.succeed)?;
+        m.serialize_entry("fail", &self.fail)?;
+        m.serialize_entry("nodes", &self.nodes)?;
+        m.serialize_entry("explored", &self.explored)?;
+        if let Some(r) = &self.reason {
+            m.serialize_entry("reason", r)?;
+        }
+        m.end()
+    }
+}
+
+fn name(nodes: &[NodeAnswer], id: NodeId) -> String {
+    match nodes.get(id.index()) {
+        Some(NodeAnswer { label: Some(l), .. }) => format!("{l} (node {})", id.0),
+        Some(n) => format!("node {} `{}`", id.0, n.description),
+        None => format!("node {}", id.0),
+    }
+}
+
+fn write_witness(f: &mut fmt::Formatter<'_>, nodes: &[NodeAnswer], w: &Witness) -> fmt::Result {
+    for (k, o) in w.trace.iter().enumerate() {
+        let on: Vec<&str> = o.props.iter().filter(|(_, v)| **v).map(|(n, _)| n.as_str()).collect();
+        let exact = match w.exact_times.get(k) {
+            Some(&(n, d)) if d != 1 => format!(" (= {n}/{d} × {})", w.time_unit),
+            _ => String::new(),
+        };
+        writeln!(
+            f,
+            "    #{k} t = {}{exact}: {}",
+            o.t,
+            if on.is_empty() { "every proposition false".to_string() } else { format!("true: {}", on.join(", ")) }
+        )?;
+        for e in w.timeline.iter().filter(|e| e.position == k && !e.during_finish) {
+            writeln!(f, "        {}", describe(nodes, e))?;
+        }
+    }
+    let closing: Vec<&Event> = w.timeline.iter().filter(|e| e.during_finish).collect();
+    if !closing.is_empty() {
+        writeln!(f, "    finish():")?;
+        for e in closing {
+            writeln!(f, "        {}", describe(nodes, e))?;
+        }
+    }
+    Ok(())
+}
+
+fn describe(nodes: &[NodeAnswer], e: &Event) -> String {
+    let what = match e.change {
+        Change::Started => "starts".to_string(),
+        Change::Decided(Ternary::Success) => "succeeds".to_string(),
+        Change::Decided(Ternary::Failure) => "fails".to_string(),
+        Change::Decided(Ternary::Running) => "runs".to_string(),
+        Change::Halted => "is halted".to_string(),
+    };
+    format!("{} {what}", name(nodes, e.node))
+}
+
+fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &Answer, nodes: &[NodeAnswer]) -> fmt::Result {
+    write!(f, "{question}: {}", a.answer)?;
+    if let (Verdict::Yes, Some(at)) = (a.answer, a.at) {
+        write!(f, ", decided at observation #{at}{}", if a.during_finish { " in finish()" } else { "" })?;
+    }
+    writeln!(f)?;
+    if let Some(w) = &a.witness {
+        writeln!(f, "  witness ({} observations):", w.trace.len())?;
+        write_witness(f, nodes, w)?;
+    }
+    Ok(())
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "spec {}: {} ({} {} in {:.3} s)",
+            self.spec,
+            if self.exhaustive { "zone-graph exploration" } else { "bounded search with the monitor" },
+            self.explored.states,
+            if self.exhaustive { "symbolic states" } else { "monitor steps" },
+            self.explored.seconds
+        )?;
+        write_answer(f, "can succeed", &self.succeed, &self.nodes)?;
+        write_answer(f, "can fail", &self.fail, &self.nodes)?;
+        writeln!(
+            f,
+            "never fails (A[] not failure): {}{}",
+            self.never_fails(),
+            if self.never_fails() == Verdict::No { " (counterexample: the failure witness above)" } else { "" }
+        )?;
+        match &self.deadlock {
+            Deadlock::Unknown => writeln!(f, "deadlock freedom: not known")?,
+            Deadlock::Free => writeln!(f, "deadlock freedom: yes")?,
+            Deadlock::Found(run) => writeln!(f, "deadlock freedom: no (stuck after {} observations)", run.len())?,
+        }
+        let dead = self.dead_nodes();
+        if dead.is_empty() {
+            writeln!(f, "dead nodes: none")?;
+        } else {
+            writeln!(f, "dead nodes:")?;
+            for (n, never) in dead {
+                writeln!(f, "  {} can never {}", name(&self.nodes, NodeId(n.node as u32)), never.join(" or "))?;
+            }
+        }
+        if let Some(r) = &self.reason {
+            writeln!(f, "unknown because: {r}")?;
+        }
+        Ok(())
+    }
+}
