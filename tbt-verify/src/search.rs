@@ -31,6 +31,9 @@ pub struct SearchBounds {
     /// The latest time stamp, in the spec's time unit (`None`: the horizon of
     /// the tree, see the module docs).
     pub horizon: Option<f64>,
+    /// The largest gap between two observations, in the spec's time unit
+    /// (`None`: up to the horizon).
+    pub max_gap: Option<f64>,
     /// The most observations in a trace.
     pub max_observations: usize,
     /// The most monitor steps in all (the search stops there, incomplete).
@@ -39,7 +42,7 @@ pub struct SearchBounds {
 
 impl Default for SearchBounds {
     fn default() -> SearchBounds {
-        SearchBounds { grid: 0.5, horizon: None, max_observations: 6, max_steps: 2_000_000 }
+        SearchBounds { grid: 0.5, horizon: None, max_gap: None, max_observations: 6, max_steps: 2_000_000 }
     }
 }
 
@@ -101,6 +104,7 @@ struct Walk<'a> {
     tree: &'a Tree,
     bounds: &'a SearchBounds,
     ticks: u64,
+    gap: u64,
     valuations: Vec<Vec<bool>>,
     out: SearchOutcome,
     times: Vec<f64>,
@@ -145,7 +149,7 @@ impl Walk<'_> {
             None => 0,
             Some(t) => (t / self.bounds.grid).round() as u64 + 1,
         };
-        let end = if last.is_none() { 0 } else { self.ticks };
+        let end = if last.is_none() { 0 } else { self.ticks.min(start - 1 + self.gap) };
         for k in start..=end {
             let t = k as f64 * self.bounds.grid;
             for v in 0..self.valuations.len() {
@@ -190,7 +194,8 @@ pub fn search(tree: &Tree, unit: f64, bounds: &SearchBounds) -> SearchOutcome {
     let horizon = bounds.horizon.unwrap_or_else(|| tree_horizon(tree, unit));
     let fraction = if bounds.grid > 0.0 && bounds.grid.is_finite() { bounds.grid } else { 0.5 };
     let grid = fraction * if unit > 0.0 && unit.is_finite() { unit } else { 1.0 };
-    let ticks = (horizon / grid).floor().max(0.0) as u64;
+    let ticks = (horizon / grid + 1e-9).floor().max(0.0) as u64;
+    let gap = bounds.max_gap.map_or(u64::MAX / 2, |g| (g / grid + 1e-9).floor().max(1.0) as u64);
     let props = tree.props().len();
     let valuations: Vec<Vec<bool>> =
         (0..1u64 << props.min(20)).map(|m| (0..props).map(|i| m >> i & 1 == 1).collect()).collect();
@@ -199,6 +204,7 @@ pub fn search(tree: &Tree, unit: f64, bounds: &SearchBounds) -> SearchOutcome {
         tree,
         bounds: &bounds,
         ticks,
+        gap,
         valuations,
         out: SearchOutcome {
             succeed: None,
