@@ -257,8 +257,8 @@ impl Dbm {
         let n = self.dim;
         debug_assert!(lower.len() == n && upper.len() == n);
         let mut changed = false;
-        for i in 0..n {
-            for j in 0..n {
+        for (i, &low) in lower.iter().enumerate() {
+            for (j, &up) in upper.iter().enumerate() {
                 if i == j {
                     continue;
                 }
@@ -266,11 +266,11 @@ impl Dbm {
                 if b == INF {
                     continue;
                 }
-                if i != 0 && b > le(lower[i]) {
+                if i != 0 && b > le(low) {
                     self.set(i, j, INF);
                     changed = true;
-                } else if b < lt(-upper[j]) {
-                    self.set(i, j, lt(-upper[j]));
+                } else if b < lt(-up) {
+                    self.set(i, j, lt(-up));
                     changed = true;
                 }
             }
@@ -350,8 +350,8 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// Every integer valuation with clocks in `0..=max` (half-steps are not
-    /// needed: constraints are checked on a doubled scale).
+    /// Every integer valuation with clocks in `0..=max` (`v[0]` is the
+    /// reference clock); zones are scaled so that integers are fine enough.
     fn valuations(clocks: usize, max: i64) -> Vec<Vec<i64>> {
         let mut out = vec![vec![0]];
         for _ in 0..clocks {
@@ -367,7 +367,7 @@ mod tests {
     }
 
     fn constraint(dim: usize) -> impl Strategy<Value = (usize, usize, Raw)> {
-        (0..dim, 0..dim, -6i64..=6, any::<bool>())
+        (0..dim, 0..dim, -3i64..=3, any::<bool>())
             .prop_filter("no diagonal", |(i, j, _, _)| i != j)
             .prop_map(|(i, j, c, w)| (i, j, if w { le(c) } else { lt(c) }))
     }
@@ -375,8 +375,9 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
 
-        /// Constraining is exact: a (doubled, so strict bounds have points
-        /// between them) valuation is in the zone iff it meets every constraint.
+        /// Constraining is exact: a valuation on a grid four times finer (so
+        /// chains of strict bounds have points between them) is in the zone
+        /// iff it meets every constraint.
         #[test]
         fn constrain_is_exact(cs in proptest::collection::vec(constraint(3), 0..6)) {
             let mut z = Dbm::universe(3);
@@ -384,14 +385,14 @@ mod tests {
             for &(i, j, b) in &cs {
                 nonempty = nonempty && z.constrain(i, j, b);
             }
-            let doubled: Vec<_> = cs.iter().map(|&(i, j, b)| (i, j, if is_weak(b) { le(2 * constant(b)) } else { lt(2 * constant(b)) })).collect();
-            let points: Vec<_> = valuations(2, 16).into_iter().filter(|v| doubled.iter().all(|&c| holds(v, c))).collect();
+            let fine: Vec<_> = cs.iter().map(|&(i, j, b)| (i, j, if is_weak(b) { le(4 * constant(b)) } else { lt(4 * constant(b)) })).collect();
+            let points: Vec<_> = valuations(2, 60).into_iter().filter(|v| fine.iter().all(|&c| holds(v, c))).collect();
             prop_assert_eq!(nonempty, !points.is_empty());
             if nonempty {
                 let mut scaled = z.clone();
-                scaled.scale(2);
-                for v in valuations(2, 16) {
-                    prop_assert_eq!(scaled.contains(&v), doubled.iter().all(|&c| holds(&v, c)), "{:?}", v);
+                scaled.scale(4);
+                for v in valuations(2, 60) {
+                    prop_assert_eq!(scaled.contains(&v), fine.iter().all(|&c| holds(&v, c)), "{:?}", v);
                 }
                 // Canonical: closing again changes nothing.
                 let mut again = z.clone();
@@ -406,11 +407,11 @@ mod tests {
             let make = |cs: &[(usize, usize, Raw)]| {
                 let mut z = Dbm::universe(3);
                 for &(i, j, r) in cs { if !z.constrain(i, j, r) { return None; } }
-                let mut z2 = z; z2.scale(2); Some(z2)
+                let mut z2 = z; z2.scale(4); Some(z2)
             };
             let (Some(za), Some(zb)) = (make(&a), make(&b)) else { return Ok(()) };
             let pieces = za.subtract(&zb);
-            for v in valuations(2, 16) {
+            for v in valuations(2, 60) {
                 let n = pieces.iter().filter(|p| p.contains(&v)).count();
                 let want = za.contains(&v) && !zb.contains(&v);
                 prop_assert_eq!(n, usize::from(want), "{:?}", v);
@@ -424,23 +425,24 @@ mod tests {
             for &(i, j, b) in &cs { if !z.constrain(i, j, b) { return Ok(()) } }
             z.scale(2);
             let inside = |z: &Dbm, v: &[i64]| z.contains(v);
-            let all = valuations(2, 16);
+            // Points checked in a small box; witnesses searched in a wide one,
+            // four times finer (strict chains need points between grid points).
+            let mut fine = z.clone();
+            fine.scale(4);
+            let wide = 0..=160;
             let mut up = z.clone(); up.up();
             let mut down = z.clone(); down.down();
             let mut reset = z.clone(); reset.reset(1);
             let mut free = z.clone(); free.free(2);
-            for v in &all {
-                // up: some d >= 0 with v - d in z (within the sampled box).
-                let from_below = (0..=v[1].min(v[2])).any(|d| inside(&z, &[0, v[1] - d, v[2] - d]));
-                if v[1] < 8 && v[2] < 8 { prop_assert_eq!(up.contains(v), from_below || inside(&z, v)); }
-                let to_above = (0..=16).any(|d| inside(&z, &[0, v[1] + d, v[2] + d]));
-                if v[1] <= 8 && v[2] <= 8 && z.get(1, 0) != INF && z.get(2, 0) != INF && constant(z.get(1, 0)) <= 8 && constant(z.get(2, 0)) <= 8 {
-                    prop_assert_eq!(down.contains(v), to_above);
-                }
-                let r = v[1] == 0 && all.iter().any(|w| w[2] == v[2] && inside(&z, w));
-                prop_assert_eq!(reset.contains(v), r);
-                let f = all.iter().any(|w| w[1] == v[1] && inside(&z, w)) || (inside(&z, v));
-                if z.get(1, 0) != INF && constant(z.get(1, 0)) <= 16 { prop_assert_eq!(free.contains(v), f); }
+            for v in valuations(2, 12) {
+                let from_below = (0..=4 * v[1].min(v[2])).any(|d| inside(&fine, &[0, 4 * v[1] - d, 4 * v[2] - d]));
+                prop_assert_eq!(up.contains(&v), from_below, "up {:?}", v);
+                let to_above = wide.clone().any(|d| inside(&fine, &[0, 4 * v[1] + d, 4 * v[2] + d]));
+                prop_assert_eq!(down.contains(&v), to_above, "down {:?}", v);
+                let r = v[1] == 0 && wide.clone().any(|w| inside(&fine, &[0, w, 4 * v[2]]));
+                prop_assert_eq!(reset.contains(&v), r, "reset {:?}", v);
+                let f = wide.clone().any(|w| inside(&fine, &[0, 4 * v[1], w]));
+                prop_assert_eq!(free.contains(&v), f, "free {:?}", v);
             }
         }
     }

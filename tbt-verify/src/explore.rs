@@ -95,14 +95,14 @@ pub(crate) fn explore(
         Order::DepthFirst => waiting.pop_back(),
     } {
         explored += 1;
-        if explored % 256 == 0 {
+        if explored.is_multiple_of(256) {
             let seconds = start.elapsed().as_secs_f64();
             if let Some(limit) = options.time_limit
                 && seconds > limit.as_secs_f64()
             {
                 return finish(stored, Some(Limit::Time(limit.as_secs_f64())), false);
             }
-            if explored % 4096 == 0 {
+            if explored.is_multiple_of(4096) {
                 report(stored.len(), seconds);
             }
         }

@@ -581,3 +581,114 @@ impl Passed {
         self.map.get_mut(discrete).expect("just inserted")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Options;
+    use crate::explore::{Control, explore};
+    use tbt_core::automata::{
+        self, ClockId, Edge as ModelEdge, Guard, Location as ModelLocation, LocationId, LocationRole, TemplateId,
+    };
+    use tbt_core::{Formula, Node, Tree};
+
+    fn retry_network() -> Nta {
+        let leaf = Node::action(Formula::eventually(0.0, 1.0, Formula::prop("p")).unwrap());
+        let tree = Tree::new(Node::retry(3, leaf)).unwrap();
+        let mut nta = automata::build(&tree, 1.0).unwrap();
+        automata::add_free_environment(&mut nta);
+        nta
+    }
+
+    #[test]
+    fn an_update_out_of_range_is_an_error() {
+        let mut nta = retry_network();
+        let mut shrunk = false;
+        for v in &mut nta.vars {
+            if let VarKind::Int { min, max, init } = &mut v.kind {
+                *max = *min.max(init);
+                shrunk = true;
+            }
+        }
+        assert!(shrunk, "the retry counter is an integer");
+        let net = Network::new(nta).unwrap();
+        let err = explore(&net, &Options::default(), |_| Ok(Control::Continue), |_, _, _| Ok(Control::Continue));
+        assert!(matches!(err, Err(Error::Range { .. })), "{:?}", err.err());
+        let ok = Network::new(retry_network()).unwrap();
+        assert!(explore(&ok, &Options::default(), |_| Ok(Control::Continue), |_, _, _| Ok(Control::Continue)).is_ok());
+    }
+
+    /// A template `l0 --(x >= 1)--> l1`, `l0` with invariant `x <= inv`, `l1`
+    /// a dead end.
+    fn two_locations(inv: i64, dead_end: bool) -> Nta {
+        let mut nta = retry_network();
+        let loc = |name: &str, invariant| ModelLocation {
+            name: name.into(),
+            kind: LocationKind::Normal,
+            invariant,
+            node: None,
+            role: LocationRole::Other,
+        };
+        let x = ClockId(0);
+        let bound = ClockConstraint { clock: x, op: CmpOp::Le, bound: inv };
+        let mut edges = vec![ModelEdge {
+            source: LocationId(0),
+            target: LocationId(1),
+            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock: x, op: CmpOp::Ge, bound: 1 })]),
+            sync: None,
+            updates: vec![],
+        }];
+        if !dead_end {
+            edges.push(ModelEdge {
+                source: LocationId(1),
+                target: LocationId(1),
+                guard: Guard::always(),
+                sync: None,
+                updates: vec![],
+            });
+        }
+        let t = tbt_core::automata::Template {
+            name: "T".into(),
+            locations: vec![loc("l0", vec![bound]), loc("l1", vec![])],
+            initial: LocationId(0),
+            edges,
+            node: None,
+        };
+        nta.templates = vec![t];
+        nta.system.truncate(1);
+        nta.system[0].template = TemplateId(0);
+        nta.interface.environment = None;
+        nta.interface.root = TemplateId(0);
+        nta.interface.success = LocationId(1);
+        nta.interface.failure = LocationId(1);
+        nta
+    }
+
+    fn deadlocks(nta: Nta) -> bool {
+        let net = Network::new(nta).unwrap();
+        let mut found = false;
+        let init = net.initial().unwrap();
+        found |= net.has_deadlock(&init.discrete, &init.active, &init.zone).unwrap();
+        explore(
+            &net,
+            &Options::default(),
+            |_| Ok(Control::Continue),
+            |_, _, s| {
+                found |= net.has_deadlock(&s.state.discrete, &s.state.active, &s.exact).unwrap();
+                Ok(Control::Continue)
+            },
+        )
+        .unwrap();
+        found
+    }
+
+    #[test]
+    fn deadlocks_are_found_exactly() {
+        // x <= 2 in l0 and x >= 1 to leave: never stuck if l1 can move on.
+        assert!(!deadlocks(two_locations(2, false)));
+        // l1 is a dead end: stuck there.
+        assert!(deadlocks(two_locations(2, true)));
+        // x <= 0 in l0: the guard x >= 1 never holds, a time-lock.
+        assert!(deadlocks(two_locations(0, false)));
+    }
+}

@@ -405,7 +405,11 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         None if complete && ask_deadlock && !exploration.stopped => Deadlock::Free,
         None => Deadlock::Unknown,
     };
-    let reason = exploration.limit.as_ref().map(|l| match l {
+    let open = succeed.answer == Verdict::Unknown
+        || fail.answer == Verdict::Unknown
+        || flags.iter().any(|f| f.contains(&None))
+        || (ask_deadlock && deadlock == Deadlock::Unknown);
+    let reason = exploration.limit.as_ref().filter(|_| open).map(|l| match l {
         Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
         Limit::Time(s) => format!("the time limit of {s} s was reached"),
     });

@@ -62,8 +62,8 @@ fn constrain_scaled(
 }
 
 fn invariants_scaled(zone: &mut Dbm, net: &Network, d: &[i64], active: &[u32], scale: i64) -> Result<bool, Error> {
-    for p in 0..net.len() {
-        let inv = &net.processes[p].locations[d[p] as usize].invariant;
+    for (process, &loc) in net.processes.iter().zip(d) {
+        let inv = &process.locations[loc as usize].invariant;
         if !constrain_scaled(zone, net, active, inv, scale)? {
             return Ok(false);
         }
