@@ -46,6 +46,20 @@ pub(crate) struct Exploration {
 }
 
 impl Exploration {
+    /// The memory the stored states take, in bytes.
+    pub fn bytes(&self) -> usize {
+        self.stored
+            .iter()
+            .map(|s| {
+                std::mem::size_of::<Stored>()
+                    + std::mem::size_of_val(s.state.zone.as_slice())
+                    + std::mem::size_of_val(&s.state.discrete[..])
+                    + std::mem::size_of_val(&s.state.active[..])
+                    + s.parent.as_ref().map_or(0, |(_, p)| std::mem::size_of_val(&p[..]))
+            })
+            .sum()
+    }
+
     /// The transitions from the initial state to stored state `i`.
     pub fn path(&self, mut i: usize) -> Vec<Vec<Part>> {
         let mut out = Vec::new();

@@ -212,6 +212,7 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str)
         explored: Explored {
             states: usize::try_from(out.steps).unwrap_or(usize::MAX),
             seconds: start.elapsed().as_secs_f64(),
+            bytes: 0,
         },
         reason,
         deadlock: Deadlock::Unknown,
@@ -237,15 +238,14 @@ struct Goals {
     fail: Option<Goal>,
     fail_finish: Option<Goal>,
     nodes: Vec<[bool; 3]>,
+    /// How many entries of `nodes` are still false.
+    open_nodes: usize,
     deadlock: Option<Option<Goal>>,
 }
 
 impl Goals {
     fn all_found(&self, deadlock: bool) -> bool {
-        self.succeed.is_some()
-            && self.fail.is_some()
-            && self.nodes.iter().all(|f| f.iter().all(|&b| b))
-            && (!deadlock || self.deadlock.is_some())
+        self.succeed.is_some() && self.fail.is_some() && self.open_nodes == 0 && (!deadlock || self.deadlock.is_some())
     }
 }
 
@@ -294,7 +294,7 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
     let (root, success, failure) =
         (nta.interface.root.index(), nta.interface.success.0 as i64, nta.interface.failure.0 as i64);
     let net = Network::new(nta)?;
-    let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], ..Goals::default() };
+    let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], open_nodes: 3 * tree.len(), ..Goals::default() };
     let ask_deadlock = options.deadlock;
     let exploration = {
         let goals = &mut goals;
@@ -306,11 +306,14 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         explore(net, options, initial, |i, source, succ| {
             for &(p, e) in &succ.parts {
                 for ev in events.get(p as usize).and_then(|t| t.get(e as usize)).map_or(&[][..], |v| &v[..]) {
-                    match *ev {
-                        EdgeEvent::Start(n) => goals.nodes[n.index()][0] = true,
-                        EdgeEvent::Decide(n, Ternary::Success) => goals.nodes[n.index()][1] = true,
-                        EdgeEvent::Decide(n, Ternary::Failure) => goals.nodes[n.index()][2] = true,
-                        _ => {}
+                    let (n, k) = match *ev {
+                        EdgeEvent::Start(n) => (n, 0),
+                        EdgeEvent::Decide(n, Ternary::Success) => (n, 1),
+                        EdgeEvent::Decide(n, Ternary::Failure) => (n, 2),
+                        _ => continue,
+                    };
+                    if !std::mem::replace(&mut goals.nodes[n.index()][k], true) {
+                        goals.open_nodes -= 1;
                     }
                 }
             }
@@ -418,7 +421,11 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         succeed,
         fail,
         nodes: node_answers(tree, &flags),
-        explored: Explored { states: exploration.stored.len(), seconds: exploration.seconds },
+        explored: Explored {
+            states: exploration.stored.len(),
+            seconds: exploration.seconds,
+            bytes: exploration.bytes(),
+        },
         reason,
         deadlock,
         exhaustive: true,

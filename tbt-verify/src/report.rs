@@ -136,6 +136,10 @@ pub struct Explored {
     pub states: usize,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// The memory the stored states take (zones, discrete parts, parent
+    /// links), in bytes; not part of the JSON contract.
+    #[serde(skip)]
+    pub bytes: usize,
 }
 
 /// Whether the network can get stuck (no transition now or after any delay)
