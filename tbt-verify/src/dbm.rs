@@ -15,17 +15,21 @@
 //!
 //! # Why not a crate
 //!
-//! `clock-zones` (0.4.1, the only maintained DBM crate on crates.io; there is no
-//! `clock-dbm`) was considered. It is correct on the operations it has, but it
-//! lacks what a checker needs: there is no way to write a bound (so no
-//! extrapolation can be implemented on top of it), no subtraction (needed for
-//! the exact deadlock test), no scaling (needed for exact rational witnesses),
-//! its additions `expect` on overflow (an abort on user input, which the house
-//! rules forbid), its constrain does not report emptiness, and its bounds are a
-//! generic enum of constant and strictness rather than one integer compared
-//! and added branch-free. The operations below are the textbook ones (Bengtsson
-//! and Yi, "Timed Automata: Semantics, Algorithms and Tools", 2004), each a few
-//! lines, and tested against a brute-force valuation check.
+//! `clock-zones` (0.4.1, the only DBM crate on crates.io; there is no
+//! `clock-dbm`) was considered. Its integer zones use the same encoding of
+//! bounds and are correct on the operations they have, but they lack what a
+//! checker needs: there is no way to write a bound (so no extrapolation can be
+//! implemented on top of them), no subtraction (needed for the exact deadlock
+//! test), no scaling (needed for exact rational witnesses), no projection onto
+//! a subset of clocks (needed for the active-clock reduction), and additions
+//! `expect` on overflow (an abort on user input, which the house rules
+//! forbid). Its constraint closes through both ends of the tightened entry
+//! (two `O(n²)` passes where one suffices) and does not report emptiness, and
+//! its intersection re-closes in `O(n³)`. `benches/dbm.rs` measures one
+//! exploration step (delay, guards, a reset, an inclusion test) with both.
+//! The operations below are the textbook ones (Bengtsson and Yi, "Timed
+//! Automata: Semantics, Algorithms and Tools", 2004), each a few lines, and
+//! tested against a brute-force check on valuations.
 
 /// One bound `(c, ≺)` encoded as an integer: `2c + 1` for `<=`, `2c` for `<`.
 pub type Raw = i64;

@@ -326,8 +326,16 @@ impl Network {
     }
 
     /// The initial state: every process in its initial location, every
-    /// variable at its initial value, every clock 0, then delayed.
+    /// variable at its initial value, every clock 0, then delayed and
+    /// extrapolated.
     pub fn initial(&self) -> Result<State, Error> {
+        let mut state = self.initial_exact()?;
+        self.extrapolate(&mut state);
+        Ok(state)
+    }
+
+    /// [`Network::initial`] without the extrapolation.
+    pub fn initial_exact(&self) -> Result<State, Error> {
         let mut d: Vec<i64> = self.nta.templates.iter().map(|t| i64::from(t.initial.0)).collect();
         d.extend(self.nta.vars.iter().map(|v| match v.kind {
             VarKind::Int { init, .. } => init,
@@ -343,9 +351,7 @@ impl Network {
             zone.up();
             self.invariants(&d, &active, &mut zone)?;
         }
-        let mut state = State { discrete: d, active, zone };
-        self.extrapolate(&mut state);
-        Ok(state)
+        Ok(State { discrete: d, active, zone })
     }
 
     /// Extrapolates the zone of `state` with its clocks' LU bounds.

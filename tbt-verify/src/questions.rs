@@ -296,11 +296,16 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
     let net = Network::new(nta)?;
     let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], open_nodes: 3 * tree.len(), ..Goals::default() };
     let ask_deadlock = options.deadlock;
+    let goals_initial_deadlock = std::cell::Cell::new(false);
     let exploration = {
         let goals = &mut goals;
         let net = &net;
         let initial = |s: &crate::network::State| -> Result<Control, Error> {
-            let _ = s;
+            // The initial state: stuck only in a broken network.
+            let exact = net.initial_exact()?;
+            if ask_deadlock && net.has_deadlock(&s.discrete, &exact.active, &exact.zone)? {
+                goals_initial_deadlock.set(true);
+            }
             Ok(Control::Continue)
         };
         explore(net, options, initial, |i, source, succ| {
@@ -399,6 +404,7 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         })
         .collect();
     let deadlock = match &goals.deadlock {
+        _ if goals_initial_deadlock.get() => Deadlock::Found(vec![]),
         Some(Some(goal)) => {
             let mut path = exploration.path(goal.0);
             path.push(goal.1.clone());

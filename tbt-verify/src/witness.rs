@@ -44,7 +44,6 @@ struct Step {
 
 fn constrain_scaled(
     zone: &mut Dbm,
-    net: &Network,
     active: &[u32],
     cs: &[tbt_core::automata::ClockConstraint],
     scale: i64,
@@ -57,14 +56,13 @@ fn constrain_scaled(
             }
         }
     }
-    let _ = net;
     Ok(true)
 }
 
 fn invariants_scaled(zone: &mut Dbm, net: &Network, d: &[i64], active: &[u32], scale: i64) -> Result<bool, Error> {
     for (process, &loc) in net.processes.iter().zip(d) {
         let inv = &process.locations[loc as usize].invariant;
-        if !constrain_scaled(zone, net, active, inv, scale)? {
+        if !constrain_scaled(zone, active, inv, scale)? {
             return Ok(false);
         }
     }
@@ -140,7 +138,7 @@ pub(crate) fn concretize(net: &Network, path: &[Vec<Part>]) -> Result<TimedRun, 
             invariants_scaled(&mut z, net, &last.discrete, &last.active, 1)?;
         }
         for &part in parts {
-            if !constrain_scaled(&mut z, net, &last.active, &net.edge(&last.discrete, part).clocks, 1)? {
+            if !constrain_scaled(&mut z, &last.active, &net.edge(&last.discrete, part).clocks, 1)? {
                 return Err(internal("a guard of the path cannot hold"));
             }
         }
@@ -171,7 +169,7 @@ pub(crate) fn concretize(net: &Network, path: &[Vec<Part>]) -> Result<TimedRun, 
         let mut u = Dbm::universe(dim);
         let mut ok = true;
         for &part in &path[i] {
-            ok = ok && constrain_scaled(&mut u, net, &step.active, &net.edge(&step.discrete, part).clocks, scale)?;
+            ok = ok && constrain_scaled(&mut u, &step.active, &net.edge(&step.discrete, part).clocks, scale)?;
         }
         ok = ok && invariants_scaled(&mut u, net, &step.discrete, &step.active, scale)?;
         let (_, reset) = net.apply(&step.discrete, &path[i])?;

@@ -217,3 +217,24 @@ fn breadth_first_witnesses_are_no_longer_than_depth_first_ones() {
     assert!(len(&bfs.fail) <= len(&dfs.fail));
     assert_eq!(len(&bfs.succeed), 1, "all three goals at once");
 }
+
+#[test]
+fn tight_timings_are_exact() {
+    // Two hand-overs each at least one unit after the previous start, all
+    // within a timeout: possible exactly when the timeout is at least 2.
+    let tight = |b: f64| {
+        Tree::new(Node::timeout(b, Node::sequence([Node::action(ev(1.0, 2.0, "p")), Node::action(ev(1.0, 2.0, "q"))])))
+            .unwrap()
+    };
+    let r = check(&tight(2.0), &full()).unwrap();
+    confirm_report(&tight(2.0), &r);
+    assert_eq!(r.succeed.answer, Verdict::Yes);
+    let times: Vec<f64> = r.succeed.witness.as_ref().unwrap().trace.iter().map(|o| o.t).collect();
+    assert_eq!(times, [0.0, 1.0, 2.0]);
+    for b in [1.5, 1.75, 1.9375] {
+        let r = check(&tight(b), &full()).unwrap();
+        confirm_report(&tight(b), &r);
+        assert_eq!(r.succeed.answer, Verdict::No, "timeout {b}");
+        assert_eq!(r.nodes[0].can_succeed, Some(false), "timeout {b}");
+    }
+}
