@@ -221,37 +221,35 @@ impl Network {
                 });
             }
             // Active clocks: least fixpoint of "read here, or not reset on an
-            // edge to a location where it is active".
+            // edge to a location where it is active", by a backward worklist
+            // per clock over the edges that do not reset it.
             let local: Vec<usize> = (0..nclocks).filter(|&c| users[c] == [t]).collect();
             let mut active = vec![vec![false; local.len()]; locations.len()];
-            let reads = |l: &Location, c: usize| {
-                l.invariant.iter().any(|x| x.clock.index() == c)
-                    || l.edges.iter().any(|e| e.clocks.iter().any(|x| x.clock.index() == c))
-            };
+            // Incoming edges of every location: (source, edge index in source).
+            let mut incoming: Vec<Vec<(usize, usize)>> = vec![Vec::new(); locations.len()];
             for (li, l) in locations.iter().enumerate() {
-                for (k, &c) in local.iter().enumerate() {
-                    active[li][k] = reads(l, c);
+                for (ei, e) in l.edges.iter().enumerate() {
+                    incoming[e.target as usize].push((li, ei));
                 }
             }
-            loop {
-                let mut changed = false;
-                for li in 0..locations.len() {
-                    for (k, &c) in local.iter().enumerate() {
-                        if active[li][k] {
-                            continue;
-                        }
-                        let live = locations[li].edges.iter().any(|e| {
-                            !e.updates.contains(&Update::ResetClock(tbt_core::automata::ClockId(c as u32)))
-                                && active[e.target as usize][k]
-                        });
-                        if live {
-                            active[li][k] = true;
-                            changed = true;
-                        }
+            for (k, &c) in local.iter().enumerate() {
+                let clock = tbt_core::automata::ClockId(c as u32);
+                let mut work: Vec<usize> = Vec::new();
+                for (li, l) in locations.iter().enumerate() {
+                    let reads = l.invariant.iter().any(|x| x.clock == clock)
+                        || l.edges.iter().any(|e| e.clocks.iter().any(|x| x.clock == clock));
+                    if reads {
+                        active[li][k] = true;
+                        work.push(li);
                     }
                 }
-                if !changed {
-                    break;
+                while let Some(li) = work.pop() {
+                    for &(src, ei) in &incoming[li] {
+                        if !active[src][k] && !locations[src].edges[ei].updates.contains(&Update::ResetClock(clock)) {
+                            active[src][k] = true;
+                            work.push(src);
+                        }
+                    }
                 }
             }
             for (li, l) in locations.iter_mut().enumerate() {
@@ -572,10 +570,42 @@ impl Network {
     }
 }
 
+/// A multiplicative hash (as rustc's `FxHasher`) for discrete states, which
+/// are short vectors of small integers: much cheaper than SipHash, and the
+/// keys are not chosen by an adversary.
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FastHasher(u64);
+
+impl std::hash::Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_i64(&mut self, n: i64) {
+        self.write_u64(n as u64);
+    }
+
+    fn write_usize(&mut self, n: usize) {
+        self.write_u64(n as u64);
+    }
+}
+
 /// The stored states of every discrete state (the passed list).
 #[derive(Default)]
 pub(crate) struct Passed {
-    map: HashMap<Discrete, Vec<usize>>,
+    map: HashMap<Discrete, Vec<usize>, std::hash::BuildHasherDefault<FastHasher>>,
 }
 
 impl Passed {
