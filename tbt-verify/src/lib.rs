@@ -141,7 +141,9 @@ pub struct Options {
     pub time_limit: Option<Duration>,
     /// Breadth-first (default) or depth-first.
     pub order: Order,
-    /// Also check deadlock freedom (which needs the whole zone graph).
+    /// Also check deadlock freedom (which needs the whole zone graph and an
+    /// exact test on every successor; off by default, as the JSON of `tbt
+    /// check` does not carry it).
     pub deadlock: bool,
     /// Called with the number of states explored so far.
     pub progress: Option<ProgressHook>,

@@ -69,7 +69,8 @@ pub struct SearchOutcome {
     pub fail: Option<Found>,
     /// Per node (pre-order): seen started, seen succeeding, seen failing.
     pub nodes: Vec<[bool; 3]>,
-    /// `true` if every trace of the family was run (no step limit hit).
+    /// `true` if every trace of the family was run (no step limit hit, at
+    /// most 20 propositions).
     pub complete: bool,
     /// Monitor steps taken.
     pub steps: u64,
@@ -224,5 +225,7 @@ pub fn search(tree: &Tree, unit: f64, bounds: &SearchBounds) -> SearchOutcome {
     if bounds.max_observations > 0 {
         walk.walk(&monitor);
     }
+    // Past 20 propositions only the valuations of the first 20 are tried.
+    walk.out.complete &= props <= 20;
     walk.out
 }
