@@ -12,8 +12,8 @@
 //! which, after a delay, the transition's guard holds and its resets lead to
 //! the point already chosen. Every point is chosen with `τ` first, as small
 //! as possible, then every other clock as small as possible: a bound `x >= c`
-//! gives `c`; a strict `x > c` gives `c + 1` time unit when that fits, else the
-//! middle of the interval. Points are integers in a unit `1/S` of the time
+//! gives `c`; a strict `x > c` gives `c` plus one time unit of the spec when
+//! that fits, else the middle of the interval. Points are integers in a unit `1/S` of the time
 //! unit, `S` a power of two that doubles whenever an interval is too narrow,
 //! so times are exact rationals and, with a power-of-two time unit, exact
 //! doubles.
@@ -72,7 +72,7 @@ fn invariants_scaled(zone: &mut Dbm, net: &Network, d: &[i64], active: &[u32], s
 /// Picks a point of `zone` (scaled by `*scale`): `τ` (the last clock) first,
 /// then every other clock in order, each as small as fits. May double
 /// `*scale` (and `zone`); `rescale` is told the factor.
-fn pick(zone: &mut Dbm, scale: &mut i64, mut rescale: impl FnMut(i64)) -> Result<Vec<i64>, Error> {
+fn pick(zone: &mut Dbm, scale: &mut i64, unit: f64, mut rescale: impl FnMut(i64)) -> Result<Vec<i64>, Error> {
     let dim = zone.dim();
     let order: Vec<usize> = std::iter::once(dim - 1).chain(1..dim - 1).collect();
     let mut point = vec![0i64; dim];
@@ -86,8 +86,12 @@ fn pick(zone: &mut Dbm, scale: &mut i64, mut rescale: impl FnMut(i64)) -> Result
             } else {
                 let fits =
                     |v: i64| high == INF || v < dbm::constant(high) || (v == dbm::constant(high) && dbm::is_weak(high));
-                if fits(lo + *scale) {
-                    Some(lo + *scale)
+                // One time unit of the spec, in the current scale (an integer
+                // once the scale is at least the time unit, both powers of two).
+                let whole = *scale as f64 / unit;
+                let step = if whole >= 1.0 && whole.fract() == 0.0 && whole < 1e15 { whole as i64 } else { *scale };
+                if fits(lo + step) {
+                    Some(lo + step)
                 } else if high != INF && dbm::constant(high) - lo >= 2 {
                     Some(lo + (dbm::constant(high) - lo) / 2)
                 } else if fits(dbm::constant(high)) && dbm::constant(high) > lo {
@@ -120,6 +124,7 @@ fn pick(zone: &mut Dbm, scale: &mut i64, mut rescale: impl FnMut(i64)) -> Result
 
 /// The concrete run of `path` from the initial state of `net`.
 pub(crate) fn concretize(net: &Network, path: &[Vec<Part>]) -> Result<TimedRun, Error> {
+    let unit = net.nta.time_unit;
     let internal = |what: &str| Error::Internal(format!("witness: {what}"));
     // Forward, exactly.
     let init = net.initial()?;
@@ -153,11 +158,14 @@ pub(crate) fn concretize(net: &Network, path: &[Vec<Part>]) -> Result<TimedRun, 
         steps.push(Step { discrete: d, active, arrival: next });
     }
     // Backward.
-    let mut scale = 1i64;
+    // A time unit of ticks larger than 1 (bounds such as 30 have ticks of 2)
+    // starts finer, so that whole time units of the spec are points.
+    let mut scale = if unit > 1.0 && unit <= 1_048_576.0 && unit.fract() == 0.0 { unit as i64 } else { 1i64 };
     let n = path.len();
     let mut times = vec![0i64; n];
     let mut z = steps[n].arrival.clone();
-    let mut later = pick(&mut z, &mut scale, |_| {})?;
+    z.scale(scale);
+    let mut later = pick(&mut z, &mut scale, unit, |_| {})?;
     for i in (0..n).rev() {
         let step = &steps[i];
         let next = &steps[i + 1];
@@ -195,7 +203,7 @@ pub(crate) fn concretize(net: &Network, path: &[Vec<Part>]) -> Result<TimedRun, 
             return Err(internal("no valuation reaches a transition of the path"));
         }
         let mut factor = 1;
-        later = pick(&mut a, &mut scale, |f| factor *= f)?;
+        later = pick(&mut a, &mut scale, unit, |f| factor *= f)?;
         if factor > 1 {
             for t in &mut times[i..] {
                 *t *= factor;

@@ -238,3 +238,20 @@ fn tight_timings_are_exact() {
         assert_eq!(r.nodes[0].can_succeed, Some(false), "timeout {b}");
     }
 }
+
+#[test]
+fn witness_time_stamps_are_whole_time_units_when_they_can_be() {
+    // Bounds of 30 have ticks of 2; the failure still comes one time unit
+    // after the window, at 31, not one tick after it.
+    let tree = Tree::new(Node::action(ev(0.0, 30.0, "a"))).unwrap();
+    let r = check(&tree, &Options::default()).unwrap();
+    confirm_report(&tree, &r);
+    let w = r.fail.witness.as_ref().unwrap();
+    assert_eq!(w.time_unit, 2.0);
+    let times: Vec<f64> = w.trace.iter().map(|o| o.t).collect();
+    assert!(times == [0.0, 30.0] || times == [0.0, 31.0], "{times:?}");
+    assert!(
+        w.exact_times.iter().all(|&(n, d)| n as f64 / d as f64 * w.time_unit
+            == times[w.exact_times.iter().position(|x| *x == (n, d)).unwrap()])
+    );
+}
