@@ -120,12 +120,30 @@ pub(crate) fn replay(
         let now = m.statuses();
         changes(&prev, &now, trace.len().saturating_sub(1), true, &mut timeline);
     }
-    // Within one observation: starts top-down, then decisions bottom-up
-    // (a child decides before its parent), then halts.
-    let rank = |e: &Event| match e.change {
-        Change::Started => (e.position, e.during_finish, 0, i64::from(e.node.0)),
-        Change::Decided(_) => (e.position, e.during_finish, 1, -i64::from(e.node.0)),
-        Change::Halted => (e.position, e.during_finish, 2, i64::from(e.node.0)),
+    // Within one observation, the order of the cascade: a depth-first walk of
+    // the tree, a node's start when it is entered, its decision (or halt) when
+    // it is left, so a child's decision comes before the hand-over to its next
+    // sibling and before its parent's decision.
+    let mut enter = vec![0usize; tree.len()];
+    let mut leave = vec![0usize; tree.len()];
+    let mut clock = 0;
+    let mut stack = vec![(NodeId::ROOT, false)];
+    while let Some((id, done)) = stack.pop() {
+        clock += 1;
+        if done {
+            leave[id.index()] = clock;
+            continue;
+        }
+        enter[id.index()] = clock;
+        stack.push((id, true));
+        stack.extend(tree.node(id).children().iter().rev().map(|&c| (c, false)));
+    }
+    let rank = |e: &Event| {
+        let at = match e.change {
+            Change::Started => enter[e.node.index()],
+            Change::Decided(_) | Change::Halted => leave[e.node.index()],
+        };
+        (e.position, e.during_finish, at)
     };
     timeline.sort_by_key(rank);
     Ok((m.verdict(), timeline))
