@@ -17,7 +17,26 @@ pub fn confirm(tree: &Tree, answer: &Answer, value: Ternary) {
         assert!(answer.witness.is_none() && answer.at.is_none(), "a witness without a yes");
         return;
     }
-    let json = serde_json::to_string(answer.witness.as_ref().expect("a yes has a witness")).unwrap();
+    let witness = answer.witness.as_ref().expect("a yes has a witness");
+    // The timeline follows the cascade: a node starts before it decides, and
+    // decides before its parent does.
+    let line = &witness.timeline;
+    for (i, e) in line.iter().enumerate() {
+        if let tbt_verify::Change::Decided(_) = e.change {
+            let started_here = line.iter().position(|x| x.node == e.node && x.change == tbt_verify::Change::Started);
+            if let Some(s) = started_here.filter(|&s| line[s].position == e.position) {
+                assert!(s < i, "{:?} decides before it starts", e.node);
+            }
+            if let Some(parent) = tree.node(e.node).parent()
+                && let Some(j) = line.iter().position(|x| {
+                    x.node == parent && matches!(x.change, tbt_verify::Change::Decided(_)) && x.position == e.position
+                })
+            {
+                assert!(i < j, "{:?} decides after its parent", e.node);
+            }
+        }
+    }
+    let json = serde_json::to_string(witness).unwrap();
     let trace = parse_trace(&json).expect("the witness is an INTERCHANGE trace");
     let run = replay_monitor(tree, &trace).expect("the monitor accepts the witness");
     let at = answer.at.expect("a yes says where");
