@@ -4,7 +4,8 @@
 #![allow(dead_code)]
 
 use proptest::prelude::*;
-use tbt_core::interchange::{parse_trace, replay_monitor};
+use tbt_core::interchange::parse_trace;
+use tbt_core::replay::{Engine, replay};
 use tbt_core::{Formula, Node, Ternary, Tree};
 use tbt_verify::{Answer, Report, Verdict};
 
@@ -38,16 +39,16 @@ pub fn confirm(tree: &Tree, answer: &Answer, value: Ternary) {
     }
     let json = serde_json::to_string(witness).unwrap();
     let trace = parse_trace(&json).expect("the witness is an INTERCHANGE trace");
-    let run = replay_monitor(tree, &trace).expect("the monitor accepts the witness");
+    let run = replay(Engine::Monitor, tree, &trace).expect("the monitor accepts the witness");
     let at = answer.at.expect("a yes says where");
     assert_eq!(at, trace.len() - 1, "the witness ends where the root decides");
     if answer.during_finish {
         assert_eq!(run.last.verdict.value, Ternary::Running, "decided before finish() on {json}");
         assert_eq!((run.finish.verdict.value, run.finish.verdict.at), (value, Some(at)), "{json}");
     } else {
-        assert_eq!((run.verdicts[at], run.decided_at[at]), (value, Some(at)), "{json}");
+        assert_eq!((run.verdicts[at].value, run.verdicts[at].at), (value, Some(at)), "{json}");
         if at > 0 {
-            assert_eq!(run.verdicts[at - 1], Ternary::Running, "decided earlier on {json}");
+            assert_eq!(run.verdicts[at - 1].value, Ternary::Running, "decided earlier on {json}");
         }
     }
 }
