@@ -3,11 +3,12 @@
 //! with the state counts of both printed side by side.
 //!
 //! `tck-reach` comes from `$TBT_TCK_REACH` or the `PATH`; without it the test
-//! says so and passes, unless `TBT_REQUIRE_TOOLS=1`, when it fails.
+//! is skipped with a record (`tbt_testkit`), or fails under
+//! `TBT_REQUIRE_TOOLS=1`.
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use proptest::strategy::{Strategy, ValueTree};
@@ -15,13 +16,6 @@ use proptest::test_runner::TestRunner;
 use tbt_core::Tree;
 use tbt_uppaal::{Environment, network_with, tchecker};
 use tbt_verify::{Options, Verdict, check};
-
-fn tool(var: &str, name: &str) -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os(var) {
-        return Some(PathBuf::from(p));
-    }
-    std::env::split_paths(&std::env::var_os("PATH")?).map(|d| d.join(name)).find(|p| p.is_file())
-}
 
 /// `tck-reach`'s verdict and its numbers of visited and stored states.
 fn reach(prog: &Path, file: &Path, label: &str) -> (bool, String) {
@@ -61,10 +55,8 @@ fn trees() -> Vec<(String, Tree)> {
 
 #[test]
 fn answers_equal_tck_reach() {
-    let Some(prog) = tool("TBT_TCK_REACH", "tck-reach") else {
-        let msg = "skipping: no tck-reach (set TBT_TCK_REACH or put it on the PATH)";
-        assert!(std::env::var("TBT_REQUIRE_TOOLS").as_deref() != Ok("1"), "{msg}, and TBT_REQUIRE_TOOLS=1");
-        eprintln!("{msg}");
+    let Some(prog) = tbt_testkit::external_tool("TBT_TCK_REACH", "tck-reach", "tbt-verify answers_equal_tck_reach")
+    else {
         return;
     };
     let dir = std::env::temp_dir().join(format!("tbt-verify-tck-{}", std::process::id()));
