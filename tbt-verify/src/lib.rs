@@ -83,6 +83,7 @@ use tbt_core::automata::AutomataError;
 
 /// Why a check could not run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The tree has no network (a time bound too large for the automata, …).
     #[error(transparent)]
@@ -91,6 +92,9 @@ pub enum Error {
     /// with a clock guard, a constant out of range, …).
     #[error("the network cannot be checked: {0}")]
     Model(String),
+    /// The network is not well formed ([`tbt_core::automata::Nta::validate`]).
+    #[error("the network is not well formed: {0}")]
+    Invalid(#[from] tbt_core::automata::ValidationError),
     /// An integer update leaves its declared range.
     #[error("in `{template}`, an update takes `{var}` out of its range [{min}, {max}]")]
     Range {

@@ -132,7 +132,7 @@ pub(crate) fn raw_constraints(x: usize, op: CmpOp, n: i64) -> Vec<(usize, usize,
 impl Network {
     /// Compiles `nta` (every process, the environment included, is run).
     pub fn new(nta: Nta) -> Result<Network, Error> {
-        nta.validate().map_err(Error::Model)?;
+        nta.validate()?;
         let nclocks = nta.clocks.len();
         let mut lower = vec![0i64; nclocks];
         let mut upper = vec![0i64; nclocks];
