@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 
-/// Temporal Behavior Trees: monitor, replay and export specs.
+/// Temporal Behavior Trees: monitor, replay, export and check specs.
 #[derive(Parser)]
 #[command(name = "tbt", version, about)]
 struct Cli {
@@ -22,6 +22,9 @@ enum Command {
     Monitor(cli::monitor::Args),
     /// Export a `.tbt` spec as UPPAAL XML, TChecker or Graphviz DOT.
     Export(cli::export::Args),
+    /// Check a `.tbt` spec alone: can it succeed, can it fail, which nodes are dead (with witnesses).
+    #[command(long_about = cli::check::LONG_ABOUT)]
+    Check(cli::check::Args),
 }
 
 fn main() -> ExitCode {
@@ -29,5 +32,6 @@ fn main() -> ExitCode {
         Command::Replay(a) => cli::replay::run(a),
         Command::Monitor(a) => cli::monitor::run(a),
         Command::Export(a) => cli::export::run(a),
+        Command::Check(a) => cli::check::run(a),
     }
 }

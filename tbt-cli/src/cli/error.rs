@@ -82,6 +82,15 @@ pub enum Error {
         /// Why.
         source: tbt_uppaal::ExportError,
     },
+    /// A spec the checker cannot check (a time bound too large for the
+    /// automata, an internal inconsistency).
+    #[error("{}: {source}", path.display())]
+    Check {
+        /// The spec's file.
+        path: PathBuf,
+        /// Why.
+        source: tbt_verify::Error,
+    },
     /// A tree the monitor cannot be built for.
     #[error("{}: {source}", path.display())]
     Build {

@@ -69,6 +69,12 @@ impl Progress {
         }
     }
 
+    /// Sets the count to `n` units of work done in all (for work that
+    /// reports its total, such as the states stored by a check).
+    pub fn set(&mut self, n: u64) {
+        self.inc(n.saturating_sub(self.count));
+    }
+
     fn show(&mut self) {
         let rate = self.rate;
         let style = ProgressStyle::with_template("{spinner} {human_pos} {msg} ({rate})")
@@ -123,6 +129,12 @@ mod tests {
         assert!(now.bar.is_some());
         assert_eq!(now.bar.as_ref().map(ProgressBar::position), Some(6));
         now.finish();
+
+        let mut total = Progress::with("states explored", "states/s", false, Duration::ZERO);
+        total.set(4096);
+        total.set(8192);
+        total.set(100);
+        assert_eq!(total.count, 8192, "a total never goes back");
 
         let mut hidden = Progress::hidden();
         hidden.inc(1);
