@@ -159,6 +159,37 @@ fn the_example_specs_can_succeed_and_fail_and_have_no_dead_node() {
 }
 
 #[test]
+fn a_timeline_follows_the_cascade() {
+    // Everything decides at the first observation where `p` holds: each
+    // node starts, then its children's events come left to right, then its
+    // decision.
+    let spec = SpecFile::new(
+        "cascade",
+        "spec Cascade {
+            prop p = x > 0;
+            m: sequence { a: eventually[0, 3] p; s: selector { c: condition p; } b: eventually[0, 3] p; }
+        }",
+    );
+    let (code, out, err) = tbt(&["check", spec.path()]);
+    assert_eq!(code, 0, "{err}");
+    let expected = [
+        "m (node 0) starts",
+        "a (node 1) starts",
+        "a (node 1) succeeds",
+        "s (node 2) starts",
+        "c (node 3) starts",
+        "c (node 3) succeeds",
+        "s (node 2) succeeds",
+        "b (node 4) starts",
+        "b (node 4) succeeds",
+        "m (node 0) succeeds",
+    ]
+    .map(|l| format!("        {l}\n"))
+    .concat();
+    assert!(out.contains(&format!("  witness (1 observations):\n    #0 t = 0: true: p\n{expected}can fail:")), "{out}");
+}
+
+#[test]
 fn the_mission_fails_only_after_its_first_window() {
     // The first action `eventually[0, 30] at_a` fails at the first
     // observation after t = 30 without `at_a`: the shortest failure has two

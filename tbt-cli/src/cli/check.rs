@@ -19,9 +19,8 @@
 //! the open answers "unknown" with a `reason`, it is not an error.
 //!
 //! A witness's timeline lists, at each observation (and in `finish()`),
-//! what happened to the nodes in the order the tree runs it: a node's start,
-//! then the events of its children left to right, then its decision or halt
-//! ([`execution_order`]; the checker gives them in tree order).
+//! what happened to the nodes in the order of the cascade: a node's start,
+//! then the events of its children left to right, then its decision or halt.
 //!
 //! While the zone graph is explored, a counter of the states stored and
 //! their rate shows on standard error ([`Progress`]: only on a terminal, and
@@ -34,8 +33,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use tbt_core::syntax::parse_text;
-use tbt_core::{NodeId, Tree};
-use tbt_verify::{Change, Event, Options, Report, check_named};
+use tbt_verify::{Options, check_named};
 
 use super::error::Error;
 use super::progress::Progress;
@@ -123,12 +121,11 @@ fn check(args: &Args) -> Result<(), Error> {
     if let Some(bar) = progress.lock().ok().and_then(|mut guard| guard.take()) {
         bar.finish();
     }
-    let mut report = result.map_err(|source| Error::Check { path: args.spec.clone(), source })?;
+    let report = result.map_err(|source| Error::Check { path: args.spec.clone(), source })?;
     let mut out = io::stdout().lock();
     if args.json {
         writeln!(out, "{}", report.to_json()).map_err(Error::output)?;
     } else {
-        execution_order(spec.tree(), &mut report);
         let props = spec.tree().props();
         writeln!(
             out,
@@ -141,68 +138,9 @@ fn check(args: &Args) -> Result<(), Error> {
     out.flush().map_err(Error::output)
 }
 
-/// Puts the events of every witness's timeline, at each observation and in
-/// `finish()`, in the order the tree runs them: a node's start, then its
-/// children's events left to right, then its decision or halt. An
-/// observation at which some node starts twice (a Retry or Repeat restarting
-/// it) keeps the checker's order.
-fn execution_order(tree: &Tree, report: &mut Report) {
-    // The rank of entering and of leaving each node in a depth-first walk.
-    let mut enter = vec![0; tree.len()];
-    let mut leave = vec![0; tree.len()];
-    let mut clock = 0;
-    walk(tree, NodeId::ROOT, &mut clock, &mut enter, &mut leave);
-    let rank = |e: &Event| match e.change {
-        Change::Started => enter[e.node.index()],
-        Change::Decided(_) | Change::Halted => leave[e.node.index()],
-    };
-    for answer in [&mut report.succeed, &mut report.fail] {
-        let Some(witness) = answer.witness.as_mut() else { continue };
-        for group in
-            witness.timeline.chunk_by_mut(|a, b| (a.position, a.during_finish) == (b.position, b.during_finish))
-        {
-            let mut ranks: Vec<usize> = group.iter().map(rank).collect();
-            ranks.sort_unstable();
-            if ranks.windows(2).all(|w| w[0] != w[1]) {
-                group.sort_by_key(rank);
-            }
-        }
-    }
-}
-
-fn walk(tree: &Tree, id: NodeId, clock: &mut usize, enter: &mut [usize], leave: &mut [usize]) {
-    enter[id.index()] = *clock;
-    *clock += 1;
-    for &child in tree.node(id).children() {
-        walk(tree, child, clock, enter, leave);
-    }
-    leave[id.index()] = *clock;
-    *clock += 1;
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn timelines_follow_the_execution() {
-        let spec = parse_text(
-            "spec M { prop p = x > 0; m: sequence { a: eventually[0, 3] p; s: selector { c: condition p; } b: eventually[0, 3] p; } }",
-        )
-        .unwrap();
-        let mut report = check_named("M", spec.tree(), &Options::default()).unwrap();
-        execution_order(spec.tree(), &mut report);
-        let witness = report.succeed.witness.as_ref().unwrap();
-        let first: Vec<String> = witness
-            .timeline
-            .iter()
-            .filter(|e| e.position == 0 && !e.during_finish)
-            .map(|e| format!("{}{}", e.node.0, if e.change == Change::Started { "+" } else { "." }))
-            .collect();
-        // Everything decides at the first observation where p holds.
-        assert_eq!(witness.trace.len(), 1);
-        assert_eq!(first, ["0+", "1+", "1.", "2+", "3+", "3.", "2.", "4+", "4.", "0."]);
-    }
 
     #[test]
     fn seconds_are_finite_and_not_negative() {
