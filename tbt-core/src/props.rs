@@ -38,13 +38,24 @@ impl Comparison {
 
     /// The robustness of `lhs OP rhs`: `rhs - lhs` for `<`, `<=` and
     /// `lhs - rhs` for `>=`, `>` (strict and non-strict alike, so `0` decides
-    /// nothing).
+    /// nothing). Where the difference is not a number (a side is NaN, or both
+    /// are the same infinity), the truth value decides: `±∞`
+    /// ([`boolean_robustness`]), so the sign still agrees with [`Comparison::holds`].
+    ///
+    /// ```
+    /// use tbt_core::Comparison;
+    /// assert_eq!(Comparison::Le.robustness(0.03, 0.05), 0.05 - 0.03);
+    /// assert_eq!(Comparison::Gt.robustness(3.0, 3.0), 0.0);
+    /// assert_eq!(Comparison::Ge.robustness(f64::INFINITY, f64::INFINITY), f64::INFINITY);
+    /// assert_eq!(Comparison::Lt.robustness(f64::NAN, 1.0), f64::NEG_INFINITY);
+    /// ```
     #[inline]
     pub fn robustness(self, lhs: f64, rhs: f64) -> f64 {
-        match self {
+        let d = match self {
             Comparison::Lt | Comparison::Le => rhs - lhs,
             Comparison::Ge | Comparison::Gt => lhs - rhs,
-        }
+        };
+        if d.is_nan() { boolean_robustness(self.holds(lhs, rhs)) } else { d }
     }
 }
 

@@ -49,6 +49,11 @@ pub enum DiagnosticKind {
     /// A `.tbt` prop's expression uses what expressions over signals do not
     /// have (an operator, a function, a literal, a path).
     PropExpression,
+    /// A `.tbt` prop's function given the wrong number of arguments, a
+    /// number where a point is expected or a point where a number is, a
+    /// point that does not have 2 or 3 coordinates, or points of different
+    /// dimensions.
+    PropShape,
     /// Something declared twice: a spec, a prop, a constant, a threshold, or
     /// two labels that name the same variant of the node enum.
     Duplicate,

@@ -58,7 +58,7 @@ use error::Error;
 pub use error::{Diagnostic, DiagnosticKind, Diagnostics, Location};
 #[cfg(test)]
 use macro_input::parse_rust;
-pub use signal::{CompiledSignal, SignalExpr, UnknownSignal};
+pub use signal::{CompileError, CompiledSignal, SignalExpr, UnknownSignal};
 #[cfg(test)]
 use valid::variant_name;
 use valid::{Errors, Scope};
@@ -132,14 +132,40 @@ impl TextSpec {
     /// The tree's propositions as functions of a row of signal values, the
     /// value of signal `columns[i]` in `row[i]`. Every signal must be a column;
     /// the errors point into the spec.
+    ///
+    /// A prop that is a comparison `<`, `<=`, `>=`, `>` carries its
+    /// robustness, the difference of its sides (SEMANTICS.md 6,
+    /// [`CompiledSignal::robustness`]); every other prop is Boolean (`±∞`).
+    ///
+    /// ```
+    /// use tbt_core::syntax::parse_text;
+    /// let spec = parse_text("spec S {
+    ///     prop near = dist((x, y), (0, 0)) <= 0.5;
+    ///     prop moving = moving;
+    ///     eventually[0, 5] near && moving;
+    /// }").unwrap();
+    /// let props = spec.bind(&["x".into(), "y".into(), "moving".into()]).unwrap();
+    /// assert_eq!(props.robustness("near", &[0.3, 0.4, 1.0]), Some(0.0));
+    /// assert_eq!(props.robustness("near", &[3.0, 4.0, 1.0]), Some(-4.5));
+    /// assert_eq!(props.robustness("moving", &[0.0, 0.0, 1.0]), Some(f64::INFINITY));
+    /// assert_eq!(props.has_robustness("moving"), Some(false));
+    /// ```
     pub fn bind(&self, columns: &[String]) -> Result<Props<[f64]>, Diagnostics> {
         let mut props = Props::new();
         let mut errors = Vec::new();
         for p in self.tree.props() {
             let Some(tp) = self.props.iter().find(|q| q.name == *p) else { continue };
             match tp.expr.compile(columns) {
+                Ok(c) if c.is_comparison() => {
+                    let truth = c.clone();
+                    props.insert_robustness(
+                        p.clone(),
+                        move |row: &[f64]| truth.holds(row),
+                        move |row: &[f64]| c.robustness(row),
+                    );
+                }
                 Ok(c) => props.insert(p.clone(), move |row: &[f64]| c.holds(row)),
-                Err(UnknownSignal(s)) => {
+                Err(CompileError::UnknownSignal(UnknownSignal(s))) => {
                     let location = tp.signals.iter().find(|(n, _)| *n == s).map(|(_, l)| l.clone());
                     errors.push(Diagnostic::new(
                         DiagnosticKind::UnknownSignal,
@@ -150,6 +176,8 @@ impl TextSpec {
                         location.unwrap_or_else(Location::start),
                     ));
                 }
+                // The parser refuses these at their tokens already.
+                Err(e) => errors.push(Diagnostic::new(DiagnosticKind::PropShape, e.to_string(), Location::start())),
             }
         }
         if errors.is_empty() { Ok(props) } else { Err(Diagnostics::from_vec(errors)) }

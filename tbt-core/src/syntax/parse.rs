@@ -187,7 +187,7 @@ impl Parser {
                 Mode::Rust => PropBody::Rust(Box::new(expr)),
                 Mode::Text => PropBody::Signal(SignalAst::from_expr(&expr).unwrap_or_else(|e| {
                     // Reported; the prop stays declared, so uses of it are not errors too.
-                    self.errors.push(Error::with(Kind::PropExpression, e));
+                    self.errors.push(e);
                     SignalAst { expr: super::signal::SignalExpr::Bool(false), names: Vec::new() }
                 })),
             };

@@ -6,7 +6,21 @@
 //! a comparison (`battery > 80`). The operators are Rust's, with Rust's
 //! precedence: unary `!` and `-`; `*`, `/`, `%`; `+`, `-`; the comparisons
 //! `==`, `!=`, `<`, `<=`, `>`, `>=`; `&&`; `||`; and the functions `abs(x)`,
-//! `min(x, y)`, `max(x, y)` (also written `x.abs()`, `x.min(y)`, `x.max(y)`).
+//! `sqrt(x)`, `min(x, y)`, `max(x, y)`, `hypot(x, y)` (also written as Rust
+//! methods: `x.abs()`, `x.sqrt()`, `x.min(y)`, `x.max(y)`, `x.hypot(y)`).
+//!
+//! **Points.** A tuple of two or three expressions, `(x, y)` or `(x, y, z)`,
+//! is a point; points are the arguments of `dist(p, q)` (the Euclidean
+//! distance of two points of the same dimension) and `norm(p)` (the length
+//! of a vector), and nothing else: `dist((ee_x, ee_y, ee_z), (cube_x, cube_y,
+//! cube_z)) <= 0.05`. A point where a number is expected, a number where a
+//! point is, a point of another dimension, or a function given the wrong
+//! number of arguments is an error at those tokens.
+//!
+//! **Robustness** (SEMANTICS.md 6). A prop that is a comparison `e1 >= e2`
+//! or `e1 > e2` has the robustness `e1 - e2`; `e1 <= e2` or `e1 < e2` has
+//! `e2 - e1` ([`CompiledSignal::robustness`]). Every other prop (a bare
+//! signal, `==`, `!=`, `&&`, …) is Boolean: `+∞` when it holds, `-∞` when not.
 
 use std::fmt;
 
@@ -14,6 +28,7 @@ use proc_macro2::Ident;
 
 use super::ast::SignalAst;
 use super::error::{DiagnosticKind, Diagnostics, Error};
+use crate::props::{Comparison, boolean_robustness};
 
 /// A unary operator of a signal expression.
 #[non_exhaustive]
@@ -95,6 +110,19 @@ impl BinaryOperator {
     fn is_comparison(self) -> bool {
         self.precedence() == 3
     }
+
+    /// The comparison whose robustness is the difference of its sides
+    /// (`<`, `<=`, `>=`, `>`); `None` for every other operator (`==` and `!=`
+    /// are Boolean).
+    pub fn comparison(self) -> Option<Comparison> {
+        match self {
+            BinaryOperator::Lt => Some(Comparison::Lt),
+            BinaryOperator::Le => Some(Comparison::Le),
+            BinaryOperator::Ge => Some(Comparison::Ge),
+            BinaryOperator::Gt => Some(Comparison::Gt),
+            _ => None,
+        }
+    }
 }
 
 /// A function of a signal expression.
@@ -103,37 +131,94 @@ impl BinaryOperator {
 pub enum Function {
     /// `abs(x)`.
     Abs,
+    /// `sqrt(x)` (not a number for `x < 0`).
+    Sqrt,
     /// `min(x, y)`.
     Min,
     /// `max(x, y)`.
     Max,
+    /// `hypot(x, y)`: `sqrt(x² + y²)`, without overflow or underflow on the way.
+    Hypot,
+    /// `dist(p, q)`: the Euclidean distance of two points of the same
+    /// dimension (2 or 3), `sqrt(Σ (p_i - q_i)²)`.
+    Dist,
+    /// `norm(p)`: the Euclidean length of a point (2 or 3 coordinates),
+    /// `sqrt(Σ p_i²)`.
+    Norm,
+}
+
+/// What a function takes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    /// Numbers.
+    Numbers,
+    /// Points.
+    Points,
 }
 
 impl Function {
-    fn name(self) -> &'static str {
+    /// Its name in the grammar.
+    pub fn name(self) -> &'static str {
         match self {
             Function::Abs => "abs",
+            Function::Sqrt => "sqrt",
             Function::Min => "min",
             Function::Max => "max",
+            Function::Hypot => "hypot",
+            Function::Dist => "dist",
+            Function::Norm => "norm",
         }
     }
 
-    fn arity(self) -> usize {
+    /// How many arguments it takes.
+    pub fn arity(self) -> usize {
         match self {
-            Function::Abs => 1,
-            Function::Min | Function::Max => 2,
+            Function::Abs | Function::Sqrt | Function::Norm => 1,
+            Function::Min | Function::Max | Function::Hypot | Function::Dist => 2,
         }
+    }
+
+    fn shape(self) -> Shape {
+        match self {
+            Function::Dist | Function::Norm => Shape::Points,
+            _ => Shape::Numbers,
+        }
+    }
+
+    /// How it is called, for error messages.
+    fn usage(self) -> &'static str {
+        match self {
+            Function::Abs => "`abs(x)`",
+            Function::Sqrt => "`sqrt(x)`",
+            Function::Min => "`min(x, y)`",
+            Function::Max => "`max(x, y)`",
+            Function::Hypot => "`hypot(x, y)`",
+            Function::Dist => "`dist(p, q)`, two points such as `(x, y, z)`",
+            Function::Norm => "`norm(p)`, a point such as `(x, y)`",
+        }
+    }
+
+    /// Whether it may also be written as a method (`x.abs()`), as in Rust.
+    fn is_method(self) -> bool {
+        self.shape() == Shape::Numbers
     }
 
     fn from_name(name: &str) -> Option<Function> {
         match name {
             "abs" => Some(Function::Abs),
+            "sqrt" => Some(Function::Sqrt),
             "min" => Some(Function::Min),
             "max" => Some(Function::Max),
+            "hypot" => Some(Function::Hypot),
+            "dist" => Some(Function::Dist),
+            "norm" => Some(Function::Norm),
             _ => None,
         }
     }
 }
+
+const FUNCTIONS: &str = "`abs`, `sqrt`, `min`, `max`, `hypot`, `dist` or `norm`";
+const METHODS: &str = "`abs`, `sqrt`, `min`, `max` or `hypot`";
 
 /// An expression over signals (the right side of a `prop` in a `.tbt` file).
 ///
@@ -162,6 +247,9 @@ pub enum SignalExpr {
     Binary(BinaryOperator, Box<SignalExpr>, Box<SignalExpr>),
     /// A function call.
     Call(Function, Vec<SignalExpr>),
+    /// A point `(x, y)` or `(x, y, z)`: only an argument of
+    /// [`Function::Dist`] and [`Function::Norm`].
+    Point(Vec<SignalExpr>),
 }
 
 /// A signal that a trace does not have.
@@ -170,43 +258,68 @@ pub enum SignalExpr {
 pub struct UnknownSignal(pub String);
 
 impl SignalAst {
-    /// Converts a parsed Rust expression, refusing what the grammar does not have.
-    pub(crate) fn from_expr(e: &syn::Expr) -> syn::Result<SignalAst> {
+    /// Converts a parsed Rust expression, refusing what the grammar does not
+    /// have, and functions given arguments of the wrong number or shape.
+    pub(crate) fn from_expr(e: &syn::Expr) -> Result<SignalAst, Error> {
         let mut names = Vec::new();
         let expr = convert(e, &mut names)?;
         Ok(SignalAst { expr, names })
     }
 }
 
-const ALLOWED: &str =
-    "expected signals, numbers, `true`/`false`, arithmetic, comparisons, `abs`, `min`, `max`, `!`, `&&`, `||`";
+const ALLOWED: &str = "expected signals, numbers, `true`/`false`, arithmetic, comparisons, `!`, `&&`, `||`, `abs`, `sqrt`, `min`, `max`, `hypot`, `dist`, `norm`";
 
-fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
+/// An error of `kind` over the tokens of `$tokens`.
+macro_rules! error_at {
+    ($kind:ident, $tokens:expr, $message:expr $(,)?) => {
+        Error::with(DiagnosticKind::$kind, syn::Error::new_spanned($tokens, $message))
+    };
+}
+
+/// Strips parentheses and invisible groups.
+fn unwrap(mut e: &syn::Expr) -> &syn::Expr {
+    loop {
+        match e {
+            syn::Expr::Paren(p) => e = &p.expr,
+            syn::Expr::Group(g) => e = &g.expr,
+            _ => return e,
+        }
+    }
+}
+
+/// A number-valued expression.
+fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> Result<SignalExpr, Error> {
     use syn::{BinOp as B, Expr, Lit, UnOp as Un};
     match e {
         Expr::Lit(l) => match &l.lit {
             Lit::Int(i) => number(i.base10_digits(), i.span()),
             Lit::Float(f) => number(f.base10_digits(), f.span()),
             Lit::Bool(b) => Ok(SignalExpr::Bool(b.value)),
-            other => Err(syn::Error::new(other.span(), format!("this literal is not allowed in a prop: {ALLOWED}"))),
+            other => Err(error_at!(PropExpression, other, format!("this literal is not allowed in a prop: {ALLOWED}"))),
         },
         Expr::Path(p) => match p.path.get_ident() {
             Some(id) if p.qself.is_none() => {
                 names.push(id.clone());
                 Ok(SignalExpr::Signal(id.to_string()))
             }
-            _ => Err(syn::Error::new_spanned(p, "expected a signal name (a single identifier)")),
+            _ => Err(error_at!(PropExpression, p, "expected a signal name (a single identifier)")),
         },
         Expr::Paren(p) => convert(&p.expr, names),
         Expr::Group(g) => convert(&g.expr, names),
+        Expr::Tuple(t) => Err(error_at!(
+            PropShape,
+            t,
+            "a point is only an argument of `dist(p, q)` or `norm(p)`: here a number is expected",
+        )),
         Expr::Unary(u) => {
             let op = match u.op {
                 Un::Not(_) => UnaryOperator::Not,
                 Un::Neg(_) => UnaryOperator::Neg,
                 _ => {
-                    return Err(syn::Error::new_spanned(
+                    return Err(error_at!(
+                        PropExpression,
                         u.op,
-                        format!("this operator is not allowed in a prop: {ALLOWED}"),
+                        format!("this operator is not allowed in a prop: {ALLOWED}")
                     ));
                 }
             };
@@ -228,9 +341,10 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
                 B::And(_) => BinaryOperator::And,
                 B::Or(_) => BinaryOperator::Or,
                 _ => {
-                    return Err(syn::Error::new_spanned(
+                    return Err(error_at!(
+                        PropExpression,
                         b.op,
-                        format!("this operator is not allowed in a prop: {ALLOWED}"),
+                        format!("this operator is not allowed in a prop: {ALLOWED}")
                     ));
                 }
             };
@@ -244,48 +358,94 @@ fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> syn::Result<SignalExpr> {
                 _ => None,
             };
             let Some(name) = name else {
-                return Err(syn::Error::new_spanned(&c.func, "expected a function name: `abs`, `min` or `max`"));
+                return Err(error_at!(PropExpression, &c.func, format!("expected a function name: {FUNCTIONS}")));
             };
             let Some(func) = Function::from_name(&name.to_string()) else {
-                return Err(syn::Error::new_spanned(
+                return Err(error_at!(
+                    PropExpression,
                     name,
-                    format!("unknown function `{name}` (expected `abs`, `min` or `max`)"),
+                    format!("unknown function `{name}` (expected {FUNCTIONS})")
                 ));
             };
             if c.args.len() != func.arity() {
-                return Err(syn::Error::new_spanned(
-                    c,
-                    format!("`{}` takes {} argument(s), found {}", func.name(), func.arity(), c.args.len()),
-                ));
+                return Err(error_at!(PropShape, c, arity_message(func, c.args.len())));
             }
-            let args = c.args.iter().map(|a| convert(a, names)).collect::<syn::Result<_>>()?;
-            Ok(SignalExpr::Call(func, args))
+            let args: Vec<&Expr> = c.args.iter().collect();
+            call(func, &args, names)
         }
         Expr::MethodCall(m) => {
-            let Some(func) = Function::from_name(&m.method.to_string()).filter(|_| m.turbofish.is_none()) else {
-                return Err(syn::Error::new_spanned(
+            let func = Function::from_name(&m.method.to_string()).filter(|_| m.turbofish.is_none());
+            let Some(func) = func.filter(|f| f.is_method()) else {
+                let hint = match func {
+                    Some(f) => format!("; write `{}(…)` as a function", f.name()),
+                    None => String::new(),
+                };
+                return Err(error_at!(
+                    PropExpression,
                     &m.method,
-                    format!("unknown method `{}` (expected `abs`, `min` or `max`)", m.method),
+                    format!("unknown method `{}` (expected {METHODS}{hint})", m.method)
                 ));
             };
             if m.args.len() + 1 != func.arity() {
-                return Err(syn::Error::new_spanned(
-                    m,
-                    format!("`{}` takes {} argument(s), found {}", func.name(), func.arity(), m.args.len() + 1),
-                ));
+                return Err(error_at!(PropShape, m, arity_message(func, m.args.len() + 1)));
             }
-            let mut args = vec![convert(&m.receiver, names)?];
-            for a in &m.args {
-                args.push(convert(a, names)?);
-            }
-            Ok(SignalExpr::Call(func, args))
+            let args: Vec<&Expr> = std::iter::once(&*m.receiver).chain(&m.args).collect();
+            call(func, &args, names)
         }
-        other => Err(syn::Error::new_spanned(other, format!("this is not allowed in a prop: {ALLOWED}"))),
+        other => Err(error_at!(PropExpression, other, format!("this is not allowed in a prop: {ALLOWED}"))),
     }
 }
 
-fn number(digits: &str, span: proc_macro2::Span) -> syn::Result<SignalExpr> {
-    digits.parse::<f64>().map(SignalExpr::Num).map_err(|e| syn::Error::new(span, format!("invalid number: {e}")))
+fn arity_message(func: Function, found: usize) -> String {
+    let n = func.arity();
+    let what = if n == 1 { "argument" } else { "arguments" };
+    format!("`{}` takes {n} {what} ({}), found {found}", func.name(), func.usage())
+}
+
+/// A call of `func` on `args` (already of the right number).
+fn call(func: Function, args: &[&syn::Expr], names: &mut Vec<Ident>) -> Result<SignalExpr, Error> {
+    if func.shape() == Shape::Numbers {
+        let xs = args.iter().map(|a| convert(a, names)).collect::<Result<_, _>>()?;
+        return Ok(SignalExpr::Call(func, xs));
+    }
+    let mut points = Vec::new();
+    let mut first_dimension = None;
+    for a in args {
+        let syn::Expr::Tuple(t) = unwrap(a) else {
+            return Err(error_at!(
+                PropShape,
+                a,
+                format!("`{}` takes points: expected a point `(x, y)` or `(x, y, z)`, found a number", func.name()),
+            ));
+        };
+        let n = t.elems.len();
+        if !(2..=3).contains(&n) {
+            return Err(error_at!(PropShape, t, format!("a point has 2 or 3 coordinates, found {n}")));
+        }
+        match first_dimension {
+            Some(d) if d != n => {
+                return Err(error_at!(
+                    PropShape,
+                    t,
+                    format!(
+                        "`{}` of points of different dimensions: the first has {d} coordinates, this one {n}",
+                        func.name()
+                    ),
+                ));
+            }
+            _ => first_dimension = Some(n),
+        }
+        let xs = t.elems.iter().map(|x| convert(x, names)).collect::<Result<_, _>>()?;
+        points.push(SignalExpr::Point(xs));
+    }
+    Ok(SignalExpr::Call(func, points))
+}
+
+fn number(digits: &str, span: proc_macro2::Span) -> Result<SignalExpr, Error> {
+    digits
+        .parse::<f64>()
+        .map(SignalExpr::Num)
+        .map_err(|e| Error::with(DiagnosticKind::PropExpression, syn::Error::new(span, format!("invalid number: {e}"))))
 }
 
 impl SignalExpr {
@@ -293,9 +453,7 @@ impl SignalExpr {
     pub fn parse(src: &str) -> Result<SignalExpr, Diagnostics> {
         let tokens = super::lex(src)?;
         let e: syn::Expr = syn::parse2(tokens).map_err(|e| Diagnostics::from_errors(src, vec![e.into()]))?;
-        SignalAst::from_expr(&e)
-            .map(|a| a.expr)
-            .map_err(|e| Diagnostics::from_errors(src, vec![Error::with(DiagnosticKind::PropExpression, e)]))
+        SignalAst::from_expr(&e).map(|a| a.expr).map_err(|e| Diagnostics::from_errors(src, vec![e]))
     }
 
     /// Every signal name, in order of first occurrence.
@@ -318,7 +476,7 @@ impl SignalExpr {
                 l.collect(out);
                 r.collect(out);
             }
-            SignalExpr::Call(_, xs) => xs.iter().for_each(|x| x.collect(out)),
+            SignalExpr::Call(_, xs) | SignalExpr::Point(xs) => xs.iter().for_each(|x| x.collect(out)),
         }
     }
 
@@ -336,17 +494,46 @@ impl SignalExpr {
                 l.resolve_consts(lookup);
                 r.resolve_consts(lookup);
             }
-            SignalExpr::Call(_, xs) => xs.iter_mut().for_each(|x| x.resolve_consts(lookup)),
+            SignalExpr::Call(_, xs) | SignalExpr::Point(xs) => xs.iter_mut().for_each(|x| x.resolve_consts(lookup)),
+        }
+    }
+
+    /// The comparison this expression is, with its two sides, if its
+    /// operator is `<`, `<=`, `>=` or `>` (the props whose robustness is the
+    /// difference of the sides, SEMANTICS.md 6).
+    ///
+    /// ```
+    /// use tbt_core::Comparison;
+    /// use tbt_core::syntax::SignalExpr;
+    /// let e = SignalExpr::parse("battery > 80").unwrap();
+    /// let (op, lhs, rhs) = e.comparison().unwrap();
+    /// assert_eq!((op, lhs.to_string(), rhs.to_string()), (Comparison::Gt, "battery".into(), "80".into()));
+    /// assert!(SignalExpr::parse("x == 1").unwrap().comparison().is_none());
+    /// ```
+    pub fn comparison(&self) -> Option<(Comparison, &SignalExpr, &SignalExpr)> {
+        match self {
+            SignalExpr::Binary(op, l, r) => op.comparison().map(|c| (c, &**l, &**r)),
+            _ => None,
         }
     }
 
     /// Binds the signals to the columns of a trace (`columns[i]` is the name of
     /// the value `row[i]` that [`CompiledSignal::eval`] will be given).
-    pub fn compile(&self, columns: &[String]) -> Result<CompiledSignal, UnknownSignal> {
-        Ok(CompiledSignal(self.compile_node(columns)?))
+    ///
+    /// Fails for a signal that is not a column, and for a function given
+    /// arguments of the wrong number or shape or a [`SignalExpr::Point`]
+    /// outside `dist` and `norm` (only an expression built by hand can be so:
+    /// [`SignalExpr::parse`] and the `.tbt` parser refuse them at their tokens).
+    pub fn compile(&self, columns: &[String]) -> Result<CompiledSignal, CompileError> {
+        let top = self.compile_node(columns)?;
+        let comparison = match self.comparison() {
+            Some((op, l, r)) => Some((op, l.compile_node(columns)?, r.compile_node(columns)?)),
+            None => None,
+        };
+        Ok(CompiledSignal { top, comparison })
     }
 
-    fn compile_node(&self, columns: &[String]) -> Result<Compiled, UnknownSignal> {
+    fn compile_node(&self, columns: &[String]) -> Result<Compiled, CompileError> {
         Ok(match self {
             SignalExpr::Num(v) | SignalExpr::Const(_, v) => Compiled::Num(*v),
             SignalExpr::Bool(b) => Compiled::Num(f64::from(u8::from(*b))),
@@ -358,8 +545,34 @@ impl SignalExpr {
                 Compiled::Binary(*op, Box::new(l.compile_node(columns)?), Box::new(r.compile_node(columns)?))
             }
             SignalExpr::Call(f, xs) => {
-                Compiled::Call(*f, xs.iter().map(|x| x.compile_node(columns)).collect::<Result<_, _>>()?)
+                let bad = || CompileError::Shape { function: f.name(), expected: f.usage() };
+                if xs.len() != f.arity() {
+                    return Err(bad());
+                }
+                match f.shape() {
+                    Shape::Numbers => {
+                        Compiled::Call(*f, xs.iter().map(|x| x.compile_node(columns)).collect::<Result<_, _>>()?)
+                    }
+                    Shape::Points => {
+                        let mut points = Vec::new();
+                        for x in xs {
+                            let SignalExpr::Point(coordinates) = x else { return Err(bad()) };
+                            if !(2..=3).contains(&coordinates.len())
+                                || points.first().is_some_and(|p: &Vec<Compiled>| p.len() != coordinates.len())
+                            {
+                                return Err(bad());
+                            }
+                            points.push(coordinates.iter().map(|c| c.compile_node(columns)).collect::<Result<_, _>>()?);
+                        }
+                        match (f, points.as_slice()) {
+                            (Function::Norm, [p]) => Compiled::Norm(p.clone()),
+                            (Function::Dist, [p, q]) => Compiled::Dist(p.clone(), q.clone()),
+                            _ => return Err(bad()),
+                        }
+                    }
+                }
             }
+            SignalExpr::Point(_) => return Err(CompileError::Point),
         })
     }
 
@@ -370,6 +583,17 @@ impl SignalExpr {
             SignalExpr::Num(v) if v.is_sign_negative() => 6,
             _ => 7,
         }
+    }
+
+    fn fmt_list(xs: &[SignalExpr], f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("(")?;
+        for (i, x) in xs.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            x.fmt_at(f, 0)?;
+        }
+        f.write_str(")")
     }
 
     fn fmt_at(&self, f: &mut fmt::Formatter<'_>, min: u8) -> fmt::Result {
@@ -394,15 +618,10 @@ impl SignalExpr {
                 r.fmt_at(f, p + 1)
             }
             SignalExpr::Call(func, xs) => {
-                write!(f, "{}(", func.name())?;
-                for (i, x) in xs.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str(", ")?;
-                    }
-                    x.fmt_at(f, 0)?;
-                }
-                f.write_str(")")
+                f.write_str(func.name())?;
+                SignalExpr::fmt_list(xs, f)
             }
+            SignalExpr::Point(xs) => SignalExpr::fmt_list(xs, f),
         }
     }
 }
@@ -414,18 +633,48 @@ impl fmt::Display for SignalExpr {
     }
 }
 
+/// Why a [`SignalExpr`] could not be bound to the columns of a trace.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CompileError {
+    /// A signal that the trace has no column for.
+    #[error(transparent)]
+    UnknownSignal(#[from] UnknownSignal),
+    /// A function given arguments of the wrong number or shape.
+    #[error("`{function}` is given arguments of the wrong number or shape (expected {expected})")]
+    Shape {
+        /// The function's name.
+        function: &'static str,
+        /// How it is called.
+        expected: &'static str,
+    },
+    /// A point outside the arguments of `dist` and `norm`.
+    #[error("a point is only an argument of `dist(p, q)` or `norm(p)`")]
+    Point,
+}
+
 #[derive(Clone, Debug)]
 enum Compiled {
     Num(f64),
     Col(usize),
     Unary(UnaryOperator, Box<Compiled>),
     Binary(BinaryOperator, Box<Compiled>, Box<Compiled>),
+    /// A function of numbers, with its arity checked.
     Call(Function, Vec<Compiled>),
+    /// `norm(p)`, 2 or 3 coordinates.
+    Norm(Vec<Compiled>),
+    /// `dist(p, q)`, points of the same dimension.
+    Dist(Vec<Compiled>, Vec<Compiled>),
 }
 
-/// A [`SignalExpr`] bound to the columns of a trace.
+/// A [`SignalExpr`] bound to the columns of a trace: its value, its truth
+/// value and its robustness as a prop on a row of signal values.
 #[derive(Clone, Debug)]
-pub struct CompiledSignal(Compiled);
+pub struct CompiledSignal {
+    top: Compiled,
+    /// The sides of a comparison `<`, `<=`, `>=`, `>`.
+    comparison: Option<(Comparison, Compiled, Compiled)>,
+}
 
 fn truth(b: bool) -> f64 {
     if b { 1.0 } else { 0.0 }
@@ -457,9 +706,22 @@ impl Compiled {
                     BinaryOperator::And | BinaryOperator::Or => unreachable!("handled above"),
                 }
             }
-            Compiled::Call(Function::Abs, xs) => xs[0].eval(row).abs(),
-            Compiled::Call(Function::Min, xs) => xs[0].eval(row).min(xs[1].eval(row)),
-            Compiled::Call(Function::Max, xs) => xs[0].eval(row).max(xs[1].eval(row)),
+            Compiled::Call(f, xs) => {
+                let x = |i: usize| xs.get(i).map_or(f64::NAN, |e| e.eval(row));
+                match f {
+                    Function::Abs => x(0).abs(),
+                    Function::Sqrt => x(0).sqrt(),
+                    Function::Min => x(0).min(x(1)),
+                    Function::Max => x(0).max(x(1)),
+                    Function::Hypot => x(0).hypot(x(1)),
+                    // Compiled as `Norm` and `Dist`.
+                    Function::Dist | Function::Norm => f64::NAN,
+                }
+            }
+            Compiled::Norm(p) => p.iter().map(|c| c.eval(row).powi(2)).sum::<f64>().sqrt(),
+            Compiled::Dist(p, q) => {
+                p.iter().zip(q).map(|(a, b)| (a.eval(row) - b.eval(row)).powi(2)).sum::<f64>().sqrt()
+            }
         }
     }
 }
@@ -468,12 +730,39 @@ impl CompiledSignal {
     /// The value of the expression on a row of signal values (a missing
     /// value reads `0`).
     pub fn eval(&self, row: &[f64]) -> f64 {
-        self.0.eval(row)
+        self.top.eval(row)
     }
 
     /// `true` if the value is not zero.
     pub fn holds(&self, row: &[f64]) -> bool {
         self.eval(row) != 0.0
+    }
+
+    /// `true` if the expression is a comparison `<`, `<=`, `>=` or `>`,
+    /// whose robustness is the difference of its sides; `false` if its
+    /// robustness is `±∞` by its truth value.
+    pub fn is_comparison(&self) -> bool {
+        self.comparison.is_some()
+    }
+
+    /// The robustness of the expression as a prop (SEMANTICS.md 6): for
+    /// `e1 >= e2` and `e1 > e2`, `e1 - e2`; for `e1 <= e2` and `e1 < e2`,
+    /// `e2 - e1` ([`Comparison::robustness`]); for anything else `+∞` if it
+    /// holds, else `-∞`.
+    ///
+    /// ```
+    /// use tbt_core::syntax::SignalExpr;
+    /// let columns = ["x".to_string(), "y".to_string()];
+    /// let near = SignalExpr::parse("dist((x, y), (3, 4)) <= 1").unwrap().compile(&columns).unwrap();
+    /// assert_eq!(near.robustness(&[0.0, 0.0]), -4.0);
+    /// let same = SignalExpr::parse("x == y").unwrap().compile(&columns).unwrap();
+    /// assert_eq!(same.robustness(&[1.0, 1.0]), f64::INFINITY);
+    /// ```
+    pub fn robustness(&self, row: &[f64]) -> f64 {
+        match &self.comparison {
+            Some((op, l, r)) => op.robustness(l.eval(row), r.eval(row)),
+            None => boolean_robustness(self.holds(row)),
+        }
     }
 }
 
@@ -516,8 +805,8 @@ mod tests {
     fn refuses_what_is_not_in_the_grammar() {
         for (src, msg) in [
             ("a & b", "this operator is not allowed"),
-            ("sqrt(a)", "unknown function `sqrt`"),
-            ("abs(a, b)", "`abs` takes 1 argument(s), found 2"),
+            ("cbrt(a)", "unknown function `cbrt`"),
+            ("abs(a, b)", "`abs` takes 1 argument (`abs(x)`), found 2"),
             ("a.b", "this is not allowed in a prop"),
             ("\"x\"", "this literal is not allowed"),
             ("a::b", "expected a signal name"),
@@ -526,6 +815,179 @@ mod tests {
             assert!(e.to_string().contains(msg), "{src}: {e}");
         }
         let cols = vec!["a".to_string()];
-        assert_eq!(SignalExpr::parse("b").unwrap().compile(&cols).unwrap_err(), UnknownSignal("b".into()));
+        assert_eq!(
+            SignalExpr::parse("b").unwrap().compile(&cols).unwrap_err(),
+            CompileError::UnknownSignal(UnknownSignal("b".into()))
+        );
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * (1.0 + b.abs())
+    }
+
+    #[test]
+    fn values_of_the_functions() {
+        let cols = ["x", "y", "z", "u", "v", "w"];
+        let row = [3.0, -4.0, 12.0, 1.0, 2.0, 3.0];
+        for (src, expected) in [
+            ("abs(y)", 4.0),
+            ("y.abs()", 4.0),
+            ("sqrt(16)", 4.0),
+            ("(x * 12).sqrt()", 6.0),
+            ("min(x, y)", -4.0),
+            ("x.max(y)", 3.0),
+            ("hypot(x, y)", 5.0),
+            ("x.hypot(y)", 5.0),
+            ("hypot(1e200, 1e200)", 1e200 * std::f64::consts::SQRT_2),
+            ("norm((x, y))", 5.0),
+            ("norm((x, y, z))", 13.0),
+            ("dist((x, y), (0, 0))", 5.0),
+            ("dist((u, v, w), (u + 3, v - 4, w + 12))", 13.0),
+            ("dist((x, y, z), (u, v, w))", (4.0f64 + 36.0 + 81.0).sqrt()),
+            ("norm(((x), (y)))", 5.0),
+            ("dist(((x, y)), (x, y))", 0.0),
+            ("2 * norm((x - u, y - v)) + 1", 2.0 * (4.0f64 + 36.0).sqrt() + 1.0),
+        ] {
+            let v = eval(src, &cols, &row);
+            assert!(close(v, expected), "{src}: {v} != {expected}");
+        }
+        assert!(eval("sqrt(y)", &cols, &row).is_nan());
+    }
+
+    #[test]
+    fn points_print_and_read_back() {
+        for src in ["dist((a, b, c), (d, e, f)) <= 0.05", "norm((a - b, c)) > 1", "hypot(a, b) + sqrt(c)"] {
+            let e = SignalExpr::parse(src).unwrap();
+            assert_eq!(e.to_string(), src);
+            assert_eq!(SignalExpr::parse(&e.to_string()).unwrap(), e);
+        }
+        assert_eq!(SignalExpr::parse("a.hypot(b)").unwrap().to_string(), "hypot(a, b)");
+        let e = SignalExpr::parse("dist((a, b), (c, d))").unwrap();
+        assert_eq!(e.signals(), ["a", "b", "c", "d"]);
+    }
+
+    fn robustness(src: &str, cols: &[&str], row: &[f64]) -> f64 {
+        let cols: Vec<String> = cols.iter().map(|c| c.to_string()).collect();
+        SignalExpr::parse(src).unwrap().compile(&cols).unwrap().robustness(row)
+    }
+
+    #[test]
+    fn robustness_of_each_comparison() {
+        let cols = ["x", "y"];
+        // `>=` and `>`: left minus right; `<=` and `<`: right minus left.
+        for (src, row, expected) in [
+            ("x >= 80", [95.0, 0.0], 15.0),
+            ("x > 80", [70.0, 0.0], -10.0),
+            ("x > 80", [80.0, 0.0], 0.0),
+            ("x <= 0.5", [0.25, 0.0], 0.25),
+            ("x < y", [3.0, 1.0], -2.0),
+            ("2 * x >= y + 1", [3.0, 1.0], 4.0),
+            ("norm((x, y)) <= 1", [0.6, 0.8], 0.0),
+            ("dist((x, y), (0, 0)) <= 6", [3.0, 4.0], 1.0),
+            ("(x > y)", [3.0, 1.0], 2.0),
+        ] {
+            assert!(close(robustness(src, &cols, &row), expected), "{src} at {row:?}");
+        }
+        // Everything else is Boolean: ±∞ by the truth value.
+        let inf = f64::INFINITY;
+        for (src, row, expected) in [
+            ("x == y", [1.0, 1.0], inf),
+            ("x == y", [1.0, 2.0], -inf),
+            ("x != y", [1.0, 2.0], inf),
+            ("x", [0.0, 0.0], -inf),
+            ("x", [0.5, 0.0], inf),
+            ("x > 1 && y > 1", [2.0, 3.0], inf),
+            ("!(x > 1)", [2.0, 3.0], -inf),
+            ("x > 1 || y > 1", [0.0, 0.0], -inf),
+            ("true", [0.0, 0.0], inf),
+        ] {
+            assert_eq!(robustness(src, &cols, &row), expected, "{src} at {row:?}");
+        }
+        // Not a number: the truth value decides.
+        assert_eq!(robustness("sqrt(x) >= 0", &cols, &[-1.0, 0.0]), -inf);
+        assert_eq!(robustness("x / 0 >= y / 0", &cols, &[1.0, 1.0]), inf);
+    }
+
+    #[test]
+    fn the_sign_of_the_robustness_agrees_with_the_truth_value() {
+        let cols = ["x", "y"];
+        let srcs = ["x > y", "x >= y", "x < y", "x <= y", "hypot(x, y) <= 2", "x == y", "min(x, y) > 0"];
+        for src in srcs {
+            let compiled = SignalExpr::parse(src).unwrap().compile(&cols.map(String::from)).unwrap();
+            for x in [-2.0, -0.5, 0.0, 1.0, 2.0] {
+                for y in [-1.0, 0.0, 1.0, 2.0] {
+                    let (r, h) = (compiled.robustness(&[x, y]), compiled.holds(&[x, y]));
+                    assert!(if h { r >= 0.0 } else { r <= 0.0 }, "{src} at ({x}, {y}): {r} {h}");
+                }
+            }
+        }
+    }
+
+    /// The error, its kind, and the text it points at.
+    fn error(src: &str) -> (String, DiagnosticKind, String) {
+        let e = SignalExpr::parse(src).unwrap_err();
+        assert_eq!(e.len(), 1, "{src}: {e}");
+        let d = e.iter().next().unwrap();
+        let range = d.location().range.clone();
+        (d.message().to_string(), d.kind().clone(), src[range].to_string())
+    }
+
+    #[test]
+    fn arity_and_shape_errors_are_at_their_tokens() {
+        use DiagnosticKind::{PropExpression, PropShape};
+        for (src, message, kind, at) in [
+            ("hypot(x) > 1", "`hypot` takes 2 arguments (`hypot(x, y)`), found 1", PropShape, "hypot(x)"),
+            ("x.hypot(y, z)", "`hypot` takes 2 arguments (`hypot(x, y)`), found 3", PropShape, "x.hypot(y, z)"),
+            ("1 + sqrt()", "`sqrt` takes 1 argument (`sqrt(x)`), found 0", PropShape, "sqrt()"),
+            ("norm((a, b), (c, d))", "`norm` takes 1 argument", PropShape, "norm((a, b), (c, d))"),
+            ("dist((a, b)) < 1", "`dist` takes 2 arguments", PropShape, "dist((a, b))"),
+            (
+                "norm(x) <= 1",
+                "`norm` takes points: expected a point `(x, y)` or `(x, y, z)`, found a number",
+                PropShape,
+                "x",
+            ),
+            ("dist((a, b), c - d)", "found a number", PropShape, "c - d"),
+            (
+                "dist((a, b), (c, d, e))",
+                "`dist` of points of different dimensions: the first has 2 coordinates, this one 3",
+                PropShape,
+                "(c, d, e)",
+            ),
+            ("norm((a, b, c, d))", "a point has 2 or 3 coordinates, found 4", PropShape, "(a, b, c, d)"),
+            ("norm((a,))", "a point has 2 or 3 coordinates, found 1", PropShape, "(a,)"),
+            ("norm(())", "a point has 2 or 3 coordinates, found 0", PropShape, "()"),
+            ("(a, b) <= 1", "a point is only an argument of `dist(p, q)` or `norm(p)`", PropShape, "(a, b)"),
+            ("abs((a, b))", "here a number is expected", PropShape, "(a, b)"),
+            ("norm(((a, b), c))", "here a number is expected", PropShape, "(a, b)"),
+            (
+                "(a, b).norm()",
+                "unknown method `norm` (expected `abs`, `sqrt`, `min`, `max` or `hypot`; write `norm(…)` as a function)",
+                PropExpression,
+                "norm",
+            ),
+            ("dist2((a, b), (c, d))", "unknown function `dist2`", PropExpression, "dist2"),
+        ] {
+            let (m, k, t) = error(src);
+            assert!(m.contains(message), "{src}: {m}");
+            assert_eq!((k, t.as_str()), (kind, at), "{src}: {m}");
+        }
+    }
+
+    #[test]
+    fn hand_built_expressions_of_the_wrong_shape_do_not_compile() {
+        let x = || SignalExpr::Num(1.0);
+        let point = |n: usize| SignalExpr::Point((0..n).map(|_| x()).collect());
+        for bad in [
+            SignalExpr::Call(Function::Abs, vec![]),
+            SignalExpr::Call(Function::Hypot, vec![x()]),
+            SignalExpr::Call(Function::Norm, vec![x()]),
+            SignalExpr::Call(Function::Norm, vec![point(4)]),
+            SignalExpr::Call(Function::Dist, vec![point(2), point(3)]),
+            SignalExpr::Binary(BinaryOperator::Add, Box::new(point(2)), Box::new(x())),
+        ] {
+            assert!(bad.compile(&[]).is_err(), "{bad:?}");
+        }
+        assert!(SignalExpr::Call(Function::Dist, vec![point(3), point(3)]).compile(&[]).is_ok());
     }
 }

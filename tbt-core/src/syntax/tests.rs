@@ -209,7 +209,7 @@ fn one_error_per_mistake_with_position() {
         ),
         (
             "spec S { prop p = x ^ 2; p; }",
-            "1:21: this operator is not allowed in a prop: expected signals, numbers, `true`/`false`, arithmetic, comparisons, `abs`, `min`, `max`, `!`, `&&`, `||`",
+            "1:21: this operator is not allowed in a prop: expected signals, numbers, `true`/`false`, arithmetic, comparisons, `!`, `&&`, `||`, `abs`, `sqrt`, `min`, `max`, `hypot`, `dist`, `norm`",
         ),
         ("spec S { prop p = x; p }", "1:24: unexpected end of input, expected `;` after the formula"),
         ("spec S { prop p = x; p → p; }", "1:24: unexpected character `→`: not a token of the grammar"),
