@@ -6,17 +6,21 @@
 //!   and `proc_macro2` types; they are here, and nowhere else in the public
 //!   API, so that a new version of `syn` is not a breaking change of this
 //!   crate.
-//! * In the expansion, `prop_fn` and the const checks of `check`: helpers
-//!   that only generated code calls.
+//! * In the expansion, `prop_fn`, the const checks of `check`, and the
+//!   robustness of a comparison prop (`robustness_fn`, `sides` and the two
+//!   traits `NumericSides` and `OtherSides`): helpers that only generated
+//!   code calls.
 
 #[cfg(feature = "syntax")]
 pub use crate::syntax::ast::{
     Bound, BoundValue, ConstDecl, FormulaAst, IntervalAst, NodeAst, NodeKindAst, PropBody, PropDecl, SignalAst, SpecAst,
 };
 #[cfg(feature = "syntax")]
-pub use crate::syntax::macro_input::{RustSpecs, parse_rust};
+pub use crate::syntax::macro_input::{RustComparison, RustSpecs, parse_rust, rust_comparison};
 #[cfg(feature = "syntax")]
 pub use crate::syntax::valid::variant_name;
+
+use crate::props::Comparison;
 
 /// The identity, with the type a proposition must have: the `tbt!` macro
 /// passes each prop's closure through it, so that a closure of the wrong type
@@ -24,6 +28,85 @@ pub use crate::syntax::valid::variant_name;
 #[inline]
 pub fn prop_fn<S: ?Sized, F: Fn(&S) -> bool>(f: F) -> F {
     f
+}
+
+/// The identity, with the type a robustness function must have.
+#[inline]
+pub fn robustness_fn<S: ?Sized, F: Fn(&S) -> f64>(f: F) -> F {
+    f
+}
+
+/// The two sides of a comparison prop of `tbt!`, `lhs OP rhs`, borrowed.
+///
+/// The expansion calls `(&sides(&(lhs), &(rhs))).robustness(op)` with both
+/// traits in scope: when both sides are numbers ([`Real`]), method lookup
+/// finds [`NumericSides`] first (no auto-reference needed), and the
+/// robustness is the difference of the sides ([`Comparison::robustness`]);
+/// otherwise only [`OtherSides`] applies, and the prop is Boolean.
+pub struct Sides<'a, L: ?Sized, R: ?Sized>(pub &'a L, pub &'a R);
+
+/// The sides of `lhs OP rhs`; the bound gives a literal side the type it has
+/// in the comparison itself.
+#[inline]
+pub fn sides<'a, L: PartialOrd<R> + ?Sized, R: ?Sized>(lhs: &'a L, rhs: &'a R) -> Sides<'a, L, R> {
+    Sides(lhs, rhs)
+}
+
+/// A side of a comparison that is a number: its value as `f64`.
+pub trait Real {
+    /// The value as `f64` (rounded for the wide integers).
+    fn real(&self) -> f64;
+}
+
+macro_rules! real {
+    ($($t:ty),*) => {
+        $(impl Real for $t {
+            #[inline]
+            fn real(&self) -> f64 {
+                *self as f64
+            }
+        })*
+    };
+}
+real!(f64, f32, i8, i16, i32, i64, i128, isize, u8, u16, u32, u64, u128, usize);
+
+impl<T: Real + ?Sized> Real for &T {
+    #[inline]
+    fn real(&self) -> f64 {
+        (**self).real()
+    }
+}
+
+/// The robustness of a comparison of numbers: the difference of its sides.
+pub trait NumericSides {
+    /// `op.robustness(lhs, rhs)` on the sides as `f64`.
+    fn robustness(&self, op: Comparison) -> f64;
+}
+
+impl<L: Real + ?Sized, R: Real + ?Sized> NumericSides for Sides<'_, L, R> {
+    #[inline]
+    fn robustness(&self, op: Comparison) -> f64 {
+        op.robustness(self.0.real(), self.1.real())
+    }
+}
+
+/// The robustness of a comparison of other types: `±∞` by its truth value.
+pub trait OtherSides {
+    /// `+∞` if `lhs OP rhs`, else `-∞`.
+    fn robustness(&self, op: Comparison) -> f64;
+}
+
+impl<L: PartialOrd<R> + ?Sized, R: ?Sized> OtherSides for &Sides<'_, L, R> {
+    #[inline]
+    fn robustness(&self, op: Comparison) -> f64 {
+        let (l, r) = (self.0, self.1);
+        crate::props::boolean_robustness(match op {
+            Comparison::Lt => l < r,
+            Comparison::Le => l <= r,
+            Comparison::Ge => l >= r,
+            Comparison::Gt => l > r,
+        })
+    }
 }
 
 /// The rules of the tree, as `const fn`s: `tbt!` checks the bounds written as

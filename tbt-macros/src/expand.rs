@@ -7,8 +7,10 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 use syn::spanned::Spanned;
 use tbt_core::__private::{
-    Bound, BoundValue, FormulaAst, IntervalAst, NodeAst, NodeKindAst, PropBody, SpecAst, parse_rust, variant_name,
+    Bound, BoundValue, FormulaAst, IntervalAst, NodeAst, NodeKindAst, PropBody, RustComparison, SpecAst, parse_rust,
+    rust_comparison, variant_name,
 };
+use tbt_core::props::Comparison;
 
 /// The whole expansion of `tbt! { … }`.
 pub(crate) fn expand(tokens: TokenStream) -> TokenStream {
@@ -130,7 +132,17 @@ fn spec(spec: &SpecAst) -> TokenStream {
     let with = spec.props.iter().map(|p| {
         let pname = &p.name;
         let s = pname.to_string();
-        quote!(.with(#s, #name::#pname))
+        let comparison = match &p.body {
+            PropBody::Rust(closure) => rust_comparison(closure),
+            PropBody::Signal(_) => None,
+        };
+        match comparison {
+            Some(c) => {
+                let robustness = robustness_closure(&state, &c);
+                quote!(.with_robustness(#s, #name::#pname, #robustness))
+            }
+            None => quote!(.with(#s, #name::#pname)),
+        }
     });
     let monitor_doc = format!("A fresh online monitor of [`{name}`].");
     quote! {
@@ -192,6 +204,26 @@ fn spec(spec: &SpecAst) -> TokenStream {
         }
 
         #(#asserts)*
+    }
+}
+
+/// The robustness function of a comparison prop: its two sides, as written,
+/// handed to `tbt::__private` (which takes the difference of numbers, and
+/// gives `±∞` for other types).
+fn robustness_closure(state: &TokenStream, c: &RustComparison<'_>) -> TokenStream {
+    let RustComparison { input, lhs, rhs, .. } = c;
+    let op = match c.op {
+        Comparison::Lt => quote!(Lt),
+        Comparison::Le => quote!(Le),
+        Comparison::Ge => quote!(Ge),
+        Comparison::Gt => quote!(Gt),
+    };
+    quote! {
+        ::tbt::__private::robustness_fn::<#state, _>(|#input| {
+            #[allow(unused_imports)]
+            use ::tbt::__private::{NumericSides as _, OtherSides as _};
+            (&::tbt::__private::sides(&(#lhs), &(#rhs))).robustness(::tbt::Comparison::#op)
+        })
     }
 }
 

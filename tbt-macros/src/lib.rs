@@ -14,6 +14,15 @@ use proc_macro::TokenStream;
 /// Defines Temporal Behavior Trees: `VIS spec NAME for STATE { props… root }`.
 ///
 /// See the `tbt` crate's documentation for the grammar and what is generated.
+///
+/// A prop whose closure's body is a comparison `<`, `<=`, `>=`, `>`
+/// (`|r| r.battery > 80.0`, `|r| (r.ee - r.cube).norm() <= 0.05`) also gets a
+/// robustness function, its two sides as `f64` (`lhs - rhs` for `>=`, `>`,
+/// `rhs - lhs` for `<=`, `<`; SEMANTICS.md 6) when both are numbers; every
+/// other prop (a function, any other closure, a comparison of other types) is
+/// Boolean: robustness `+∞` when it holds, `-∞` when not. The expansion only
+/// hands the two sides, as written, to `tbt::__private`; the spec type's
+/// `props()` carries the robustness functions.
 #[proc_macro]
 pub fn tbt(input: TokenStream) -> TokenStream {
     expand::expand(input.into()).into()

@@ -54,3 +54,55 @@ pub fn parse_rust(tokens: TokenStream) -> RustSpecs {
     }
     RustSpecs { specs, errors: errors.into_iter().map(|e| e.error).collect() }
 }
+
+/// A `tbt!` prop whose closure's body is a comparison `lhs OP rhs` with `OP`
+/// one of `<`, `<=`, `>=`, `>` (through parentheses and a block of one
+/// expression): the props whose robustness comes from their two sides
+/// (SEMANTICS.md 6). Every other prop is Boolean.
+pub struct RustComparison<'a> {
+    /// The closure's parameter (the one argument of a prop).
+    pub input: &'a syn::Pat,
+    /// The comparison.
+    pub op: crate::props::Comparison,
+    /// The left side.
+    pub lhs: &'a syn::Expr,
+    /// The right side.
+    pub rhs: &'a syn::Expr,
+}
+
+/// The comparison a `tbt!` prop's body is, if it is a closure of one
+/// parameter whose body is a comparison `<`, `<=`, `>=` or `>`.
+pub fn rust_comparison(prop: &syn::Expr) -> Option<RustComparison<'_>> {
+    use crate::props::Comparison;
+    let syn::Expr::Closure(closure) = strip(prop) else { return None };
+    if closure.inputs.len() != 1 || closure.asyncness.is_some() {
+        return None;
+    }
+    let syn::Expr::Binary(b) = strip(&closure.body) else { return None };
+    let op = match b.op {
+        syn::BinOp::Lt(_) => Comparison::Lt,
+        syn::BinOp::Le(_) => Comparison::Le,
+        syn::BinOp::Ge(_) => Comparison::Ge,
+        syn::BinOp::Gt(_) => Comparison::Gt,
+        _ => return None,
+    };
+    Some(RustComparison { input: &closure.inputs[0], op, lhs: &b.left, rhs: &b.right })
+}
+
+/// The expression inside parentheses, invisible groups and blocks of one
+/// expression.
+fn strip(mut e: &syn::Expr) -> &syn::Expr {
+    loop {
+        match e {
+            syn::Expr::Paren(p) => e = &p.expr,
+            syn::Expr::Group(g) => e = &g.expr,
+            syn::Expr::Block(b) if b.attrs.is_empty() && b.label.is_none() && b.block.stmts.len() == 1 => {
+                match &b.block.stmts[0] {
+                    syn::Stmt::Expr(x, None) => e = x,
+                    _ => return e,
+                }
+            }
+            _ => return e,
+        }
+    }
+}
