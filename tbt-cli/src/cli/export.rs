@@ -86,11 +86,7 @@ fn export(args: &Args) -> Result<String, Error> {
     match args.format {
         Format::Uppaal => tbt_uppaal::uppaal::to_xml(&nta).map_err(context),
         Format::Tchecker => tbt_uppaal::tchecker::to_tck(&nta, &name).map_err(context),
-        Format::Dot => {
-            let mut s = tbt_uppaal::dot::tree_to_dot(&tree);
-            s.push_str(&tbt_uppaal::dot::nta_to_dot(&nta).map_err(context)?);
-            Ok(s)
-        }
+        Format::Dot => tbt_uppaal::dot::to_dot(&tree, &nta).map_err(context),
         Format::DotTree => unreachable!("handled above"),
     }
 }
@@ -101,28 +97,16 @@ fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), Error> {
         let text = Error::read(path)?;
         let tree = tbt_core::interchange::parse_tree(&text)
             .map_err(|e| Error::Json { path: path.clone(), source: Box::new(e) })?;
-        return Ok((tree, system_name(file_stem(path)), path.clone()));
+        return Ok((tree, tbt_uppaal::tchecker::system_name(file_stem(path)), path.clone()));
     }
     let path = args.spec.as_ref().ok_or(Error::NoInput)?;
     let text = Error::read(path)?;
     let spec = tbt_core::syntax::parse_text(&text).map_err(|d| Error::spec(path, &text, d))?;
-    Ok((spec.tree().clone(), system_name(spec.name()), path.clone()))
+    Ok((spec.tree().clone(), tbt_uppaal::tchecker::system_name(spec.name()), path.clone()))
 }
 
 fn file_stem(path: &Path) -> &str {
     path.file_stem().and_then(|s| s.to_str()).unwrap_or("tbt")
-}
-
-/// `name` as an identifier for TChecker's `system:` line.
-fn system_name(name: &str) -> String {
-    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
-    if !s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-        s.insert(0, '_');
-    }
-    if tbt_uppaal::tchecker::is_reserved(&s) {
-        s.push('_');
-    }
-    s
 }
 
 fn write_output(output: Option<&Path>, text: &str) -> Result<(), Error> {
@@ -174,7 +158,8 @@ mod tests {
         let tck = export(&finish).unwrap();
         assert!(tck.lines().any(|l| l.starts_with("sync:env@close_send:")), "{tck}");
         let dot = export(&args(Some(&p), None, Format::Dot, Some(0.5))).unwrap();
-        assert!(dot.starts_with("digraph tree {") && dot.contains("digraph network {"), "{dot}");
+        assert!(dot.starts_with("digraph tbt {") && dot.matches("digraph").count() == 1, "{dot}");
+        assert!(dot.contains("\"cluster_tree\"") && dot.contains("\"cluster_network\""), "{dot}");
     }
 
     #[test]
@@ -218,13 +203,5 @@ mod tests {
         let bad = temp("bad.json", r#"{"seq": []}"#);
         let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}: ", bad.display())), "{e}");
-    }
-
-    #[test]
-    fn system_names_are_identifiers() {
-        assert_eq!(system_name("Mission"), "Mission");
-        assert_eq!(system_name("my spec-1"), "my_spec_1");
-        assert_eq!(system_name("1st"), "_1st");
-        assert_eq!(system_name("system"), "system_");
     }
 }

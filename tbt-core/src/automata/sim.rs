@@ -14,16 +14,22 @@
 //!
 //! Clocks are real-valued: a clock holds the time stamp of its last reset, and
 //! a constraint `x <= n` is decided on the exact value of `t - t_reset` against
-//! `n · time_unit` (with [`crate::time::cmp_diff`]), so with the exact time unit
-//! of [`super::exact_time_unit`] the simulation compares with the very bounds
-//! the monitor uses, whatever the time stamps of the trace.
+//! the bound `n` stands for (with [`crate::time::cmp_diff`]). In the network of
+//! [`Simulator::for_tree`], `n` is the rank of a time bound of the tree and
+//! stands for that very bound (see [`super::units`]), so the simulation compares
+//! with the bounds the monitor uses, exactly, for any finite bounds and time
+//! stamps: decimal time stamps and bounds such as `0.1` and `0.5` need no
+//! common time unit. In a network given to [`Simulator::new`], `n` stands for
+//! `n · time_unit`.
 
 use std::sync::Arc;
 
-use super::build::{EdgeEvent, EdgeEvents, build_with_events};
+use super::builder::build_ranked;
+use super::events::{EdgeEvent, EdgeEvents};
 use super::model::*;
-use super::{AutomataError, exact_time_unit};
-use crate::status::{NodeStatus, Verdict};
+use super::{AutomataError, SimulationError, TraceProblem};
+use crate::props::{BuildError, Props};
+use crate::status::{NodeStatus, Run, Snapshot, Verdict};
 use crate::ternary::Ternary;
 use crate::time::cmp_diff;
 use crate::trace::check_time;
@@ -37,10 +43,13 @@ pub const MAX_CASCADE: usize = 1_000_000;
 #[derive(Clone, Debug)]
 pub struct Simulator {
     nta: Nta,
-    locs: Vec<LocationId>,
-    vals: Vec<i64>,
+    locations: Vec<LocationId>,
+    values: Vec<i64>,
     resets: Vec<f64>,
     last: Option<f64>,
+    /// The bound every clock constant stands for, when the constants are
+    /// ranks ([`Simulator::for_tree`]); else a constant `n` is `n · time_unit`.
+    constants: Option<Vec<f64>>,
     next: usize,
     verdict: Verdict,
     finished: bool,
@@ -68,7 +77,7 @@ impl Statuses {
             }
             EdgeEvent::Decide(id, value) => {
                 let NodeStatus::Running { since } = self.nodes[id.index()] else {
-                    return Err(AutomataError::Simulation(format!("observation {k}: {id} decides but is not running")));
+                    return Err(AutomataError::Simulation(SimulationError::DecidesIdle { position: k, node: id }));
                 };
                 self.nodes[id.index()] = NodeStatus::Done { value, start: since, at: k };
                 let end = self.tree.node(id).subtree_end().index();
@@ -93,9 +102,9 @@ impl Simulator {
     /// A simulator of `nta` in its initial state. The environment template, if
     /// any, is not run: the simulator plays the environment.
     pub fn new(nta: Nta) -> Result<Simulator, AutomataError> {
-        nta.validate().map_err(AutomataError::Simulation)?;
-        let locs = nta.templates.iter().map(|t| t.initial).collect();
-        let vals = nta
+        nta.validate().map_err(|e| AutomataError::Simulation(e.into()))?;
+        let locations = nta.templates.iter().map(|t| t.initial).collect();
+        let values = nta
             .vars
             .iter()
             .map(|v| match v.kind {
@@ -106,9 +115,10 @@ impl Simulator {
         Ok(Simulator {
             resets: vec![0.0; nta.clocks.len()],
             nta,
-            locs,
-            vals,
+            locations,
+            values,
             last: None,
+            constants: None,
             next: 0,
             verdict: Verdict::RUNNING,
             finished: false,
@@ -116,11 +126,18 @@ impl Simulator {
         })
     }
 
-    /// A simulator of the network of `tree`, built with [`exact_time_unit`],
-    /// that also reports node statuses ([`Simulator::statuses`]).
+    /// A simulator of the network of `tree` that also reports node statuses
+    /// ([`Simulator::statuses`]).
+    ///
+    /// The network's clock constants are the ranks of the tree's time bounds,
+    /// not ticks of a time unit ([`Simulator::time_constants`] tells the bound
+    /// of each rank): the simulation is exact for any finite bounds and time
+    /// stamps, while a network for a model checker ([`super::build`]) needs a
+    /// time unit in which every bound is a number of ticks its integers hold.
     pub fn for_tree(tree: &Tree) -> Result<Simulator, AutomataError> {
-        let (nta, events) = build_with_events(tree, exact_time_unit(tree)?)?;
+        let (nta, events, constants) = build_ranked(tree)?;
         let mut sim = Simulator::new(nta)?;
+        sim.constants = Some(constants);
         sim.statuses = Some(Statuses {
             tree: Arc::new(tree.clone()),
             events: Arc::new(events),
@@ -129,9 +146,18 @@ impl Simulator {
         Ok(sim)
     }
 
-    /// The network.
+    /// The network. For a simulator made by [`Simulator::for_tree`], its
+    /// clock constants are ranks ([`Simulator::time_constants`]).
     pub fn nta(&self) -> &Nta {
         &self.nta
+    }
+
+    /// The time bound that every clock constant of the network stands for,
+    /// indexed by the constant, for a simulator made by
+    /// [`Simulator::for_tree`] (sorted, distinct, `0.0` first); `None` when
+    /// the constants are ticks of [`Nta::time_unit`].
+    pub fn time_constants(&self) -> Option<&[f64]> {
+        self.constants.as_deref()
     }
 
     /// The current location of the process of template `t`.
@@ -139,7 +165,7 @@ impl Simulator {
     /// # Panics
     /// If `t` is not a template of the network.
     pub fn location(&self, t: TemplateId) -> LocationId {
-        self.locs[t.index()]
+        self.locations[t.index()]
     }
 
     /// The root's verdict now: decided once the root template is in its success
@@ -184,7 +210,10 @@ impl Simulator {
     }
 
     fn clock_cmp(&self, c: ClockConstraint, now: f64) -> bool {
-        let bound = c.bound as f64 * self.nta.time_unit;
+        let bound = match &self.constants {
+            Some(constants) => constants[c.bound as usize],
+            None => c.bound as f64 * self.nta.time_unit,
+        };
         c.op.holds(cmp_diff(now, self.resets[c.clock.index()], bound))
     }
 
@@ -194,11 +223,11 @@ impl Simulator {
             Constraint::Int { var, op, rhs } => {
                 let r = match rhs {
                     IntTerm::Const(z) => z,
-                    IntTerm::Var(v) => self.vals[v.index()],
+                    IntTerm::Var(v) => self.values[v.index()],
                 };
-                op.holds(self.vals[var.index()].cmp(&r))
+                op.holds(self.values[var.index()].cmp(&r))
             }
-            Constraint::Bool { var, value } => (self.vals[var.index()] != 0) == value,
+            Constraint::Bool { var, value } => (self.values[var.index()] != 0) == value,
         })
     }
 
@@ -212,26 +241,26 @@ impl Simulator {
         t.edges
             .iter()
             .enumerate()
-            .filter(|(_, e)| e.source == self.locs[p] && e.sync == sync && self.holds(&e.guard, now))
+            .filter(|(_, e)| e.source == self.locations[p] && e.sync == sync && self.holds(&e.guard, now))
             .map(|(i, _)| i)
             .collect()
     }
 
     fn apply(&mut self, m: &Move, now: f64, k: usize) -> Result<(), AutomataError> {
         for &(p, e) in &m.parts {
-            if let Some(st) = self.statuses.as_mut() {
-                let events = Arc::clone(&st.events);
+            if let Some(statuses) = self.statuses.as_mut() {
+                let events = Arc::clone(&statuses.events);
                 for &ev in events.get(p).map_or(&[][..], |t| &t[e]) {
-                    st.apply(ev, k)?;
+                    statuses.apply(ev, k)?;
                 }
             }
             let edge = &self.nta.templates[p].edges[e];
             for u in &edge.updates {
                 match *u {
                     Update::ResetClock(c) => self.resets[c.index()] = now,
-                    Update::Bool { var, value } => self.vals[var.index()] = i64::from(value),
+                    Update::Bool { var, value } => self.values[var.index()] = i64::from(value),
                     Update::Int { var, op, value } => {
-                        let cur = self.vals[var.index()];
+                        let cur = self.values[var.index()];
                         let new = match op {
                             AssignOp::Set => Some(value),
                             AssignOp::Add => cur.checked_add(value),
@@ -241,18 +270,16 @@ impl Simulator {
                             unreachable!("validated");
                         };
                         match new {
-                            Some(n) if (min..=max).contains(&n) => self.vals[var.index()] = n,
+                            Some(n) if (min..=max).contains(&n) => self.values[var.index()] = n,
                             _ => {
-                                return Err(AutomataError::Simulation(format!(
-                                    "`{}` leaves its range [{min}, {max}]",
-                                    self.nta.vars[var.index()].name
-                                )));
+                                let var = self.nta.vars[var.index()].name.clone();
+                                return Err(AutomataError::Simulation(SimulationError::OutOfRange { var, min, max }));
                             }
                         }
                     }
                 }
             }
-            self.locs[p] = edge.target;
+            self.locations[p] = edge.target;
         }
         Ok(())
     }
@@ -261,13 +288,13 @@ impl Simulator {
     fn committed_moves(&self, now: f64) -> Vec<Move> {
         let n = self.nta.templates.len();
         let committed: Vec<bool> = (0..n)
-            .map(|p| self.runs(p) && self.nta.templates[p].location(self.locs[p]).kind == LocationKind::Committed)
+            .map(|p| self.runs(p) && self.nta.templates[p].location(self.locations[p]).kind == LocationKind::Committed)
             .collect();
         let mut out = Vec::new();
         for p in (0..n).filter(|&p| self.runs(p)) {
             let t = &self.nta.templates[p];
             for (i, e) in t.edges.iter().enumerate() {
-                if e.source != self.locs[p] || !self.holds(&e.guard, now) {
+                if e.source != self.locations[p] || !self.holds(&e.guard, now) {
                     continue;
                 }
                 match e.sync {
@@ -289,12 +316,12 @@ impl Simulator {
                                 let mut parts = vec![(p, i)];
                                 let mut any = committed[p];
                                 for q in (0..n).filter(|&q| q != p && self.runs(q)) {
-                                    let en = self.enabled(q, recv, now);
-                                    if let Some(&j) = en.first() {
+                                    let enabled_edges = self.enabled(q, recv, now);
+                                    if let Some(&j) = enabled_edges.first() {
                                         // Several enabled receivers in one process:
                                         // reported as a choice by the caller.
-                                        if en.len() > 1 {
-                                            out.push(Move { parts: vec![(q, en[1])] });
+                                        if enabled_edges.len() > 1 {
+                                            out.push(Move { parts: vec![(q, enabled_edges[1])] });
                                         }
                                         any |= committed[q];
                                         parts.push((q, j));
@@ -323,19 +350,17 @@ impl Simulator {
     pub fn step(&mut self, t: f64, valuation: &[bool]) -> Result<Verdict, AutomataError> {
         let k = self.next;
         if self.finished {
-            return Err(AutomataError::Trace {
-                position: k,
-                message: "the trace is finished: no observation follows `finish()`".into(),
-            });
+            return Err(AutomataError::Trace { position: k, problem: TraceProblem::AfterFinish });
         }
-        check_time(k, t, self.last).map_err(|e| AutomataError::Trace { position: k, message: e.to_string() })?;
+        check_time(k, t, self.last)
+            .map_err(|e| AutomataError::Trace { position: k, problem: TraceProblem::Time(e) })?;
         if self.last.is_none() {
             self.resets.iter_mut().for_each(|r| *r = t);
         }
         self.last = Some(t);
         self.next += 1;
         for (i, &v) in self.nta.interface.props.clone().iter().enumerate() {
-            self.vals[v.index()] = i64::from(valuation.get(i).copied().unwrap_or(false));
+            self.values[v.index()] = i64::from(valuation.get(i).copied().unwrap_or(false));
         }
         // The environment's broadcast: every process that can receive does.
         self.broadcast(self.nta.interface.observe, t, k)?;
@@ -355,17 +380,16 @@ impl Simulator {
         self.finished = true;
         let Some(t) = self.last else { return Ok(self.verdict) };
         let n = self.next - 1;
-        self.vals[self.nta.interface.finished.index()] = 1;
+        self.values[self.nta.interface.finished.index()] = 1;
         self.broadcast(self.nta.interface.close, t, n)?;
         self.settle(t, n)?;
         if !self.verdict.is_decided() {
             let i = &self.nta.interface;
-            let tpl = self.nta.template(i.root);
-            return Err(AutomataError::Simulation(format!(
-                "`{}` has not decided at the end of the trace (it is in `{}`)",
-                tpl.name,
-                tpl.location(self.locs[i.root.index()]).name
-            )));
+            let template = self.nta.template(i.root);
+            return Err(AutomataError::Simulation(SimulationError::Undecided {
+                template: template.name.clone(),
+                location: template.location(self.locations[i.root.index()]).name.clone(),
+            }));
         }
         Ok(self.verdict)
     }
@@ -375,11 +399,11 @@ impl Simulator {
         let recv = Some(Sync::receive(channel));
         let mut parts = Vec::new();
         for p in (0..self.nta.templates.len()).filter(|&p| self.runs(p)) {
-            let en = self.enabled(p, recv, now);
-            if en.len() > 1 {
+            let enabled_edges = self.enabled(p, recv, now);
+            if enabled_edges.len() > 1 {
                 return Err(self.choice(p));
             }
-            if let Some(&e) = en.first() {
+            if let Some(&e) = enabled_edges.first() {
                 parts.push((p, e));
             }
         }
@@ -393,31 +417,29 @@ impl Simulator {
         loop {
             let moves = self.committed_moves(now);
             let stuck = (0..self.nta.templates.len()).find(|&p| {
-                self.runs(p) && self.nta.templates[p].location(self.locs[p]).kind == LocationKind::Committed
+                self.runs(p) && self.nta.templates[p].location(self.locations[p]).kind == LocationKind::Committed
             });
             match (moves.len(), stuck) {
                 (_, None) => break,
                 (0, Some(p)) => {
-                    let tpl = &self.nta.templates[p];
-                    return Err(AutomataError::Simulation(format!(
-                        "observation {k}: `{}` is stuck in the committed location `{}`",
-                        tpl.name,
-                        tpl.location(self.locs[p]).name
-                    )));
+                    let template = &self.nta.templates[p];
+                    return Err(AutomataError::Simulation(SimulationError::Stuck {
+                        position: k,
+                        template: template.name.clone(),
+                        location: template.location(self.locations[p]).name.clone(),
+                    }));
                 }
                 (1, _) => self.apply(&moves[0], now, k)?,
                 (_, Some(_)) => return Err(self.choice(moves[0].parts[0].0)),
             }
             steps += 1;
             if steps > MAX_CASCADE {
-                return Err(AutomataError::Simulation(format!(
-                    "observation {k}: more than {MAX_CASCADE} transitions without coming to rest"
-                )));
+                return Err(AutomataError::Simulation(SimulationError::NoRest { position: k, limit: MAX_CASCADE }));
             }
         }
         if self.verdict.at.is_none() {
             let i = &self.nta.interface;
-            let root = self.locs[i.root.index()];
+            let root = self.locations[i.root.index()];
             if root == i.success {
                 self.verdict = Verdict { value: Ternary::Success, at: Some(k) };
             } else if root == i.failure {
@@ -433,12 +455,12 @@ impl Simulator {
     fn running_by_location(&self, tree: &Tree) -> Vec<bool> {
         let mut running = vec![false; tree.len()];
         // Child templates come after the template of their Parallel.
-        for (p, tpl) in self.nta.templates.iter().enumerate() {
-            let Some(top) = tpl.node.filter(|_| self.runs(p)) else { continue };
+        for (p, template) in self.nta.templates.iter().enumerate() {
+            let Some(top) = template.node.filter(|_| self.runs(p)) else { continue };
             if tree.node(top).parent().is_some_and(|q| !running[q.index()]) {
                 continue;
             }
-            let mut cur = tpl.location(self.locs[p]).node;
+            let mut cur = template.location(self.locations[p]).node;
             while let Some(x) = cur {
                 running[x.index()] = true;
                 cur = if x == top { None } else { tree.node(x).parent() };
@@ -450,82 +472,79 @@ impl Simulator {
     /// Checks that the recorded statuses agree with the locations and the
     /// verdict.
     fn check_statuses(&self, k: usize) -> Result<(), AutomataError> {
-        let Some(st) = &self.statuses else { return Ok(()) };
-        let by_location = self.running_by_location(&st.tree);
-        for (i, s) in st.nodes.iter().enumerate() {
+        let Some(statuses) = &self.statuses else { return Ok(()) };
+        let by_location = self.running_by_location(&statuses.tree);
+        for (i, s) in statuses.nodes.iter().enumerate() {
             if matches!(s, NodeStatus::Running { .. }) != by_location[i] {
-                return Err(AutomataError::Simulation(format!(
-                    "observation {k}: {} is {s} but the locations say it {}",
-                    NodeId(i as u32),
-                    if by_location[i] { "runs" } else { "does not run" }
-                )));
+                return Err(AutomataError::Simulation(SimulationError::StatusDisagrees {
+                    position: k,
+                    node: NodeId(i as u32),
+                    status: *s,
+                    runs: by_location[i],
+                }));
             }
         }
-        let root = match st.nodes[0] {
+        let root = match statuses.nodes[0] {
             NodeStatus::Done { value, at, .. } => Verdict { value, at: Some(at) },
             _ => Verdict::RUNNING,
         };
         if root != self.verdict {
-            return Err(AutomataError::Simulation(format!(
-                "observation {k}: the root's status says {root}, its location {}",
-                self.verdict
-            )));
+            return Err(AutomataError::Simulation(SimulationError::RootDisagrees {
+                position: k,
+                status: root,
+                location: self.verdict,
+            }));
         }
         Ok(())
     }
 
     fn choice(&self, p: usize) -> AutomataError {
-        let tpl = &self.nta.templates[p];
-        AutomataError::Simulation(format!(
-            "observation {}: `{}` has a choice in `{}`: the network is not deterministic",
-            self.next - 1,
-            tpl.name,
-            tpl.location(self.locs[p]).name
-        ))
+        let template = &self.nta.templates[p];
+        AutomataError::Simulation(SimulationError::Choice {
+            position: self.next - 1,
+            template: template.name.clone(),
+            location: template.location(self.locations[p]).name.clone(),
+        })
     }
 }
 
-/// Runs the network of `tree` (built with [`exact_time_unit`]) over the trace
-/// and returns the root's verdict after every prefix, as `Monitor::step` would.
-///
-/// `valuations[k]` is the valuation of observation `k`, in the order of
-/// [`Tree::props`] (missing entries read `false`). A bad time stamp, or a
-/// length mismatch, is an [`AutomataError::Trace`] naming its position; a leaf
-/// outside the supported fragment is [`AutomataError::Unsupported`]. For the
-/// verdict after `finish()` and the node statuses, see [`simulate_run`].
-pub fn simulate(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<Vec<Verdict>, AutomataError> {
-    simulate_run(tree, times, valuations).map(|r| r.verdicts)
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over a whole trace
+/// of `(time, &state)`, its propositions computed by `props`, in the one
+/// trace shape every engine accepts: the root's verdict after every
+/// observation (as `Monitor::step` returns it). Errors: a leaf outside the
+/// fragment ([`AutomataError::Unsupported`]), a proposition without a
+/// function ([`AutomataError::Build`]), a bad time stamp
+/// ([`AutomataError::Trace`], naming the position). See [`simulate_run`] for
+/// the statuses and the end of the trace.
+pub fn simulate<'a, S: ?Sized + 'a>(
+    tree: &Tree,
+    props: &Props<S>,
+    trace: impl IntoIterator<Item = (f64, &'a S)>,
+) -> Result<Vec<Verdict>, AutomataError> {
+    simulate_run(tree, props, trace).map(|r| r.verdicts)
 }
 
-/// Everything a simulation of a whole trace reports.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SimulationRun {
-    /// The root's verdict after every prefix (as `Monitor::step` returns it).
-    pub verdicts: Vec<Verdict>,
-    /// Every node's status after the last observation, in pre-order (as
-    /// `Monitor::statuses`; all idle for an empty trace).
-    pub statuses: Vec<NodeStatus>,
-    /// The root's verdict after the end of the trace (as `Monitor::finish`
-    /// returns it): decided at the last position unless the trace is empty.
-    pub finish: Verdict,
-    /// Every node's status after the end of the trace.
-    pub finish_statuses: Vec<NodeStatus>,
-}
-
-/// Runs the network of `tree` (built with [`exact_time_unit`]) over the trace,
-/// then ends the trace ([`Simulator::finish`]), and reports the verdicts and
-/// node statuses. Errors as for [`simulate`].
-pub fn simulate_run(tree: &Tree, times: &[f64], valuations: &[Vec<bool>]) -> Result<SimulationRun, AutomataError> {
-    if times.len() != valuations.len() {
-        return Err(AutomataError::Trace {
-            position: times.len().min(valuations.len()),
-            message: format!("{} time stamps but {} valuations", times.len(), valuations.len()),
-        });
-    }
+/// Runs the network of `tree` ([`Simulator::for_tree`]) over a whole trace,
+/// then ends the trace ([`Simulator::finish`]), and reports the [`Run`] every
+/// engine reports: the verdict after every observation, the verdict and every
+/// node's status after the last one and after the end of the trace. Errors as
+/// for [`simulate`].
+pub fn simulate_run<'a, S: ?Sized + 'a>(
+    tree: &Tree,
+    props: &Props<S>,
+    trace: impl IntoIterator<Item = (f64, &'a S)>,
+) -> Result<Run, AutomataError> {
+    let bound = props.bind(tree.props()).map_err(BuildError::from)?;
     let mut sim = Simulator::for_tree(tree)?;
-    let verdicts = times.iter().zip(valuations).map(|(&t, v)| sim.step(t, v)).collect::<Result<Vec<_>, _>>()?;
+    let mut valuation = vec![false; tree.props().len()];
+    let mut verdicts = Vec::new();
+    for (t, state) in trace {
+        bound.eval(state, &mut valuation);
+        verdicts.push(sim.step(t, &valuation)?);
+    }
     let statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
+    let last = Snapshot::new(sim.verdict(), statuses);
     let finish = sim.finish()?;
     let finish_statuses = sim.statuses().expect("a simulator made for a tree keeps statuses");
-    Ok(SimulationRun { verdicts, statuses, finish, finish_statuses })
+    Ok(Run { verdicts, last, finish: Snapshot::new(finish, finish_statuses) })
 }
