@@ -92,7 +92,7 @@ const RESERVED: &[&str] = &[
     "while",
 ];
 
-/// `true` for a word TChecker reserves ([`RESERVED`]): a name of the network
+/// `true` for a word TChecker reserves (its keywords and attribute keys): a name of the network
 /// that is one gets a suffix in the `.tck` file.
 pub fn is_reserved(word: &str) -> bool {
     RESERVED.binary_search(&word).is_ok()

@@ -227,7 +227,7 @@ const KEYWORDS: &[&str] = &[
     "xor",
 ];
 
-/// `true` for a word UPPAAL reserves ([`KEYWORDS`]): a name of the network
+/// `true` for a word UPPAAL reserves (a keyword of its parser, UTAP): a name of the network
 /// that is one gets a suffix in the document.
 pub fn is_reserved(word: &str) -> bool {
     KEYWORDS.binary_search(&word).is_ok()

@@ -2,10 +2,10 @@
 //! of the paper): the input is what the children report, the output the node's
 //! status. These are the abstract machines of Table 2 and Lemmas 5.5–5.7 (and
 //! of the decorators `Not`, `Retry`, `Repeat`); the network built by
-//! [`super::build`](mod@super::build) realises them by wiring leaf automata (Algorithms 1 and 2).
+//! [`super::builder`] realises them by wiring leaf automata (Algorithms 1 and 2).
 //!
 //! A `Timeout` has no letter-driven outer automaton: it reads a clock, and its
-//! realisation is the clock test described in [`super::build`](mod@super::build).
+//! realisation is the clock test described in [`super::builder`].
 
 use crate::automata::{AssignOp, CmpOp};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
