@@ -10,34 +10,11 @@
 //! common time unit of the model's integers fits.
 
 use proptest::prelude::*;
-use tbt_core::automata::{AutomataError, Simulator};
-use tbt_core::{Formula, Monitor, Node, Props, Tree, Verdict};
+use tbt_core::automata::Simulator;
+use tbt_core::{Formula, Monitor, Node, Props, Tree};
 
-/// The whole-trace simulation over valuations in [`Tree::props`] order, in the
-/// one trace shape of every engine: `(time, &valuation)` with indexed props.
-fn simulate(t: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<Vec<Verdict>, AutomataError> {
-    simulate_run(t, times, vals).map(|r| r.verdicts)
-}
-
-/// What a whole-trace simulation reports, with the statuses unwrapped.
-struct Simulated {
-    verdicts: Vec<Verdict>,
-    statuses: Vec<tbt_core::NodeStatus>,
-    finish: Verdict,
-    finish_statuses: Vec<tbt_core::NodeStatus>,
-}
-
-fn simulate_run(t: &Tree, times: &[f64], vals: &[Vec<bool>]) -> Result<Simulated, AutomataError> {
-    assert_eq!(times.len(), vals.len(), "a test trace has one valuation per time stamp");
-    let trace = times.iter().copied().zip(vals.iter().map(Vec::as_slice));
-    let run = tbt_core::automata::simulate_run(t, &tbt_core::Props::indexed(t.props()), trace)?;
-    Ok(Simulated {
-        verdicts: run.verdicts,
-        statuses: run.last.status.expect("simulations report statuses"),
-        finish: run.finish.verdict,
-        finish_statuses: run.finish.status.expect("simulations report statuses"),
-    })
-}
+mod simulation;
+use simulation::{simulate, simulate_run};
 
 const PROPS: [&str; 3] = ["a", "b", "c"];
 

@@ -14,10 +14,9 @@
 //! * with `TBT_REQUIRE_TOOLS=1` a missing program fails the test instead.
 //!
 //! ```
-//! // A program that exists nowhere is skipped (or, under TBT_REQUIRE_TOOLS=1, fails).
-//! if std::env::var_os("TBT_REQUIRE_TOOLS").is_none() {
-//!     assert!(tbt_testkit::external_tool("TBT_NO_SUCH_TOOL", "no-such-tool-anywhere", "doc example").is_none());
-//! }
+//! // A program that exists nowhere is not on the PATH; `external_tool` would
+//! // skip a test that needs it (or, under TBT_REQUIRE_TOOLS=1, fail it).
+//! assert!(tbt_testkit::on_path("no-such-tool-anywhere").is_none());
 //! ```
 
 use std::fs::OpenOptions;
