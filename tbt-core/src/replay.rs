@@ -24,7 +24,7 @@ use crate::automata::AutomataError;
 use crate::interchange::{ReplayCase, ReplayOutcome, ReplayRecord};
 use crate::monitor::{BuildError, Monitor};
 use crate::props::Props;
-use crate::status::{Run, Snapshot};
+use crate::status::Run;
 use crate::trace::{Observation, ObservationError, check_time};
 use crate::tree::Tree;
 
@@ -68,33 +68,22 @@ pub enum ReplayError {
 /// state (verdict and every node's status) after the last observation and
 /// after `finish()`.
 pub fn replay(engine: Engine, tree: &Tree, trace: &[Observation]) -> Result<Run, ReplayError> {
+    // Every observation is checked first, in order, so that both engines
+    // refuse the same observation with the same error.
+    let mut valuations = Vec::with_capacity(trace.len());
+    let mut previous = None;
+    for (position, o) in trace.iter().enumerate() {
+        check_time(position, o.t, previous)?;
+        previous = Some(o.t);
+        let mut valuation = Vec::new();
+        valuation_into(tree, position, o, &mut valuation)?;
+        valuations.push(valuation);
+    }
+    let observations = trace.iter().zip(&valuations).map(|(o, v)| (o.t, v.as_slice()));
+    let props = Props::indexed(tree.props());
     match engine {
-        Engine::Monitor => {
-            let mut m: Monitor<[bool]> = Monitor::new(tree.clone(), Props::indexed(tree.props()))?;
-            let mut valuation = Vec::new();
-            let mut verdicts = Vec::with_capacity(trace.len());
-            for (position, o) in trace.iter().enumerate() {
-                valuation_into(tree, position, o, &mut valuation)?;
-                verdicts.push(m.step(o.t, &valuation)?);
-            }
-            let last = Snapshot::new(m.verdict(), m.statuses());
-            let verdict = m.finish();
-            Ok(Run { verdicts, last, finish: Snapshot::new(verdict, m.statuses()) })
-        }
-        Engine::Automata => {
-            let mut valuations = Vec::with_capacity(trace.len());
-            let mut previous = None;
-            for (position, o) in trace.iter().enumerate() {
-                // Refuse bad time stamps exactly as the monitor does.
-                check_time(position, o.t, previous)?;
-                previous = Some(o.t);
-                let mut valuation = Vec::new();
-                valuation_into(tree, position, o, &mut valuation)?;
-                valuations.push(valuation);
-            }
-            let observations = trace.iter().zip(&valuations).map(|(o, v)| (o.t, v.as_slice()));
-            Ok(crate::automata::simulate_run(tree, &Props::indexed(tree.props()), observations)?)
-        }
+        Engine::Monitor => Ok(Monitor::new(tree.clone(), props)?.run(observations)?),
+        Engine::Automata => Ok(crate::automata::simulate_run(tree, &props, observations)?),
     }
 }
 
