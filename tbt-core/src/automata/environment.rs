@@ -41,7 +41,7 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
     nta.clocks.push(Clock { name: names.fresh("t_env") });
     let mut locations = Vec::new();
     let mut location = |name: String, kind| {
-        locations.push(Location { name, kind, invariant: vec![], node: None, role: LocationRole::Other });
+        locations.push(environment_location(name, kind));
         LocationId(locations.len() as u32 - 1)
     };
     let init = location("init".into(), LocationKind::Normal);
@@ -86,22 +86,10 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
     if finish {
         // `ready` may be left for `finish` at any time; `finish` is urgent, and
         // is entered only while no time has passed since the last observation.
-        let urgent = Location {
-            name: "finish".into(),
-            kind: LocationKind::Urgent,
-            invariant: vec![],
-            node: None,
-            role: LocationRole::Other,
-        };
+        let urgent = environment_location("finish", LocationKind::Urgent);
         locations.push(urgent);
         let finish_location = LocationId(locations.len() as u32 - 1);
-        locations.push(Location {
-            name: "finished".into(),
-            kind: LocationKind::Normal,
-            invariant: vec![],
-            node: None,
-            role: LocationRole::Other,
-        });
+        locations.push(environment_location("finished", LocationKind::Normal));
         let done = LocationId(locations.len() as u32 - 1);
         edges.push(Edge {
             source: ready,
@@ -182,13 +170,7 @@ fn trace_environment(
         });
     }
     for (k, val) in valuations.iter().enumerate() {
-        locations.push(Location {
-            name: format!("obs{k}"),
-            kind: LocationKind::Committed,
-            invariant: vec![],
-            node: None,
-            role: LocationRole::Other,
-        });
+        locations.push(environment_location(format!("obs{k}"), LocationKind::Committed));
         let observed = LocationId(locations.len() as u32 - 1);
         let updates = nta
             .interface
@@ -215,13 +197,7 @@ fn trace_environment(
     if finish {
         let last = LocationId(times.len() as u32);
         locations[last.index()].kind = LocationKind::Urgent;
-        locations.push(Location {
-            name: "finished".into(),
-            kind: LocationKind::Normal,
-            invariant: vec![],
-            node: None,
-            role: LocationRole::Other,
-        });
+        locations.push(environment_location("finished", LocationKind::Normal));
         let done = LocationId(locations.len() as u32 - 1);
         edges.push(closing_edge(nta, last, done));
     }
@@ -277,4 +253,9 @@ fn push_environment(
     }
     nta.interface.environment = Some(id);
     id
+}
+
+/// A location of an environment: no invariant, no node, no particular role.
+fn environment_location(name: impl Into<String>, kind: LocationKind) -> Location {
+    Location { name: name.into(), kind, invariant: vec![], node: None, role: LocationRole::Other }
 }
