@@ -26,7 +26,9 @@ use tbt_core::{NodeKind, Tree};
 
 use crate::ExportError;
 use crate::names::Names;
+use crate::text::{self, Syntax};
 use crate::uppaal;
+use crate::uppaal::Label;
 
 /// `s` as a double-quoted DOT string: `"` and `\` are escaped, a line break
 /// becomes the escape `\n` (carriage returns are dropped).
@@ -187,9 +189,9 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
             }
         }
         if !loc.invariant.is_empty() {
-            lines.push(
-                loc.invariant.iter().map(|c| uppaal::clock_constraint(c, names)).collect::<Vec<_>>().join(" && "),
-            );
+            let mut invariant = String::new();
+            text::clock_constraints(&mut invariant, &loc.invariant, names, Syntax::Uppaal);
+            lines.push(invariant);
         }
         let terminal =
             template_id == i.root && (location_index == i.success.index() || location_index == i.failure.index());
@@ -201,7 +203,13 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
     let _ = writeln!(out, "{pad}{start} [shape=point, label=\"\"];");
     let _ = writeln!(out, "{pad}{start} -> {};", node(t.initial.index()));
     for e in &t.edges {
-        let text: Vec<String> = uppaal::edge_labels(e, names).into_iter().map(|(_, s)| s).collect();
+        let text: Vec<String> = Label::of(e)
+            .map(|label| {
+                let mut text = String::new();
+                label.write(&mut text, e, names);
+                text
+            })
+            .collect();
         if text.is_empty() {
             let _ = writeln!(out, "{pad}{} -> {};", node(e.source.index()), node(e.target.index()));
         } else {

@@ -43,6 +43,7 @@ mod layout;
 pub mod names;
 pub mod summary;
 pub mod tchecker;
+mod text;
 pub mod uppaal;
 
 use tbt_core::Tree;

@@ -13,6 +13,7 @@
 //! that need no change are kept, so the output uses the network's names in
 //! every usual case. Resolving takes time linear in the number of names.
 
+use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
 
 use tbt_core::automata::Nta;
@@ -46,6 +47,12 @@ struct Scope {
     next_suffix: HashMap<String, u64>,
 }
 
+impl Scope {
+    fn with_capacity(n: usize) -> Scope {
+        Scope { used: HashSet::with_capacity(n), next_suffix: HashMap::new() }
+    }
+}
+
 /// How a target language scopes and spells names.
 pub(crate) struct Rules {
     /// `true` for reserved words.
@@ -60,7 +67,8 @@ pub(crate) struct Rules {
 impl Names {
     /// Resolves the names of `nta` under `rules`.
     pub fn new(nta: &Nta, rules: &Rules) -> Names {
-        let mut taken = Scope::default();
+        let globals = nta.clocks.len() + nta.vars.len() + nta.channels.len() + 2 * nta.templates.len();
+        let mut taken = Scope::with_capacity(globals + 16);
         let mut global = |name: &str| fresh(name, rules, &mut taken, None);
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
@@ -71,7 +79,7 @@ impl Names {
             .templates
             .iter()
             .map(|t| {
-                let mut local = Scope::default();
+                let mut local = Scope::with_capacity(t.locations.len());
                 let globals = rules.locations_see_globals.then_some(&taken);
                 t.locations.iter().map(|l| fresh(&l.name, rules, &mut local, globals)).collect()
             })
@@ -107,17 +115,22 @@ impl Names {
 /// assert_eq!(tbt_uppaal::names::identifier(""), "_");
 /// ```
 pub fn identifier(text: &str) -> String {
-    sanitize(text, |c| c.is_ascii_alphanumeric() || c == '_')
+    sanitize(text, |c| c.is_ascii_alphanumeric() || c == '_').into_owned()
 }
 
 /// `text` with the characters that may not continue an identifier replaced
-/// by `_`, and a `_` in front unless it starts with an ASCII letter or `_`.
-fn sanitize(text: &str, continues: fn(char) -> bool) -> String {
+/// by `_`, and a `_` in front unless it starts with an ASCII letter or `_`;
+/// borrowed when it needs no change (the usual case).
+fn sanitize(text: &str, continues: fn(char) -> bool) -> Cow<'_, str> {
+    let starts = text.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_');
+    if starts && text.chars().all(continues) {
+        return Cow::Borrowed(text);
+    }
     let mut ident: String = text.chars().map(|c| if continues(c) { c } else { '_' }).collect();
-    if !ident.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+    if !starts {
         ident.insert(0, '_');
     }
-    ident
+    Cow::Owned(ident)
 }
 
 /// `name` as a target-safe identifier on its own (no scope): sanitized, and
@@ -138,10 +151,14 @@ fn fresh(base: &str, rules: &Rules, taken: &mut Scope, also: Option<&Scope>) -> 
     let free = |name: &str, taken: &Scope| {
         !(rules.reserved)(name) && !taken.used.contains(name) && also.is_none_or(|a| !a.used.contains(name))
     };
-    if free(&ident, taken) {
-        taken.used.insert(ident.clone());
-        return ident;
+    // The usual case, a name that is free as it is, hashes it once.
+    if !(rules.reserved)(&ident) && also.is_none_or(|a| !a.used.contains(ident.as_ref())) {
+        let name = ident.as_ref().to_owned();
+        if taken.used.insert(name.clone()) {
+            return name;
+        }
     }
+    let ident = ident.into_owned();
     let mut suffix = taken.next_suffix.get(&ident).copied().unwrap_or(2);
     loop {
         let name = format!("{ident}_{suffix}");

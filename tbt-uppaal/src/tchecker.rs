@@ -52,13 +52,11 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
-use tbt_core::automata::{
-    AssignOp, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, Update, VarId,
-    VarKind,
-};
+use tbt_core::automata::{AssignOp, ChannelKind, Edge, LocationKind, Nta, SyncDir, Update, VarId, VarKind};
 
 use crate::ExportError;
 use crate::names::{Names, Rules};
+use crate::text::{self, Syntax};
 
 const FORMAT: &str = "TChecker";
 
@@ -189,62 +187,81 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         }
     }
 
-    let mut out = String::new();
+    let mut out = String::with_capacity(estimated_size(nta));
     let _ = writeln!(out, "# A network of timed automata built from a Temporal Behavior Tree.");
     let _ = writeln!(out, "# Clock constants are ticks: one tick is {} time unit(s) of the spec.", nta.time_unit);
     let _ = writeln!(out, "# The root's verdict: `tck-reach -a reach -l {SUCCESS_LABEL}` (or `-l {FAILURE_LABEL}`).");
-    let _ = writeln!(out, "system:{name}");
-    let _ = writeln!(out);
-    let _ = writeln!(out, "event:{tau}");
+    out.push_str("system:");
+    out.push_str(name);
+    out.push_str("\n\nevent:");
+    out.push_str(&tau);
+    out.push('\n');
     for channel_index in 0..nta.channels.len() {
         for ev in [&send_event[channel_index], &recv_event[channel_index]].into_iter().flatten() {
-            let _ = writeln!(out, "event:{ev}");
+            out.push_str("event:");
+            out.push_str(ev);
+            out.push('\n');
         }
     }
-    let _ = writeln!(out);
+    out.push('\n');
     for c in &names.clocks {
-        let _ = writeln!(out, "clock:1:{c}");
+        out.push_str("clock:1:");
+        out.push_str(c);
+        out.push('\n');
     }
     for (i, v) in nta.vars.iter().enumerate() {
         let (lo, hi, init) = match v.kind {
             VarKind::Int { min, max, init } => (min, max, init),
             VarKind::Bool { init } => (0, 1, i64::from(init)),
         };
-        let _ = writeln!(out, "int:1:{lo}:{hi}:{init}:{}", names.vars[i]);
+        out.push_str("int:1:");
+        for bound in [lo, hi, init] {
+            text::int(&mut out, bound);
+            out.push(':');
+        }
+        out.push_str(&names.vars[i]);
+        out.push('\n');
     }
     let root = nta.interface.root.index();
     for (process_index, p) in nta.system.iter().enumerate() {
         let template_index = p.template.index();
         let t = &nta.templates[template_index];
         let process_name = &names.processes[process_index];
-        let _ = writeln!(out);
-        let _ = writeln!(out, "process:{process_name}");
+        let location_names = &names.locations[template_index];
+        out.push_str("\nprocess:");
+        out.push_str(process_name);
+        out.push('\n');
         for (location_index, loc) in t.locations.iter().enumerate() {
-            let mut attrs: Vec<String> = Vec::new();
+            out.push_str("location:");
+            out.push_str(process_name);
+            out.push(':');
+            out.push_str(&location_names[location_index]);
+            out.push('{');
+            let mut attributes = Attributes::new(&mut out);
             if location_index == t.initial.index() {
-                attrs.push("initial:".into());
+                attributes.next().push_str("initial:");
             }
             match loc.kind {
                 LocationKind::Normal => {}
-                LocationKind::Urgent => attrs.push("urgent:".into()),
-                LocationKind::Committed => attrs.push("committed:".into()),
+                LocationKind::Urgent => attributes.next().push_str("urgent:"),
+                LocationKind::Committed => attributes.next().push_str("committed:"),
             }
             if !loc.invariant.is_empty() {
-                let invariant: Vec<String> = loc.invariant.iter().map(|c| clock_constraint(c, &names)).collect();
-                attrs.push(format!("invariant:{}", invariant.join("&&")));
+                let out = attributes.next();
+                out.push_str("invariant:");
+                text::clock_constraints(out, &loc.invariant, &names, Syntax::Tchecker);
             }
             if template_index == root && location_index == nta.interface.success.index() {
-                attrs.push(format!("labels:{SUCCESS_LABEL}"));
+                let out = attributes.next();
+                out.push_str("labels:");
+                out.push_str(SUCCESS_LABEL);
             }
             if template_index == root && location_index == nta.interface.failure.index() {
-                attrs.push(format!("labels:{FAILURE_LABEL}"));
+                let out = attributes.next();
+                out.push_str("labels:");
+                out.push_str(FAILURE_LABEL);
             }
-            let _ = writeln!(
-                out,
-                "location:{process_name}:{}{{{}}}",
-                names.locations[template_index][location_index],
-                attrs.join(" : ")
-            );
+            out.push_str("}\n");
         }
         for e in &t.edges {
             let (event, fires) = match e.sync {
@@ -258,60 +275,95 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                     (ev.unwrap_or(""), can_fire(c.kind, s.dir, process_index, &parts[s.channel.index()]))
                 }
             };
-            let mut attrs: Vec<String> = Vec::new();
+            if !fires {
+                out.push_str("# never taken (no process to synchronise with): ");
+            }
+            out.push_str("edge:");
+            out.push_str(process_name);
+            out.push(':');
+            out.push_str(&location_names[e.source.index()]);
+            out.push(':');
+            out.push_str(&location_names[e.target.index()]);
+            out.push(':');
+            out.push_str(event);
+            out.push('{');
+            let mut attributes = Attributes::new(&mut out);
             if !e.guard.is_true() {
-                let g: Vec<String> = e.guard.0.iter().map(|c| constraint(c, &names)).collect();
-                attrs.push(format!("provided:{}", g.join("&&")));
+                let out = attributes.next();
+                out.push_str("provided:");
+                text::guard(out, &e.guard.0, &names, Syntax::Tchecker);
             }
             if !e.updates.is_empty() {
-                let u: Vec<String> = e.updates.iter().map(|u| update(u, &names)).collect();
-                attrs.push(format!("do:{}", u.join(";")));
+                let out = attributes.next();
+                out.push_str("do:");
+                text::updates(out, &e.updates, &names, Syntax::Tchecker);
             }
-            let line = format!(
-                "edge:{process_name}:{}:{}:{event}{{{}}}",
-                names.locations[template_index][e.source.index()],
-                names.locations[template_index][e.target.index()],
-                attrs.join(" : ")
-            );
-            if fires {
-                let _ = writeln!(out, "{line}");
-            } else {
-                let _ = writeln!(out, "# never taken (no process to synchronise with): {line}");
-            }
+            out.push_str("}\n");
         }
     }
-    let mut syncs = Vec::new();
+    let mut first_sync = true;
     for (channel_index, c) in nta.channels.iter().enumerate() {
         let p = &parts[channel_index];
         let (Some(send), Some(receive)) = (&send_event[channel_index], &recv_event[channel_index]) else { continue };
         for &s in &p.senders {
-            let others: Vec<usize> = p.receivers.iter().copied().filter(|&r| r != s).collect();
+            let mut others = p.receivers.iter().copied().filter(|&r| r != s).peekable();
+            if others.peek().is_none() {
+                continue;
+            }
+            let mut sync = |out: &mut String| {
+                if std::mem::take(&mut first_sync) {
+                    out.push('\n');
+                }
+                out.push_str("sync:");
+                out.push_str(&names.processes[s]);
+                out.push('@');
+                out.push_str(send);
+            };
             match c.kind {
                 ChannelKind::Binary => {
                     for r in others {
-                        syncs.push(format!("sync:{}@{send}:{}@{receive}", names.processes[s], names.processes[r]));
+                        sync(&mut out);
+                        let _ = writeln!(out, ":{}@{receive}", names.processes[r]);
                     }
                 }
                 ChannelKind::Broadcast => {
-                    if others.is_empty() {
-                        continue;
-                    }
-                    let mut line = format!("sync:{}@{send}", names.processes[s]);
+                    sync(&mut out);
                     for r in others {
-                        let _ = write!(line, ":{}@{receive}?", names.processes[r]);
+                        let _ = write!(out, ":{}@{receive}?", names.processes[r]);
                     }
-                    syncs.push(line);
+                    out.push('\n');
                 }
             }
         }
     }
-    if !syncs.is_empty() {
-        let _ = writeln!(out);
-        for s in syncs {
-            let _ = writeln!(out, "{s}");
-        }
-    }
     Ok(out)
+}
+
+/// A guess of the document's size, so that its buffer grows rarely: some
+/// 60 bytes per edge and location (names, guards and updates).
+fn estimated_size(nta: &Nta) -> usize {
+    let (locations, edges) = nta.size();
+    1024 + 64 * (locations + edges) + 24 * (nta.clocks.len() + nta.vars.len())
+}
+
+/// The attributes of a location or edge, `a : b : c`, written in place.
+struct Attributes<'o> {
+    out: &'o mut String,
+    first: bool,
+}
+
+impl<'o> Attributes<'o> {
+    fn new(out: &'o mut String) -> Attributes<'o> {
+        Attributes { out, first: true }
+    }
+
+    /// The buffer, after the separator if this is not the first attribute.
+    fn next(&mut self) -> &mut String {
+        if !std::mem::take(&mut self.first) {
+            self.out.push_str(" : ");
+        }
+        self.out
+    }
 }
 
 fn edge_name(names: &Names, template_index: usize, e: &Edge) -> String {
@@ -425,41 +477,4 @@ fn check_update_order(nta: &Nta, names: &Names, process_of: &[usize], parts: &[P
         }
     }
     Ok(())
-}
-
-fn clock_constraint(c: &ClockConstraint, names: &Names) -> String {
-    format!("{}{}{}", names.clocks[c.clock.index()], c.op.symbol(), c.bound)
-}
-
-/// One conjunct of a guard, in TChecker's syntax.
-fn constraint(c: &Constraint, names: &Names) -> String {
-    match *c {
-        Constraint::Clock(cc) => clock_constraint(&cc, names),
-        Constraint::Int { var, op, rhs } => {
-            let rhs = match rhs {
-                IntTerm::Const(k) => k.to_string(),
-                IntTerm::Var(v) => names.vars[v.index()].clone(),
-            };
-            format!("{}{}{rhs}", names.vars[var.index()], op.symbol())
-        }
-        Constraint::Bool { var, value } => format!("{}=={}", names.vars[var.index()], i64::from(value)),
-    }
-}
-
-/// One update, in TChecker's syntax.
-fn update(u: &Update, names: &Names) -> String {
-    match *u {
-        Update::ResetClock(c) => format!("{}=0", names.clocks[c.index()]),
-        Update::Int { var, op, value } => {
-            let v = &names.vars[var.index()];
-            match op {
-                AssignOp::Set => format!("{v}={value}"),
-                AssignOp::Add if value >= 0 => format!("{v}={v}+{value}"),
-                AssignOp::Add => format!("{v}={v}-{}", value.unsigned_abs()),
-                AssignOp::Sub if value >= 0 => format!("{v}={v}-{value}"),
-                AssignOp::Sub => format!("{v}={v}+{}", value.unsigned_abs()),
-            }
-        }
-        Update::Bool { var, value } => format!("{}={}", names.vars[var.index()], i64::from(value)),
-    }
 }

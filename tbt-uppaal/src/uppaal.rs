@@ -36,27 +36,19 @@
 //! the first free suffix `_2`, `_3`, … everywhere it occurs, queries
 //! included; every other name is the network's.
 //!
-//! All text goes through `quick-xml`'s writer, which escapes it; the output
-//! depends only on the network, byte for byte.
+//! All text is escaped as it is written; the output depends only on the
+//! network, byte for byte.
 
-use std::io::Cursor;
-
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesText, Event};
-use tbt_core::automata::{
-    AssignOp, ChannelKind, ClockConstraint, Constraint, Edge, IntTerm, LocationKind, Nta, SyncDir, TemplateId, Update,
-    VarKind,
-};
+use tbt_core::automata::{ChannelKind, Edge, LocationKind, Nta, SyncDir, TemplateId, VarKind};
 
 use crate::ExportError;
 use crate::layout::{self, LINE, Point};
 use crate::names::{Names, Rules};
+use crate::text::{self, Syntax};
 
 /// The document type declaration (without `<!DOCTYPE` and `>`).
 pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.6//EN' \
                            'http://www.it.uu.se/research/group/darts/uppaal/flat-1_6.dtd'";
-
-const FORMAT: &str = "UPPAAL";
 
 /// Words no name of the document may be: every keyword of UTAP (the UPPAAL
 /// parser, `keywords.cpp`: declarations, the new syntax, queries and
@@ -277,58 +269,191 @@ fn queries_with(nta: &Nta, names: &Names) -> Vec<Query> {
 pub fn to_xml(nta: &Nta) -> Result<String, ExportError> {
     crate::check(nta)?;
     let names = Names::new(nta, &rules());
-    let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
-    write_document(&mut w, nta, &names).map_err(|e| ExportError::Write { format: FORMAT, message: e.to_string() })?;
-    let mut bytes = w.into_inner().into_inner();
-    bytes.push(b'\n');
-    String::from_utf8(bytes).map_err(|e| ExportError::Write { format: FORMAT, message: e.to_string() })
+    let mut w = Xml::new(nta);
+    w.out.push_str(r#"<?xml version="1.0" encoding="utf-8"?>"#);
+    w.out.push_str("\n<!DOCTYPE ");
+    w.out.push_str(DOCTYPE);
+    w.out.push('>');
+    w.open("nta");
+    w.start("declaration");
+    w.text(&declarations(nta, &names));
+    for t in 0..nta.templates.len() {
+        write_template(&mut w, nta, &names, TemplateId(t as u32));
+    }
+    w.start("system");
+    w.text(&system(nta, &names));
+    w.open("queries");
+    for q in queries_with(nta, &names) {
+        w.open("query");
+        w.start("formula");
+        w.text(&q.formula);
+        w.start("comment");
+        w.text(&q.comment);
+        w.close("query");
+    }
+    w.close("queries");
+    w.close("nta");
+    w.out.push('\n');
+    Ok(w.out)
 }
 
-type Xml = Writer<Cursor<Vec<u8>>>;
+/// The document being written: elements indented by two spaces per level,
+/// one per line, and text escaped as it is appended ([`text::escaped`]).
+///
+/// A writer of its own rather than `quick-xml`'s: an export of a large spec
+/// is tens of megabytes of XML, and writing every element straight into one
+/// buffer, with no `String` per attribute value, text or element, is what
+/// keeps it fast. The output is the document `quick-xml`'s indenting writer
+/// wrote before (the snapshot tests hold it byte for byte), and the
+/// `parse_back` tests read every exported document with `quick-xml`'s reader.
+struct Xml {
+    out: String,
+    depth: usize,
+    /// The tag of the last start tag.
+    tag: &'static str,
+    /// An expression, before it is escaped into `out`.
+    scratch: String,
+}
 
-fn write_document(w: &mut Xml, nta: &Nta, names: &Names) -> std::io::Result<()> {
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))?;
-    w.write_event(Event::DocType(BytesText::from_escaped(DOCTYPE)))?;
-    w.create_element("nta").write_inner_content(|w| {
-        w.create_element("declaration").write_text_content(BytesText::new(&declarations(nta, names)))?;
-        for t in 0..nta.templates.len() {
-            write_template(w, nta, names, TemplateId(t as u32))?;
+impl Xml {
+    fn new(nta: &Nta) -> Xml {
+        let (locations, edges) = nta.size();
+        let size = 2048 + 160 * locations + 240 * edges + 32 * (nta.clocks.len() + nta.vars.len());
+        Xml { out: String::with_capacity(size), depth: 0, tag: "", scratch: String::new() }
+    }
+
+    fn line(&mut self) {
+        self.out.push('\n');
+        for _ in 0..self.depth {
+            self.out.push_str("  ");
         }
-        w.create_element("system").write_text_content(BytesText::new(&system(nta, names)))?;
-        w.create_element("queries").write_inner_content(|w| {
-            for q in queries_with(nta, names) {
-                w.create_element("query").write_inner_content(|w| {
-                    w.create_element("formula").write_text_content(BytesText::new(&q.formula))?;
-                    w.create_element("comment").write_text_content(BytesText::new(&q.comment))?;
-                    Ok(())
-                })?;
-            }
-            Ok(())
-        })?;
-        Ok(())
-    })?;
-    Ok(())
+    }
+
+    /// `<tag` on a new line: attributes follow, then [`Xml::text`],
+    /// [`Xml::inner`] or [`Xml::empty`].
+    fn start(&mut self, tag: &'static str) {
+        self.tag = tag;
+        self.line();
+        self.out.push('<');
+        self.out.push_str(tag);
+    }
+
+    /// `<tag>` on a new line, for child elements; [`Xml::close`] ends it.
+    fn open(&mut self, tag: &'static str) {
+        self.start(tag);
+        self.inner();
+    }
+
+    fn attribute(&mut self, name: &str, value: &str) {
+        self.out.push(' ');
+        self.out.push_str(name);
+        self.out.push_str("=\"");
+        text::escaped(&mut self.out, value);
+        self.out.push('"');
+    }
+
+    fn int_attribute(&mut self, name: &str, value: i64) {
+        self.out.push(' ');
+        self.out.push_str(name);
+        self.out.push_str("=\"");
+        text::int(&mut self.out, value);
+        self.out.push('"');
+    }
+
+    /// ` x="…" y="…"`.
+    fn at(&mut self, p: Point) {
+        self.int_attribute("x", p.x);
+        self.int_attribute("y", p.y);
+    }
+
+    /// ` ref="id<t>_<l>"` (ids need no escaping).
+    fn id(&mut self, name: &str, template: usize, location: usize) {
+        self.out.push(' ');
+        self.out.push_str(name);
+        self.out.push_str("=\"id");
+        text::int(&mut self.out, template);
+        self.out.push('_');
+        text::int(&mut self.out, location);
+        self.out.push('"');
+    }
+
+    /// Ends the start tag of an element with children.
+    fn inner(&mut self) {
+        self.out.push('>');
+        self.depth += 1;
+    }
+
+    fn close(&mut self, tag: &str) {
+        self.depth -= 1;
+        self.line();
+        self.out.push_str("</");
+        self.out.push_str(tag);
+        self.out.push('>');
+    }
+
+    fn empty(&mut self) {
+        self.out.push_str("/>");
+    }
+
+    /// Ends the start tag with `>`, the escaped text and the end tag.
+    fn text(&mut self, text: &str) {
+        self.out.push('>');
+        text::escaped(&mut self.out, text);
+        self.end_text();
+    }
+
+    /// Ends the start tag with `>`, the text left in the scratch buffer
+    /// (escaped) and the end tag.
+    fn scratch_text(&mut self) {
+        self.out.push('>');
+        text::escaped(&mut self.out, &self.scratch);
+        self.end_text();
+    }
+
+    /// `</tag>` of the element whose start tag was written last.
+    fn end_text(&mut self) {
+        self.out.push_str("</");
+        self.out.push_str(self.tag);
+        self.out.push('>');
+    }
 }
 
 /// The global declarations.
 fn declarations(nta: &Nta, names: &Names) -> String {
     let mut s = format!("// Clock constants are ticks: one tick is {} time unit(s) of the spec.\n", nta.time_unit);
     for c in &names.clocks {
-        s.push_str(&format!("clock {c};\n"));
+        s.push_str("clock ");
+        s.push_str(c);
+        s.push_str(";\n");
     }
     for (i, v) in nta.vars.iter().enumerate() {
         let name = &names.vars[i];
         match v.kind {
-            VarKind::Int { min, max, init } => s.push_str(&format!("int[{min},{max}] {name} = {init};\n")),
-            VarKind::Bool { init } => s.push_str(&format!("bool {name} = {init};\n")),
+            VarKind::Int { min, max, init } => {
+                s.push_str("int[");
+                text::int(&mut s, min);
+                s.push(',');
+                text::int(&mut s, max);
+                s.push_str("] ");
+                s.push_str(name);
+                s.push_str(" = ");
+                text::int(&mut s, init);
+            }
+            VarKind::Bool { init } => {
+                s.push_str("bool ");
+                s.push_str(name);
+                s.push_str(if init { " = true" } else { " = false" });
+            }
         }
+        s.push_str(";\n");
     }
     for (i, c) in nta.channels.iter().enumerate() {
-        let keyword = match c.kind {
-            ChannelKind::Binary => "chan",
-            ChannelKind::Broadcast => "broadcast chan",
-        };
-        s.push_str(&format!("{keyword} {};\n", names.channels[i]));
+        s.push_str(match c.kind {
+            ChannelKind::Binary => "chan ",
+            ChannelKind::Broadcast => "broadcast chan ",
+        });
+        s.push_str(&names.channels[i]);
+        s.push_str(";\n");
     }
     s
 }
@@ -337,140 +462,131 @@ fn declarations(nta: &Nta, names: &Names) -> String {
 fn system(nta: &Nta, names: &Names) -> String {
     let mut s = String::new();
     for (i, p) in nta.system.iter().enumerate() {
-        s.push_str(&format!("{} = {}();\n", names.processes[i], names.templates[p.template.index()]));
+        s.push_str(&names.processes[i]);
+        s.push_str(" = ");
+        s.push_str(&names.templates[p.template.index()]);
+        s.push_str("();\n");
     }
-    s.push_str(&format!("system {};\n", names.processes.join(", ")));
+    s.push_str("system ");
+    s.push_str(&names.processes.join(", "));
+    s.push_str(";\n");
     s
 }
 
-fn location_id(t: usize, l: usize) -> String {
-    format!("id{t}_{l}")
-}
-
-fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId) -> std::io::Result<()> {
+fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId) {
     let template_index = template_id.index();
     let t = nta.template(template_id);
     let layout = layout::layout(t);
-    w.create_element("template").write_inner_content(|w| {
-        w.create_element("name").write_text_content(BytesText::new(&names.templates[template_index]))?;
-        for (location_index, loc) in t.locations.iter().enumerate() {
-            let p = layout.locations[location_index];
-            w.create_element("location")
-                .with_attribute(("id", location_id(template_index, location_index).as_str()))
-                .with_attribute(("x", p.x.to_string().as_str()))
-                .with_attribute(("y", p.y.to_string().as_str()))
-                .write_inner_content(|w| {
-                    coords(w.create_element("name"), Point { x: p.x - 20, y: p.y - 34 })
-                        .write_text_content(BytesText::new(&names.locations[template_index][location_index]))?;
-                    if !loc.invariant.is_empty() {
-                        let invariant =
-                            loc.invariant.iter().map(|c| clock_constraint(c, names)).collect::<Vec<_>>().join(" && ");
-                        label(w, "invariant", &invariant, Point { x: p.x - 20, y: p.y + 17 })?;
-                    }
-                    match loc.kind {
-                        LocationKind::Normal => {}
-                        LocationKind::Urgent => {
-                            w.create_element("urgent").write_empty()?;
-                        }
-                        LocationKind::Committed => {
-                            w.create_element("committed").write_empty()?;
-                        }
-                    }
-                    Ok(())
-                })?;
+    w.open("template");
+    w.start("name");
+    w.text(&names.templates[template_index]);
+    for (location_index, loc) in t.locations.iter().enumerate() {
+        let p = layout.locations[location_index];
+        w.start("location");
+        w.id("id", template_index, location_index);
+        w.at(p);
+        w.inner();
+        w.start("name");
+        w.at(Point { x: p.x - 20, y: p.y - 34 });
+        w.text(&names.locations[template_index][location_index]);
+        if !loc.invariant.is_empty() {
+            w.scratch.clear();
+            text::clock_constraints(&mut w.scratch, &loc.invariant, names, Syntax::Uppaal);
+            w.start("label");
+            w.attribute("kind", "invariant");
+            w.at(Point { x: p.x - 20, y: p.y + 17 });
+            w.scratch_text();
         }
-        w.create_element("init")
-            .with_attribute(("ref", location_id(template_index, t.initial.index()).as_str()))
-            .write_empty()?;
-        for (edge_index, e) in t.edges.iter().enumerate() {
-            let edge_layout = &layout.edges[edge_index];
-            w.create_element("transition").write_inner_content(|w| {
-                w.create_element("source")
-                    .with_attribute(("ref", location_id(template_index, e.source.index()).as_str()))
-                    .write_empty()?;
-                w.create_element("target")
-                    .with_attribute(("ref", location_id(template_index, e.target.index()).as_str()))
-                    .write_empty()?;
-                let mut at = edge_layout.label;
-                for (kind, text) in edge_labels(e, names) {
-                    label(w, kind, &text, at)?;
-                    at.y += LINE;
+        match loc.kind {
+            LocationKind::Normal => {}
+            LocationKind::Urgent => {
+                w.start("urgent");
+                w.empty();
+            }
+            LocationKind::Committed => {
+                w.start("committed");
+                w.empty();
+            }
+        }
+        w.close("location");
+    }
+    w.start("init");
+    w.id("ref", template_index, t.initial.index());
+    w.empty();
+    for (edge_index, e) in t.edges.iter().enumerate() {
+        let edge_layout = &layout.edges[edge_index];
+        w.open("transition");
+        w.start("source");
+        w.id("ref", template_index, e.source.index());
+        w.empty();
+        w.start("target");
+        w.id("ref", template_index, e.target.index());
+        w.empty();
+        let mut at = edge_layout.label;
+        for kind in Label::of(e) {
+            w.scratch.clear();
+            kind.write(&mut w.scratch, e, names);
+            w.start("label");
+            w.attribute("kind", kind.name());
+            w.at(at);
+            w.scratch_text();
+            at.y += LINE;
+        }
+        for n in &edge_layout.nails {
+            w.start("nail");
+            w.at(*n);
+            w.empty();
+        }
+        w.close("transition");
+    }
+    w.close("template");
+}
+
+/// The labels an edge can have, in the order the document type lists them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Label {
+    /// Its guard.
+    Guard,
+    /// Its synchronisation, `c!` or `c?`.
+    Synchronisation,
+    /// Its updates.
+    Assignment,
+}
+
+impl Label {
+    /// The labels of `e` (those it has), in the document type's order.
+    pub(crate) fn of(e: &Edge) -> impl Iterator<Item = Label> + use<> {
+        let has = [!e.guard.is_true(), e.sync.is_some(), !e.updates.is_empty()];
+        [Label::Guard, Label::Synchronisation, Label::Assignment]
+            .into_iter()
+            .zip(has)
+            .filter_map(|(l, h)| h.then_some(l))
+    }
+
+    /// The `kind` attribute.
+    fn name(self) -> &'static str {
+        match self {
+            Label::Guard => "guard",
+            Label::Synchronisation => "synchronisation",
+            Label::Assignment => "assignment",
+        }
+    }
+
+    /// Appends the label's text for `e`, in UPPAAL's syntax.
+    pub(crate) fn write(self, out: &mut String, e: &Edge, names: &Names) {
+        match self {
+            Label::Guard => text::guard(out, &e.guard.0, names, Syntax::Uppaal),
+            Label::Synchronisation => {
+                if let Some(s) = e.sync {
+                    out.push_str(&names.channels[s.channel.index()]);
+                    out.push(match s.dir {
+                        SyncDir::Send => '!',
+                        SyncDir::Receive => '?',
+                    });
                 }
-                for n in &edge_layout.nails {
-                    coords(w.create_element("nail"), *n).write_empty()?;
-                }
-                Ok(())
-            })?;
+            }
+            Label::Assignment => text::updates(out, &e.updates, names, Syntax::Uppaal),
         }
-        Ok(())
-    })?;
-    Ok(())
-}
-
-fn coords<'a>(
-    e: quick_xml::writer::ElementWriter<'a, Cursor<Vec<u8>>>,
-    p: Point,
-) -> quick_xml::writer::ElementWriter<'a, Cursor<Vec<u8>>> {
-    e.with_attribute(("x", p.x.to_string().as_str())).with_attribute(("y", p.y.to_string().as_str()))
-}
-
-fn label(w: &mut Xml, kind: &str, text: &str, at: Point) -> std::io::Result<()> {
-    coords(w.create_element("label").with_attribute(("kind", kind)), at).write_text_content(BytesText::new(text))?;
-    Ok(())
-}
-
-/// The labels of an edge, in the order the document type lists them.
-pub(crate) fn edge_labels(e: &Edge, names: &Names) -> Vec<(&'static str, String)> {
-    let mut v = Vec::new();
-    if !e.guard.is_true() {
-        v.push(("guard", e.guard.0.iter().map(|c| constraint(c, names)).collect::<Vec<_>>().join(" && ")));
-    }
-    if let Some(s) = e.sync {
-        let dir = match s.dir {
-            SyncDir::Send => '!',
-            SyncDir::Receive => '?',
-        };
-        v.push(("synchronisation", format!("{}{dir}", names.channels[s.channel.index()])));
-    }
-    if !e.updates.is_empty() {
-        v.push(("assignment", e.updates.iter().map(|u| update(u, names)).collect::<Vec<_>>().join(", ")));
-    }
-    v
-}
-
-pub(crate) fn clock_constraint(c: &ClockConstraint, names: &Names) -> String {
-    format!("{} {} {}", names.clocks[c.clock.index()], c.op.symbol(), c.bound)
-}
-
-/// One conjunct of a guard, in UPPAAL's syntax.
-fn constraint(c: &Constraint, names: &Names) -> String {
-    match *c {
-        Constraint::Clock(cc) => clock_constraint(&cc, names),
-        Constraint::Int { var, op, rhs } => {
-            let rhs = match rhs {
-                IntTerm::Const(k) => k.to_string(),
-                IntTerm::Var(v) => names.vars[v.index()].clone(),
-            };
-            format!("{} {} {rhs}", names.vars[var.index()], op.symbol())
-        }
-        Constraint::Bool { var, value: true } => names.vars[var.index()].clone(),
-        Constraint::Bool { var, value: false } => format!("!{}", names.vars[var.index()]),
-    }
-}
-
-/// One update, in UPPAAL's syntax.
-fn update(u: &Update, names: &Names) -> String {
-    match *u {
-        Update::ResetClock(c) => format!("{} = 0", names.clocks[c.index()]),
-        Update::Int { var, op, value } => {
-            let op = match op {
-                AssignOp::Set => "=",
-                AssignOp::Add => "+=",
-                AssignOp::Sub => "-=",
-            };
-            format!("{} {op} {value}", names.vars[var.index()])
-        }
-        Update::Bool { var, value } => format!("{} = {value}", names.vars[var.index()]),
     }
 }
 

@@ -116,6 +116,8 @@
 //! then `S` or `F`.
 
 use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::rc::Rc;
 
 use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
@@ -218,7 +220,7 @@ pub(crate) struct LeafEdge {
     pub clock: Vec<ClockBound>,
     /// Conjunction of constraints on hold clocks `(hold index, constraint)`.
     pub holds: Vec<(usize, ClockBound)>,
-    /// Conjunction of literals `(proposition index in LeafMachine::props, value)`.
+    /// Conjunction of literals `(index of the proposition in the order of first occurrence in the leaf's formula, [`Formula::props`], value)`.
     pub cube: Vec<(usize, bool)>,
     /// The hold clocks reset on the edge (only when the leaf keeps running).
     pub resets: Vec<usize>,
@@ -230,8 +232,6 @@ pub(crate) struct LeafEdge {
 /// that wait for the next observation.
 #[derive(Clone, Debug)]
 pub(crate) struct LeafMachine {
-    /// The propositions the leaf reads, in order of first occurrence.
-    pub props: Vec<String>,
     /// `true` if some atom is temporal (the leaf needs a clock).
     pub timed: bool,
     /// The number of hold atoms (one more clock each).
@@ -458,6 +458,52 @@ fn leaf_constants(atoms: &[Atom]) -> Vec<f64> {
     consts
 }
 
+/// The automata of a tree's leaves, each built once per shape.
+///
+/// A leaf automaton depends on its formula only up to the names of the
+/// propositions: its edges read propositions by their index in the order of
+/// first occurrence ([`Formula::props`]). Specs repeat a few patterns
+/// (`eventually[0, T] p` over many `p`), so leaves are keyed by their
+/// formula with every proposition renamed to its index, and the automaton
+/// of a shape is built once and shared. The wiring reads each leaf's own
+/// propositions ([`Formula::props`]), never the shared automaton's.
+#[derive(Debug, Default)]
+pub(crate) struct Shapes {
+    machines: HashMap<String, Rc<LeafMachine>>,
+}
+
+impl Shapes {
+    /// The automaton of `f`: built, or found among the shapes seen before.
+    pub(crate) fn machine(&mut self, f: &Formula) -> Result<Rc<LeafMachine>, LeafError> {
+        let props = f.props();
+        let key = format!("{:?}", renamed(f, &props));
+        if let Some(machine) = self.machines.get(&key) {
+            return Ok(Rc::clone(machine));
+        }
+        // Built from `f` itself, so that an error names its own subformula.
+        let machine = Rc::new(LeafMachine::new(f)?);
+        self.machines.insert(key, Rc::clone(&machine));
+        Ok(machine)
+    }
+}
+
+/// `f` with every proposition renamed to its index in `props`.
+fn renamed(f: &Formula, props: &[&str]) -> Formula {
+    let go = |g: &Formula| Box::new(renamed(g, props));
+    match f {
+        Formula::True => Formula::True,
+        Formula::False => Formula::False,
+        Formula::Prop(p) => Formula::Prop(props.iter().position(|q| q == p).unwrap_or(usize::MAX).to_string()),
+        Formula::Not(g) => Formula::Not(go(g)),
+        Formula::And(gs) => Formula::And(gs.iter().map(|g| renamed(g, props)).collect()),
+        Formula::Or(gs) => Formula::Or(gs.iter().map(|g| renamed(g, props)).collect()),
+        Formula::Implies(a, b) => Formula::Implies(go(a), go(b)),
+        Formula::Eventually(i, g) => Formula::Eventually(*i, go(g)),
+        Formula::Always(i, g) => Formula::Always(*i, go(g)),
+        Formula::Until(i, a, b) => Formula::Until(*i, go(a), go(b)),
+    }
+}
+
 impl LeafMachine {
     /// Builds the automaton of `f`, or says why not.
     pub(crate) fn new(f: &Formula) -> Result<LeafMachine, LeafError> {
@@ -611,7 +657,7 @@ impl LeafMachine {
                 }
             })
             .collect();
-        Ok(LeafMachine { props, timed, holds: holds.len(), entry, states, closed })
+        Ok(LeafMachine { timed, holds: holds.len(), entry, states, closed })
     }
 }
 
@@ -685,6 +731,25 @@ mod tests {
 
     fn p(n: &str) -> Formula {
         Formula::prop(n)
+    }
+
+    #[test]
+    fn leaves_of_one_shape_share_their_automaton() {
+        let mut shapes = Shapes::default();
+        let reach = |x: &str| Formula::eventually(0.0, 5.0, p(x)).unwrap();
+        let a = shapes.machine(&reach("p")).unwrap();
+        let b = shapes.machine(&reach("q")).unwrap();
+        assert!(Rc::ptr_eq(&a, &b), "only the proposition differs");
+        let later = shapes.machine(&Formula::eventually(0.0, 6.0, p("p")).unwrap()).unwrap();
+        assert!(!Rc::ptr_eq(&a, &later), "another interval is another shape");
+        // `p && p` reads one proposition, `p && q` two: different shapes.
+        let same = shapes.machine(&p("p").and(p("p"))).unwrap();
+        let two = shapes.machine(&p("p").and(p("q"))).unwrap();
+        assert!(!Rc::ptr_eq(&same, &two));
+        assert_eq!(two.entry.len(), LeafMachine::new(&p("x").and(p("y"))).unwrap().entry.len());
+        // An error names the leaf's own subformula, never a renamed one.
+        let nested = Formula::eventually(0.0, 10.0, Formula::eventually(0.0, 2.0, p("target")).unwrap()).unwrap();
+        assert_eq!(shapes.machine(&nested).unwrap_err(), LeafError::Unsupported(nested.to_string()));
     }
 
     #[test]

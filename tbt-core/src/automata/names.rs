@@ -42,9 +42,11 @@ impl Names {
     /// `base` made an identifier and distinct from the names of the scope;
     /// recorded as used.
     pub(crate) fn fresh(&mut self, base: &str) -> String {
-        let base = identifier(base);
-        if self.free(&base) {
-            self.used.insert(base.clone());
+        let is_identifier = base.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && base.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
+        let base = if is_identifier { base.to_string() } else { identifier(base) };
+        // The usual case, a free name, is hashed once.
+        if self.used.insert(base.clone()) {
             return base;
         }
         let mut suffix = self.next_suffix.get(&base).copied().unwrap_or(2);

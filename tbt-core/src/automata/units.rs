@@ -24,15 +24,20 @@ use crate::tree::{NodeKind, Tree};
 /// Converts a time bound to ticks of `unit`: `round(b / unit)` if
 /// `|b - n·unit| <= 1e-9 · max(|b|, unit)` (SEMANTICS.md 5), else an error naming `what`.
 pub fn to_ticks(b: f64, unit: f64, what: &str) -> Result<i64, AutomataError> {
+    ticks_of(b, unit, || what.to_string())
+}
+
+/// [`to_ticks`], with the description made only for an error.
+fn ticks_of(b: f64, unit: f64, what: impl FnOnce() -> String) -> Result<i64, AutomataError> {
     if !(unit > 0.0 && unit.is_finite()) {
         return Err(AutomataError::BadUnit(unit));
     }
     let n = (b / unit).round();
     if !n.is_finite() || n.abs() >= 9.0e15 {
-        return Err(AutomataError::TooLarge(Limit::Ticks { what: what.to_string(), bound: b, unit }));
+        return Err(AutomataError::TooLarge(Limit::Ticks { what: what(), bound: b, unit }));
     }
     if (b - n * unit).abs() > 1e-9 * b.abs().max(unit) {
-        return Err(AutomataError::TimeUnit { what: what.to_string(), bound: b, unit });
+        return Err(AutomataError::TimeUnit { what: what(), bound: b, unit });
     }
     Ok(n as i64)
 }
@@ -110,7 +115,7 @@ impl ClockScale {
     /// The clock constant of the time bound `bound` (described by `what`).
     pub(crate) fn constant(&self, bound: f64, what: impl FnOnce() -> String) -> Result<i64, AutomataError> {
         match self {
-            ClockScale::Ticks(unit) => to_ticks(bound, *unit, &what()),
+            ClockScale::Ticks(unit) => ticks_of(bound, *unit, what),
             ClockScale::Ranks(constants) => {
                 let rank = constants.partition_point(|&c| c < bound);
                 match constants.get(rank) {

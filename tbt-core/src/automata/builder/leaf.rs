@@ -6,6 +6,8 @@
 //! a normal `wait` location and a committed `step` location, woken by the
 //! template's trigger; the step location reads the valuation and the clocks.
 
+use std::rc::Rc;
+
 use super::Builder;
 use super::continuation::{Continuation, Exits};
 use super::template::TemplateBuilder;
@@ -34,7 +36,7 @@ impl Builder<'_> {
     /// Allocates the locations and clocks of leaf `id`.
     pub(super) fn allocate_leaf(&mut self, template: &mut TemplateBuilder, id: NodeId) -> LeafLocations {
         let base = self.node_name(id);
-        let machine = self.leaves[id.index()].as_ref().expect("leaves are compiled first");
+        let (machine, _) = self.leaves[id.index()].as_ref().expect("leaves are compiled first");
         let states = machine.states.len();
         let timed = machine.timed;
         let holds = if states > 0 { machine.holds } else { 0 };
@@ -63,8 +65,9 @@ impl Builder<'_> {
         leaf: &LeafLocations,
         exits: &Exits,
     ) -> Result<(), AutomataError> {
-        let machine = self.leaves[id.index()].clone().expect("compiled");
-        let vars = machine.props.iter().map(|p| self.prop_vars[p.as_str()]).collect();
+        let (machine, props) = self.leaves[id.index()].as_ref().expect("compiled");
+        let machine = Rc::clone(machine);
+        let vars = props.iter().map(|p| self.prop_vars[p]).collect();
         let closing_now = closing_now(template);
         let wiring = LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now };
         for edge in &machine.entry {

@@ -88,6 +88,7 @@
 //! which renames what its target cannot read.
 
 use std::collections::HashMap;
+use std::rc::Rc;
 
 mod continuation;
 mod control;
@@ -97,7 +98,7 @@ mod parallel;
 mod template;
 
 use super::events::{EdgeEvent, EdgeEvents};
-use super::leaf::{LeafError, LeafLimit, LeafMachine, MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
+use super::leaf::{LeafError, LeafLimit, LeafMachine, MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES, Shapes};
 use super::model::*;
 use super::names::Names;
 use super::units::ClockScale;
@@ -141,8 +142,9 @@ struct Builder<'a> {
     props: Vec<VarId>,
     /// The variable of every proposition, by name.
     prop_vars: HashMap<&'a str, VarId>,
-    /// The automaton of every leaf (by node index).
-    leaves: Vec<Option<LeafMachine>>,
+    /// The automaton of every leaf and the leaf's own propositions, in the
+    /// order of the automaton's (by node index).
+    leaves: Vec<Option<(Rc<LeafMachine>, Vec<&'a str>)>>,
     /// What every node was allocated (by node index).
     allocations: Vec<Allocation>,
     /// The base of every node's names: its label, else `n<index>`.
@@ -370,12 +372,16 @@ impl<'a> Builder<'a> {
     /// variables and `finished` declared, and the nodes named.
     fn new(tree: &'a Tree, scale: ClockScale) -> Result<Builder<'a>, AutomataError> {
         let mut leaves = Vec::with_capacity(tree.len());
+        let mut shapes = Shapes::default();
         for (id, n) in tree.iter() {
             leaves.push(match n.kind() {
-                NodeKind::Action(f) | NodeKind::Condition(f) => Some(LeafMachine::new(f).map_err(|e| match e {
-                    LeafError::Unsupported(subformula) => AutomataError::Unsupported { node: id, subformula },
-                    LeafError::TooLarge(limit) => AutomataError::TooLarge(leaf_limit(id, f.to_string(), limit)),
-                })?),
+                NodeKind::Action(f) | NodeKind::Condition(f) => {
+                    let machine = shapes.machine(f).map_err(|e| match e {
+                        LeafError::Unsupported(subformula) => AutomataError::Unsupported { node: id, subformula },
+                        LeafError::TooLarge(limit) => AutomataError::TooLarge(leaf_limit(id, f.to_string(), limit)),
+                    })?;
+                    Some((machine, f.props()))
+                }
                 _ => None,
             });
         }
