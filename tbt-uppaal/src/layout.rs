@@ -37,7 +37,35 @@ pub(crate) struct EdgeLayout {
     /// Where its first label goes (further labels follow one line lower each).
     pub label: Point,
     /// Its nails, from source to target.
-    pub nails: Vec<Point>,
+    pub nails: Nails,
+}
+
+/// The nails of an edge: none, one (a bent edge) or two (a loop), kept
+/// inline (a layout allocates nothing per edge).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Nails {
+    points: [Point; 2],
+    len: usize,
+}
+
+impl Nails {
+    const NONE: Nails = Nails { points: [Point { x: 0, y: 0 }; 2], len: 0 };
+
+    fn one(p: Point) -> Nails {
+        Nails { points: [p, p], len: 1 }
+    }
+
+    fn two(p: Point, q: Point) -> Nails {
+        Nails { points: [p, q], len: 2 }
+    }
+}
+
+impl std::ops::Deref for Nails {
+    type Target = [Point];
+
+    fn deref(&self) -> &[Point] {
+        &self.points[..self.len]
+    }
 }
 
 /// Where a template's locations and edges are drawn.
@@ -52,9 +80,20 @@ pub(crate) struct Layout {
 /// The breadth-first layer of every location (unreached ones in a last layer).
 fn layers(t: &Template) -> Vec<usize> {
     let n = t.locations.len();
-    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    // The targets of every location's edges, in edge order, as one array
+    // (`targets[start[l]..start[l + 1]]`).
+    let mut start = vec![0usize; n + 1];
     for e in &t.edges {
-        adj[e.source.index()].push(e.target.index());
+        start[e.source.index() + 1] += 1;
+    }
+    for l in 0..n {
+        start[l + 1] += start[l];
+    }
+    let mut targets = vec![0usize; t.edges.len()];
+    let mut next = start.clone();
+    for e in &t.edges {
+        targets[next[e.source.index()]] = e.target.index();
+        next[e.source.index()] += 1;
     }
     let mut depth = vec![usize::MAX; n];
     let mut queue = VecDeque::new();
@@ -63,7 +102,7 @@ fn layers(t: &Template) -> Vec<usize> {
         queue.push_back(t.initial.index());
     }
     while let Some(l) = queue.pop_front() {
-        for &m in &adj[l] {
+        for &m in &targets[start[l]..start[l + 1]] {
             if depth[m] == usize::MAX {
                 depth[m] = depth[l] + 1;
                 queue.push_back(m);
@@ -92,20 +131,20 @@ pub(crate) fn layout(t: &Template) -> Layout {
         }
     }
     order.sort_by_key(|&l| (depth[l], first_seen[l], l));
-    let mut width: HashMap<usize, i64> = HashMap::new();
+    // Layers are numbered `0..=n`.
+    let mut width = vec![0i64; n + 1];
     for &l in &order {
-        *width.entry(depth[l]).or_default() += 1;
+        width[depth[l]] += 1;
     }
     let mut locations = vec![Point { x: 0, y: 0 }; n];
-    let mut pos_in_layer: HashMap<usize, i64> = HashMap::new();
+    let mut pos_in_layer = vec![0i64; n + 1];
     for &l in &order {
         let d = depth[l];
-        let pos = pos_in_layer.entry(d).or_default();
-        let w = width[&d];
-        locations[l] = Point { x: (2 * *pos - w + 1) * DX / 2, y: d as i64 * DY };
+        let pos = &mut pos_in_layer[d];
+        locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
     }
-    let mut seen: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut seen: HashMap<(usize, usize), usize> = HashMap::with_capacity(t.edges.len());
     let edges = t
         .edges
         .iter()
@@ -129,14 +168,14 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
         let spread = 30 + 10 * k as i64;
         return EdgeLayout {
             label: Point { x: a.x + spread, y: a.y - lift - 3 * LINE },
-            nails: vec![Point { x: a.x - spread, y: a.y - lift }, Point { x: a.x + spread, y: a.y - lift }],
+            nails: Nails::two(Point { x: a.x - spread, y: a.y - lift }, Point { x: a.x + spread, y: a.y - lift }),
         };
     }
     let mid = ((a.x + b.x) as f64 / 2.0, (a.y + b.y) as f64 / 2.0);
     if downwards && k == 0 {
         return EdgeLayout {
             label: Point { x: mid.0.round() as i64 + 8, y: mid.1.round() as i64 - LINE },
-            nails: vec![],
+            nails: Nails::NONE,
         };
     }
     // The k-th bent edge: offsets 1, -1, 2, -2, … times BEND, perpendicular
@@ -148,7 +187,7 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
     let len = (dx * dx + dy * dy).sqrt().max(1.0);
     let (px, py) = (-dy / len * magnitude * sign, dx / len * magnitude * sign);
     let nail = Point { x: (mid.0 + px).round() as i64, y: (mid.1 + py).round() as i64 };
-    EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: vec![nail] }
+    EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: Nails::one(nail) }
 }
 
 #[cfg(test)]

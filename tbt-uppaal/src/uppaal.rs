@@ -532,7 +532,7 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
             w.scratch_text();
             at.y += LINE;
         }
-        for n in &edge_layout.nails {
+        for n in edge_layout.nails.iter() {
             w.start("nail");
             w.at(*n);
             w.empty();

@@ -45,7 +45,7 @@ pub fn parse_rust(tokens: TokenStream) -> RustSpecs {
                 );
             }
         }
-        let names: Vec<String> = s.props.iter().map(|p| p.name.to_string()).collect();
+        let names = s.props.iter().map(|p| p.name.to_string()).collect();
         let scope = Scope { mode: Mode::Rust, props: Some(names), consts: &consts };
         if let Some(root) = &s.root {
             scope.tree(root, &mut validation);

@@ -261,7 +261,7 @@ pub fn parse_text(src: &str) -> Result<TextSpec, Diagnostics> {
 fn check_text(spec: &SpecAst, src: &str) -> (Option<TextSpec>, Vec<Error>) {
     let mut validation = Errors::default();
     let consts = valid::declarations(spec, &mut validation);
-    let names: Vec<String> = spec.props.iter().map(|p| p.name.to_string()).collect();
+    let names = spec.props.iter().map(|p| p.name.to_string()).collect();
     let scope = Scope { mode: Mode::Text, props: Some(names), consts: &consts };
     let tree = spec.root.as_ref().and_then(|r| scope.tree(r, &mut validation));
     let mut props = Vec::new();

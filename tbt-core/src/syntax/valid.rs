@@ -7,6 +7,8 @@
 //! the builder API report the same texts. Intervals go through
 //! [`Interval::new`] for the same reason.
 
+use std::collections::HashSet;
+
 use proc_macro2::{Ident, Span};
 
 use super::ast::*;
@@ -50,7 +52,7 @@ pub(crate) enum Value {
 pub(crate) struct Scope<'a> {
     pub(crate) mode: Mode,
     /// `None`: every proposition name is accepted (bare nodes and formulas).
-    pub(crate) props: Option<Vec<String>>,
+    pub(crate) props: Option<HashSet<String>>,
     pub(crate) consts: &'a [(String, f64)],
 }
 
@@ -343,7 +345,7 @@ pub(crate) fn declarations(spec: &SpecAst, errors: &mut Errors) -> Vec<(String, 
             BoundValue::Invalid => {}
         }
     }
-    let mut seen: Vec<String> = Vec::new();
+    let mut seen: HashSet<String> = HashSet::with_capacity(spec.props.len());
     for p in &spec.props {
         let name = p.name.to_string();
         if seen.contains(&name) {
@@ -353,7 +355,7 @@ pub(crate) fn declarations(spec: &SpecAst, errors: &mut Errors) -> Vec<(String, 
                 format!("duplicate prop `{name}`: a prop of that name is already declared"),
             );
         } else {
-            seen.push(name);
+            seen.insert(name);
         }
     }
     if spec.state.is_some()
