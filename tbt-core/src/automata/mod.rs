@@ -93,6 +93,7 @@ mod error;
 mod events;
 mod guards;
 mod leaf;
+mod listing;
 pub mod model;
 mod names;
 pub mod outer;
@@ -111,6 +112,7 @@ pub use environment::{
 };
 pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
+pub use listing::listing;
 pub use sim::{MAX_CASCADE, Simulator, simulate, simulate_run};
 pub use units::{exact_time_unit, to_ticks};
 
