@@ -43,7 +43,11 @@ use std::fmt::{self, Write as _};
 
 use super::model::*;
 
-/// The listing of `nta` (see the [module documentation](self)).
+/// The listing of `nta`: its declarations, then per template its locations
+/// (with kind and invariant) and edges (`when` guard, `sync` channel, `do`
+/// updates), one per line, then the root's verdict locations. Stable: it
+/// depends only on the network, and has no coordinates or ids, so that a
+/// diff of two listings points at the facts that changed.
 ///
 /// ```
 /// use tbt_core::{Formula, Node, Tree, automata};
