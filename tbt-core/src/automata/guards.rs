@@ -1,9 +1,7 @@
 //! Small facts about guards that the builder uses while it splits edges:
 //! the negation of a constraint, and whether a conjunction can hold at all.
 
-use std::collections::BTreeMap;
-
-use super::model::{ClockConstraint, ClockId, CmpOp, Constraint, Guard};
+use super::model::{ClockConstraint, CmpOp, Constraint, Guard};
 
 /// The negation of a constraint we split on (clocks are non-negative, so
 /// `z == 0` negates to `z > 0`).
@@ -62,38 +60,54 @@ impl ClockBounds {
 /// `false` if the guard can never hold (contradictory clock bounds on one
 /// clock, or a Boolean required both ways).
 pub(crate) fn satisfiable(guard: &Guard) -> bool {
-    let mut clocks: BTreeMap<ClockId, ClockBounds> = BTreeMap::new();
-    for c in &guard.0 {
+    let cs = &guard.0;
+    // Guards are a handful of conjuncts: every clock's bounds are gathered by
+    // a scan at its first constraint, with no map (nothing is allocated).
+    for (i, c) in cs.iter().enumerate() {
         match *c {
-            Constraint::Clock(cc) => {
-                let bounds = clocks.entry(cc.clock).or_insert(ClockBounds { lower: (0, false), upper: None });
-                match cc.op {
-                    CmpOp::Gt => bounds.raise_lower(cc.bound, true),
-                    CmpOp::Ge => bounds.raise_lower(cc.bound, false),
-                    CmpOp::Lt => bounds.lower_upper(cc.bound, true),
-                    CmpOp::Le => bounds.lower_upper(cc.bound, false),
-                    CmpOp::Eq => {
-                        bounds.raise_lower(cc.bound, false);
-                        bounds.lower_upper(cc.bound, false);
+            Constraint::Clock(first) => {
+                let earlier = cs[..i].iter().any(|d| matches!(d, Constraint::Clock(e) if e.clock == first.clock));
+                if earlier {
+                    continue;
+                }
+                let mut bounds = ClockBounds { lower: (0, false), upper: None };
+                for d in &cs[i..] {
+                    let Constraint::Clock(cc) = *d else { continue };
+                    if cc.clock != first.clock {
+                        continue;
                     }
-                    CmpOp::Ne => {}
+                    match cc.op {
+                        CmpOp::Gt => bounds.raise_lower(cc.bound, true),
+                        CmpOp::Ge => bounds.raise_lower(cc.bound, false),
+                        CmpOp::Lt => bounds.lower_upper(cc.bound, true),
+                        CmpOp::Le => bounds.lower_upper(cc.bound, false),
+                        CmpOp::Eq => {
+                            bounds.raise_lower(cc.bound, false);
+                            bounds.lower_upper(cc.bound, false);
+                        }
+                        CmpOp::Ne => {}
+                    }
+                }
+                if !bounds.is_satisfiable() {
+                    return false;
                 }
             }
             Constraint::Bool { var, value } => {
-                if guard.0.contains(&Constraint::Bool { var, value: !value }) {
+                if cs.contains(&Constraint::Bool { var, value: !value }) {
                     return false;
                 }
             }
             Constraint::Int { .. } => {}
         }
     }
-    clocks.values().all(ClockBounds::is_satisfiable)
+    true
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::automata::VarId;
+    use crate::automata::model::ClockId;
 
     fn clock(op: CmpOp, bound: i64) -> Constraint {
         Constraint::Clock(ClockConstraint { clock: ClockId(0), op, bound })

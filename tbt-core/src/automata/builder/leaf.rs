@@ -81,15 +81,16 @@ impl Builder<'_> {
             template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], &wiring.decided(machine.closed[j]));
             for edge in edges {
                 let clock = leaf.clock.expect("a leaf with states has a clock");
-                let mut constraints = vec![negate(wiring.closing_now)];
+                let mut constraints = Vec::with_capacity(1 + edge.clock.len() + edge.holds.len() + edge.cube.len());
+                constraints.push(negate(wiring.closing_now));
                 for &bound in &edge.clock {
                     constraints.push(wiring.on(clock, bound)?);
                 }
                 for &(hold, bound) in &edge.holds {
                     constraints.push(wiring.on(leaf.holds[hold], bound)?);
                 }
-                let mut guard = wiring.literals(&edge.cube);
-                guard.0.splice(0..0, constraints);
+                constraints.extend(wiring.literals(&edge.cube).0);
+                let guard = Guard(constraints);
                 template.emit(step, guard, None, vec![], &wiring.target(edge.outcome, &edge.resets, false));
             }
         }
