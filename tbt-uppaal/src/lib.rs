@@ -12,6 +12,12 @@
 //! * [`names`]: how each printer maps the network's names to names its
 //!   target reads (each target's reserved words are in its printer).
 //!
+//! Every printer writes straight into one growing buffer (the private
+//! `text` module: expressions, integers with `itoa`, XML escaping), with no
+//! `String` per expression, attribute or line: an export of a large spec is
+//! tens of megabytes, and its time is then proportional to the bytes
+//! written.
+//!
 //! [`network`] builds the network that the command line exports: the tree's
 //! automata and a free environment that may make any observation at any
 //! time, so that a model checker can ask whether the spec can succeed or fail
