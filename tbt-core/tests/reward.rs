@@ -175,6 +175,9 @@ fn pick_and_place_episode() {
     assert!(leaves.iter().all(|l| l.rho.is_none()));
     assert_eq!(leaves[2].bounds.map(|b| b.lo), Some(0.05));
     assert_eq!(leaves[1].bounds.map(|b| (b.lo, b.hi)), Some((0.1, f64::INFINITY)));
+    // As if each leaf's observations ended at its decision: the reward of
+    // its last step (reach saw 0..3, grasp 3..5, place 5..7).
+    assert_eq!(leaves.iter().map(|l| l.closed).collect::<Vec<_>>(), [Some(0.05), Some(0.1), Some(0.05)]);
     // A new episode starts from scratch.
     reward.reset();
     assert_eq!(reward.step(0.0, &scripted()[0]).unwrap().active, Some(reach));

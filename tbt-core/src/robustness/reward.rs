@@ -156,6 +156,10 @@ pub struct LeafRobustness {
     pub rho: Option<f64>,
     /// Its robustness interval at its start, on the observations it saw.
     pub bounds: Option<Bounds>,
+    /// Its robustness at its start on the observations it saw, as if they
+    /// ended there (windows closed): `rho` once decided, else the value of
+    /// [`ShapingValue::Closed`]; `None` if it never started.
+    pub closed: Option<f64>,
 }
 
 /// Why a reward step was refused.
@@ -272,12 +276,13 @@ impl<S: ?Sized> Reward<S> {
         self.leaves
             .iter()
             .map(|leaf| match &leaf.run {
-                None => LeafRobustness { node: leaf.node, start: None, rho: None, bounds: None },
+                None => LeafRobustness { node: leaf.node, start: None, rho: None, bounds: None, closed: None },
                 Some(run) => LeafRobustness {
                     node: leaf.node,
                     start: Some(run.start),
                     rho: run.value,
                     bounds: Some(Self::leaf_bounds(run, ShapingValue::Lower).0),
+                    closed: Some(Self::leaf_bounds(run, ShapingValue::Closed).1),
                 },
             })
             .collect()
