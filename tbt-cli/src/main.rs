@@ -22,6 +22,9 @@ enum Command {
     Monitor(cli::monitor::Args),
     /// Export a `.tbt` spec as UPPAAL XML, TChecker or Graphviz DOT.
     Export(cli::export::Args),
+    /// The robustness of a `.tbt` spec on a CSV log: the reward at each observation, or a leaf's robustness signal.
+    #[command(long_about = cli::robustness::LONG_ABOUT)]
+    Robustness(cli::robustness::Args),
     /// Check a `.tbt` spec alone: can it succeed, can it fail, which nodes are dead (with witnesses).
     #[command(long_about = cli::check::LONG_ABOUT)]
     Check(cli::check::Args),
@@ -33,5 +36,6 @@ fn main() -> ExitCode {
         Command::Monitor(a) => cli::monitor::run(a),
         Command::Export(a) => cli::export::run(a),
         Command::Check(a) => cli::check::run(a),
+        Command::Robustness(a) => cli::robustness::run(a),
     }
 }

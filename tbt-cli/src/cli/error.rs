@@ -91,6 +91,18 @@ pub enum Error {
         /// Why.
         source: tbt_verify::Error,
     },
+    /// `tbt robustness --signal` on a spec whose root is not an action leaf.
+    #[error(
+        "{}: --signal needs a spec whose root is a single action leaf (a formula); its root is {root} \
+         (without --signal, the reward of the tree is computed)",
+        path.display()
+    )]
+    NotALeaf {
+        /// The spec's file.
+        path: PathBuf,
+        /// The root, as `#0 sequence` or `#0 LABEL`.
+        root: String,
+    },
     /// A tree the monitor cannot be built for.
     #[error("{}: {source}", path.display())]
     Build {
