@@ -331,7 +331,7 @@ fn errors_say_where() {
     let (code, _, err) = tbt(&["robustness", PICK, &bad]);
     assert_eq!(code, 2);
     assert!(err.contains("unknown signal `ee_x`"), "{err}");
-    assert!(err.contains(&format!("[{PICK}:15:")), "{err}");
+    assert!(err.contains(&format!("[{PICK}:14:")), "{err}");
     assert!(err.contains('^'), "{err}");
     // A file that does not exist.
     let (code, _, err) = tbt(&["robustness", &spec, "no/such.csv"]);

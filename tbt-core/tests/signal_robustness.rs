@@ -40,7 +40,7 @@ fn pick_and_place_props_have_distance_robustness() {
     let mut near_seen = false;
     for (_, row) in &rows {
         let near = 0.05 - distance(point(row, "ee"), point(row, "cube"));
-        let at_target = 0.05 - distance(point(row, "cube"), [0.6, -0.2, 0.1]);
+        let at_target = 0.05 - distance(point(row, "cube"), point(row, "target"));
         let grasped = 0.1 - row[col("gripper")];
         for (name, expected) in [("near_cube", near), ("cube_at_target", at_target), ("grasped", grasped)] {
             let rho = props.robustness(name, row).unwrap();
@@ -61,8 +61,8 @@ fn distances_decide_as_the_squared_distances_did() {
             "(ee_x - cube_x) * (ee_x - cube_x) + (ee_y - cube_y) * (ee_y - cube_y) + (ee_z - cube_z) * (ee_z - cube_z) <= 0.0025",
         )
         .replace(
-            "dist((cube_x, cube_y, cube_z), (TARGET_X, TARGET_Y, TARGET_Z)) <= 0.05",
-            "(cube_x - TARGET_X) * (cube_x - TARGET_X) + (cube_y - TARGET_Y) * (cube_y - TARGET_Y) + (cube_z - TARGET_Z) * (cube_z - TARGET_Z) <= 0.0025",
+            "dist((cube_x, cube_y, cube_z), (target_x, target_y, target_z)) <= 0.05",
+            "(cube_x - target_x) * (cube_x - target_x) + (cube_y - target_y) * (cube_y - target_y) + (cube_z - target_z) * (cube_z - target_z) <= 0.0025",
         );
     let before = parse_text(&squared).unwrap();
     assert_ne!(before, now, "the replacement is broken");
