@@ -308,11 +308,12 @@ fn worked_intervals() {
     let g = Formula::always(1.0, 3.0, Formula::prop("p")).unwrap();
     let rho = robustness::signal_of_values(&g, &[0.0, 1.0, 2.0, 3.0], &[-5.0, 2.0, 1.0, 4.0]).unwrap();
     assert_eq!(rho, [1.0, 1.0, 4.0, inf]);
-    // p until[0,5] q: p on [i, l), not at l (ours); rtamt's needs p at l too.
+    // p until[0,5] q: p on [i, l), not at l (ours, and rtamt 0.4.10's); a
+    // definition with p also at l is ours of p until (p && q).
     let u = Formula::until(Formula::prop("p"), 0.0, 5.0, Formula::prop("q")).unwrap();
     let rho = robustness::signal_of_values(&u, &[0.0, 1.0, 2.0], &[2.0, -1.0, 3.0, -1.0, -4.0, 5.0]).unwrap();
     assert_eq!(rho, [2.0, 3.0, 5.0]);
-    let rtamt = Formula::until(Formula::prop("p"), 0.0, 5.0, Formula::prop("p").and(Formula::prop("q"))).unwrap();
-    let rho = robustness::signal_of_values(&rtamt, &[0.0, 1.0, 2.0], &[2.0, -1.0, 3.0, -1.0, -4.0, 5.0]).unwrap();
+    let phi_at_l = Formula::until(Formula::prop("p"), 0.0, 5.0, Formula::prop("p").and(Formula::prop("q"))).unwrap();
+    let rho = robustness::signal_of_values(&phi_at_l, &[0.0, 1.0, 2.0], &[2.0, -1.0, 3.0, -1.0, -4.0, 5.0]).unwrap();
     assert_eq!(rho, [-1.0, -1.0, -4.0]);
 }
