@@ -145,6 +145,10 @@ fn the_text_table() {
     assert!(out.contains("    12         12    -0.3000  #2 grasp_object\n"), "{out}");
     assert!(out.contains("25 observations read; the episode ended with success at k=23\n"), "{out}");
     assert!(out.contains("#1 reach_object               0     0.0400\n"), "{out}");
+    let (code, out, err) = tbt(&["robustness", PICK, PICK_LOG, "--online"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("     k          t     reward         lo         hi  active\n"), "{out}");
+    assert!(out.contains("     0          0    -0.5828       -inf        inf  #1 reach_object\n"), "{out}");
 }
 
 /// A leaf over two signals with windows shorter than the log, so that
