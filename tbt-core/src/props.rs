@@ -204,6 +204,21 @@ impl<S: ?Sized> Props<S> {
         self.entries.iter().find(|e| e.name == name).map(|e| e.robustness.is_some())
     }
 
+    /// Whether `name` holds on `state`; `None` if there is no proposition
+    /// `name`. (A monitor binds its propositions once; this looks `name` up
+    /// on every call, for code that evaluates propositions outside a monitor,
+    /// such as a world whose states are rows of signals.)
+    ///
+    /// ```
+    /// use tbt_core::Props;
+    /// let props = Props::new().with("low", |b: &f64| *b <= 20.0);
+    /// assert_eq!(props.holds("low", &10.0), Some(true));
+    /// assert_eq!(props.holds("high", &10.0), None);
+    /// ```
+    pub fn holds(&self, name: &str, state: &S) -> Option<bool> {
+        self.entries.iter().find(|e| e.name == name).map(|e| (e.holds)(state))
+    }
+
     /// The robustness of `name` on `state` (`±∞` for a Boolean proposition);
     /// `None` if there is no proposition `name`.
     pub fn robustness(&self, name: &str, state: &S) -> Option<f64> {

@@ -71,15 +71,19 @@ mod network;
 mod questions;
 pub mod report;
 pub mod search;
+pub mod synth;
 mod witness;
+pub mod world;
 
 use std::sync::Arc;
 use std::time::Duration;
 
 pub use report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
 pub use search::SearchBounds;
+pub use synth::{Goal, SynthAnswer, SynthOptions, SynthRun, Synthesis, synthesize};
 use tbt_core::Tree;
 use tbt_core::automata::AutomataError;
+pub use world::{JsonWorld, World, WorldError};
 
 /// Why a check could not run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -107,6 +111,29 @@ pub enum Error {
         /// The template of the edge.
         template: String,
     },
+    /// The props given to a synthesis lack a proposition of the tree.
+    #[error(transparent)]
+    Props(#[from] tbt_core::MissingProp),
+    /// A world's transition with a duration that is not a finite number
+    /// `> 0` (or finer than the exact time of [`synth`] holds), or arrival
+    /// times too large.
+    #[error("{0}")]
+    Duration(String),
+    /// A synthesis stopped at a limit of [`SynthOptions`]: neither "yes" nor
+    /// "no".
+    #[error("{reason} after {states} product states in {seconds:.3} s: no answer")]
+    Limit {
+        /// Which limit.
+        reason: String,
+        /// Product states stored.
+        states: usize,
+        /// Seconds spent.
+        seconds: f64,
+    },
+    /// A synthesized run whose arrival times are not doubles, on whose
+    /// nearest doubles the monitor decides otherwise (see [`synth`]).
+    #[error("{0}")]
+    InexactTime(String),
     /// A disagreement between the automata and the monitor, or another
     /// internal inconsistency (a bug: please report the spec).
     #[error("internal error: {0}")]

@@ -334,12 +334,7 @@ impl Network {
 
     /// [`Network::initial`] without the extrapolation.
     pub fn initial_exact(&self) -> Result<State, Error> {
-        let mut d: Vec<i64> = self.nta.templates.iter().map(|t| i64::from(t.initial.0)).collect();
-        d.extend(self.nta.vars.iter().map(|v| match v.kind {
-            VarKind::Int { init, .. } => init,
-            VarKind::Bool { init } => i64::from(init),
-        }));
-        let d: Discrete = d.into();
+        let d = self.initial_discrete();
         let active = self.active(&d);
         let mut zone = Dbm::zero(active.len() + 1);
         if !self.invariants(&d, &active, &mut zone)? {
@@ -363,6 +358,33 @@ impl Network {
             up.push(self.upper[c as usize]);
         }
         state.zone.extrapolate_lu(&lo, &up);
+    }
+
+    /// `true` if some process is in a committed location of `d`.
+    pub fn any_committed(&self, d: &[i64]) -> bool {
+        (0..self.len()).any(|p| self.location(d, p).kind == LocationKind::Committed)
+    }
+
+    /// The discrete state in which every process is in its initial location
+    /// and every variable has its initial value.
+    pub fn initial_discrete(&self) -> Discrete {
+        let mut d: Vec<i64> = self.nta.templates.iter().map(|t| i64::from(t.initial.0)).collect();
+        d.extend(self.nta.vars.iter().map(|v| match v.kind {
+            VarKind::Int { init, .. } => init,
+            VarKind::Bool { init } => i64::from(init),
+        }));
+        d.into()
+    }
+
+    /// The edges of process `p` in `d` that receive on `channel` and whose
+    /// discrete guard holds (receivers of a broadcast have no clock guard).
+    pub fn receivers(&self, d: &[i64], p: usize, channel: usize) -> impl Iterator<Item = Part> + '_ {
+        let discrete = d.to_vec();
+        self.location(d, p)
+            .edges
+            .iter()
+            .filter(move |e| e.sync == Some((channel, SyncDir::Receive)) && self.discrete_holds(&discrete, &e.discrete))
+            .map(move |e| (p as u32, e.index as u32))
     }
 
     fn discrete_holds(&self, d: &[i64], cs: &[Constraint]) -> bool {

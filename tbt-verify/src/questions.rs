@@ -42,7 +42,7 @@ use crate::{Error, Options};
 type Goal = (usize, Vec<Part>);
 
 /// A short description of a node for printing.
-fn describe(tree: &Tree, id: NodeId) -> String {
+pub(crate) fn describe(tree: &Tree, id: NodeId) -> String {
     let n = tree.node(id);
     match n.kind() {
         tbt_core::NodeKind::Action(f) => format!("{f}"),
@@ -105,12 +105,26 @@ pub(crate) fn replay(
     trace: &[(f64, Vec<bool>)],
     close: bool,
 ) -> Result<(tbt_core::Verdict, Vec<Event>), Error> {
-    let mut m: Monitor<[bool]> = Monitor::new(Arc::new(tree.clone()), Props::indexed(tree.props()))
-        .map_err(|e| Error::Internal(e.to_string()))?;
+    let props = Props::indexed(tree.props());
+    replay_states(tree, props, trace.iter().map(|(t, v)| (*t, &v[..])), close).map(|(v, _, timeline)| (v, timeline))
+}
+
+/// Replays a trace of states through the monitor built with `props`: the
+/// verdict (after `finish()` if `close`), the verdict after each observation
+/// and the timeline of node changes.
+pub(crate) fn replay_states<'a, S: ?Sized + 'a>(
+    tree: &Tree,
+    props: Props<S>,
+    trace: impl IntoIterator<Item = (f64, &'a S)>,
+    close: bool,
+) -> Result<(tbt_core::Verdict, Vec<tbt_core::Verdict>, Vec<Event>), Error> {
+    let mut m: Monitor<S> = Monitor::new(Arc::new(tree.clone()), props).map_err(|e| Error::Internal(e.to_string()))?;
     let mut prev = vec![NodeStatus::Idle; tree.len()];
     let mut timeline = vec![];
-    for (k, (t, v)) in trace.iter().enumerate() {
-        m.step(*t, v).map_err(|e| Error::Internal(format!("the witness is refused by the monitor: {e}")))?;
+    let mut verdicts = vec![];
+    for (k, (t, v)) in trace.into_iter().enumerate() {
+        verdicts
+            .push(m.step(t, v).map_err(|e| Error::Internal(format!("the witness is refused by the monitor: {e}")))?);
         let now = m.statuses();
         changes(&prev, &now, k, false, &mut timeline);
         prev = now;
@@ -118,7 +132,7 @@ pub(crate) fn replay(
     if close {
         m.finish();
         let now = m.statuses();
-        changes(&prev, &now, trace.len().saturating_sub(1), true, &mut timeline);
+        changes(&prev, &now, verdicts.len().saturating_sub(1), true, &mut timeline);
     }
     // Within one observation, the order of the cascade: a depth-first walk of
     // the tree, a node's start when it is entered, its decision (or halt) when
@@ -146,7 +160,7 @@ pub(crate) fn replay(
         (e.position, e.during_finish, at)
     };
     timeline.sort_by_key(rank);
-    Ok((m.verdict(), timeline))
+    Ok((m.verdict(), verdicts, timeline))
 }
 
 fn changes(prev: &[NodeStatus], now: &[NodeStatus], k: usize, fin: bool, out: &mut Vec<Event>) {
