@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 
-/// Temporal Behavior Trees: monitor, replay, export and check specs.
+/// Temporal Behavior Trees: monitor, replay, export, check specs and synthesize runs.
 #[derive(Parser)]
 #[command(name = "tbt", version, about)]
 struct Cli {
@@ -25,6 +25,9 @@ enum Command {
     /// Check a `.tbt` spec alone: can it succeed, can it fail, which nodes are dead (with witnesses).
     #[command(long_about = cli::check::LONG_ABOUT)]
     Check(cli::check::Args),
+    /// Synthesize the shortest run of a world (JSON) on which a `.tbt` spec succeeds (or fails).
+    #[command(long_about = cli::synth::LONG_ABOUT)]
+    Synth(cli::synth::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,5 +36,6 @@ fn main() -> ExitCode {
         Command::Monitor(a) => cli::monitor::run(a),
         Command::Export(a) => cli::export::run(a),
         Command::Check(a) => cli::check::run(a),
+        Command::Synth(a) => cli::synth::run(a),
     }
 }

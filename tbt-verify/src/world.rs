@@ -415,6 +415,28 @@ impl JsonWorld {
         Ok(props)
     }
 
+    /// The signal values of `state` as text, `x = 1, ok = true`
+    /// (`true`/`false` as written).
+    ///
+    /// # Panics
+    /// If `state` is not a state index.
+    pub fn describe(&self, state: usize) -> String {
+        let k = self.signals.len();
+        let mut out = String::new();
+        for (j, s) in self.signals.iter().enumerate() {
+            let i = state * k + j;
+            if j > 0 {
+                out.push_str(", ");
+            }
+            if self.booleans[i] {
+                let _ = write!(out, "{s} = {}", self.values[i] != 0.0);
+            } else {
+                let _ = write!(out, "{s} = {}", self.values[i]);
+            }
+        }
+        out
+    }
+
     /// A run of this world as a CSV trace: the header `t,SIGNAL,…`, then one
     /// row per step (its arrival time and the state's values, `true`/`false`
     /// written back as such), which `tbt monitor` reads.
@@ -482,6 +504,7 @@ mod tests {
         assert_eq!(out, [(2, 3.0)]);
         assert_eq!(w.transitions().len(), 4);
         assert_eq!(w.csv(&[(0.0, 1), (0.5, 2)]), "t,x,ok\n0,2.5,false\n0.5,-1,true\n");
+        assert_eq!(w.describe(1), "x = 2.5, ok = false");
     }
 
     #[test]

@@ -91,6 +91,14 @@ pub enum Error {
         /// Why.
         source: tbt_verify::Error,
     },
+    /// A JSON world that cannot be read (with line and column).
+    #[error("{}:{source}", path.display())]
+    World {
+        /// The world's file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        source: tbt_verify::WorldError,
+    },
     /// A tree the monitor cannot be built for.
     #[error("{}: {source}", path.display())]
     Build {

@@ -7,3 +7,4 @@ pub mod export;
 pub mod monitor;
 pub mod progress;
 pub mod replay;
+pub mod synth;
