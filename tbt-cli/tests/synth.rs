@@ -178,3 +178,35 @@ fn errors_say_where_and_what() {
     assert_eq!(code, 2);
     assert!(err.contains("cannot read"), "{err}");
 }
+
+#[test]
+fn export_puts_the_world_in_the_model() {
+    let dir = Dir::new("export");
+    let spec = dir.file("errand.tbt", &SPEC.replace("BACK", "10"));
+    let world = dir.file(
+        "w.json",
+        r#"{"signals": ["x", "lit"], "initial": 0, "states": [[0, true], [4, false]], "transitions": [[0, 1, 1.5], [1, 0, 1]]}"#,
+    );
+    let (code, tck, err) = tbt(&["export", &spec, "--world", &world, "--format", "tchecker"]);
+    assert_eq!(code, 0, "{err}");
+    // The unit 0.1 fits the duration 1.5 and the bounds.
+    for line in [
+        "location:env:init{initial: : invariant:t_env<=0}",
+        "location:env:s1{}",
+        "location:env:a1{committed:}",
+        "edge:env:init:a0:tau{provided:t_env==0 : do:at_end=0;home=1;t_env=0}",
+        "edge:env:s0:a1:tau{provided:t_env==15 : do:at_end=1;home=0;t_env=0}",
+        "edge:env:a1:s1:obs_send{}",
+    ] {
+        assert!(tck.lines().any(|l| l == line), "{line} in\n{tck}");
+    }
+    let (code, xml, err) = tbt(&["export", &spec, "--world", &world, "--format", "uppaal"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(xml.contains("<name>Env</name>") && xml.contains(">a1</name>"), "{xml}");
+    assert!(xml.contains("<formula>E&lt;&gt; errand.success</formula>"), "{xml}");
+    let (code, _, err) = tbt(&["export", &spec, "--world", &world, "--format", "tchecker", "--time-unit", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("w.json: transition 0 (0 -> 1): duration = 1.5 is not an integer multiple"), "{err}");
+    let (code, _, err) = tbt(&["export", &spec, "--world", &world, "--format", "tchecker", "--environment", "finish"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -730,6 +730,104 @@ fn confirm<S: Clone>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Options;
+    use crate::explore::{Control, explore};
+    use tbt_core::{Formula, Node};
+
+    /// A world given as lists: valuations of `p`, `q` and edges.
+    struct Listed {
+        valuations: Vec<[bool; 2]>,
+        transitions: Vec<(usize, usize, f64)>,
+    }
+
+    impl World for Listed {
+        type State = usize;
+        fn initial(&self) -> usize {
+            0
+        }
+        fn successors(&self, s: &usize, out: &mut Vec<(usize, f64)>) {
+            out.extend(self.transitions.iter().filter(|t| t.0 == *s).map(|t| (t.1, t.2)));
+        }
+    }
+
+    /// Whether the root's success (or failure) location is reachable in the
+    /// zone graph of the tree's network with the world as its environment
+    /// (the model `tbt export --world` writes).
+    fn zone_reachable(tree: &Tree, world: &Listed, goal: Goal) -> bool {
+        let mut nta = automata::build(tree, 1.0).unwrap();
+        let valuations: Vec<Vec<bool>> = world
+            .valuations
+            .iter()
+            .map(|v| tree.props().iter().map(|n| if n == "p" { v[0] } else { v[1] }).collect())
+            .collect();
+        automata::add_world_environment(&mut nta, 0, &valuations, &world.transitions).unwrap();
+        let i = &nta.interface;
+        let (root, target) = (i.root.index(), if goal == Goal::Success { i.success.0 } else { i.failure.0 });
+        let net = Network::new(nta).unwrap();
+        let mut found = false;
+        explore(
+            &net,
+            &Options::default(),
+            |_| Ok(Control::Continue),
+            |_, _, succ| {
+                found |= succ.state.discrete[root] == i64::from(target);
+                Ok(if found { Control::Stop } else { Control::Continue })
+            },
+        )
+        .unwrap();
+        found
+    }
+
+    /// A deterministic stream of numbers (a linear congruential generator).
+    struct Numbers(u64);
+
+    impl Numbers {
+        fn below(&mut self, n: u64) -> u64 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 33) % n
+        }
+    }
+
+    #[test]
+    fn the_exported_world_model_reaches_the_goal_exactly_when_synthesis_finds_a_run() {
+        let ev = |a, b, p: &str| Node::action(Formula::eventually(a, b, Formula::prop(p)).unwrap());
+        let al = |a, b, p: &str| Node::action(Formula::always(a, b, Formula::prop(p)).unwrap());
+        let trees = [
+            Node::sequence([ev(0.0, 3.0, "p"), ev(0.0, 2.0, "q")]),
+            Node::selector([Node::condition(Formula::prop("q")), ev(1.0, 3.0, "p")]),
+            Node::parallel(1, 1, [al(0.0, 2.0, "p"), ev(0.0, 4.0, "q")]),
+            Node::timeout(2.0, ev(0.0, 5.0, "p")),
+            Node::retry(2, Node::sequence([ev(0.0, 2.0, "p"), Node::invert(ev(0.0, 1.0, "q"))])),
+        ];
+        let mut numbers = Numbers(7);
+        let mut answers = [0usize; 2];
+        for node in trees {
+            let tree = Tree::new(node).unwrap();
+            for _ in 0..30 {
+                let n = 2 + numbers.below(3) as usize;
+                let valuations = (0..n).map(|_| [numbers.below(2) == 1, numbers.below(2) == 1]).collect();
+                let mut transitions = vec![];
+                for s in 0..n {
+                    for _ in 0..numbers.below(3) {
+                        let d = [1.0, 1.0, 2.0][numbers.below(3) as usize];
+                        transitions.push((s, numbers.below(n as u64) as usize, d));
+                    }
+                }
+                let world = Listed { valuations, transitions };
+                let props = {
+                    let (a, b) = (world.valuations.clone(), world.valuations.clone());
+                    Props::new().with("p", move |s: &usize| a[*s][0]).with("q", move |s: &usize| b[*s][1])
+                };
+                for goal in [Goal::Success, Goal::Failure] {
+                    let options = SynthOptions { goal, ..SynthOptions::default() };
+                    let ours = synthesize(&tree, &props, &world, &options).unwrap().answer == SynthAnswer::Yes;
+                    assert_eq!(ours, zone_reachable(&tree, &world, goal), "{tree}, goal {goal}");
+                    answers[usize::from(ours)] += 1;
+                }
+            }
+        }
+        assert!(answers[0] > 20 && answers[1] > 20, "both answers are exercised: {answers:?}");
+    }
 
     #[test]
     fn ticks_are_exact() {

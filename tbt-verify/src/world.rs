@@ -437,6 +437,25 @@ impl JsonWorld {
         out
     }
 
+    /// The initial state's index.
+    pub fn initial_state(&self) -> usize {
+        self.initial
+    }
+
+    /// The valuation of `names` in every state, in the order of `names`, from
+    /// propositions over rows of the world's signals (as [`JsonWorld::props`]):
+    /// what [`tbt_core::automata::add_world_environment`] assigns on arrival.
+    ///
+    /// # Errors
+    /// A name that `row_props` does not define.
+    pub fn valuations(&self, row_props: &Props<[f64]>, names: &[String]) -> Result<Vec<Vec<bool>>, MissingProp> {
+        (0..self.len())
+            .map(|i| {
+                names.iter().map(|n| row_props.holds(n, self.row(i)).ok_or_else(|| MissingProp(n.clone()))).collect()
+            })
+            .collect()
+    }
+
     /// A run of this world as a CSV trace: the header `t,SIGNAL,…`, then one
     /// row per step (its arrival time and the state's values, `true`/`false`
     /// written back as such), which `tbt monitor` reads.

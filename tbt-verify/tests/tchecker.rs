@@ -2,11 +2,17 @@
 //! `.tck` model of the same trees (free environment that may end the trace),
 //! with the state counts of both printed side by side.
 //!
+//! The same for synthesis: the network with a world as its environment (the
+//! model of `tbt export --world`), where `E<> success` must hold exactly when
+//! `synthesize` finds a run.
+//!
 //! `tck-reach` comes from `$TBT_TCK_REACH` or the `PATH`; without it the test
 //! is skipped with a record (`tbt_testkit`), or fails under
 //! `TBT_REQUIRE_TOOLS=1`.
 
 mod common;
+#[path = "common/grid.rs"]
+mod grid;
 
 use std::path::Path;
 use std::process::Command;
@@ -74,5 +80,125 @@ fn answers_equal_tck_reach() {
         );
         assert_eq!(ours.succeed.answer == Verdict::Yes, succeed, "{name}: can succeed, on {tree}");
         assert_eq!(ours.fail.answer == Verdict::Yes, fail, "{name}: can fail, on {tree}");
+    }
+}
+
+/// A world listed explicitly: the valuation of every state (in the order of
+/// the tree's props) and its transitions, state 0 initial.
+struct Listed {
+    valuations: Vec<Vec<bool>>,
+    transitions: Vec<(usize, usize, f64)>,
+}
+
+impl tbt_verify::World for Listed {
+    type State = usize;
+    fn initial(&self) -> usize {
+        0
+    }
+    fn successors(&self, s: &usize, out: &mut Vec<(usize, f64)>) {
+        out.extend(self.transitions.iter().filter(|t| t.0 == *s).map(|t| (t.1, t.2)));
+    }
+}
+
+/// The reachable part of a world given in Rust, listed.
+fn listed<W: tbt_verify::World>(world: &W, props: &tbt_core::Props<W::State>, names: &[String]) -> Listed {
+    let mut index = std::collections::HashMap::new();
+    let mut states = vec![world.initial()];
+    index.insert(world.initial(), 0usize);
+    let (mut transitions, mut out, mut k) = (vec![], vec![], 0);
+    while k < states.len() {
+        out.clear();
+        world.successors(&states[k], &mut out);
+        for (next, d) in out.drain(..) {
+            let j = *index.entry(next.clone()).or_insert_with(|| {
+                states.push(next);
+                states.len() - 1
+            });
+            transitions.push((k, j, d));
+        }
+        k += 1;
+    }
+    let valuations = states.iter().map(|s| names.iter().map(|n| props.holds(n, s).unwrap()).collect()).collect();
+    Listed { valuations, transitions }
+}
+
+/// Random small worlds over `p`, `q` (a deterministic stream).
+fn small_worlds(count: usize) -> Vec<Listed> {
+    let mut x = 11u64;
+    let mut below = |n: u64| {
+        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (x >> 33) % n
+    };
+    (0..count)
+        .map(|_| {
+            let n = 2 + below(3) as usize;
+            let valuations = (0..n).map(|_| vec![below(2) == 1, below(2) == 1]).collect();
+            let mut transitions = vec![];
+            for s in 0..n {
+                for _ in 0..1 + below(2) {
+                    transitions.push((s, below(n as u64) as usize, [1.0, 2.0][below(2) as usize]));
+                }
+            }
+            Listed { valuations, transitions }
+        })
+        .collect()
+}
+
+/// `tck-reach` on the tree's network with a world as its environment (the
+/// model of `tbt export --world`) against `synthesize`, for success and
+/// failure: the mobile robot's grid from 100 % and 75 %, a deadline too short,
+/// and random trees on random small worlds.
+#[test]
+fn synthesis_answers_equal_tck_reach_on_the_world_model() {
+    use tbt_verify::{Goal, SynthAnswer, SynthOptions, synthesize};
+    let Some(prog) = tbt_testkit::external_tool(
+        "TBT_TCK_REACH",
+        "tck-reach",
+        "tbt-verify synthesis_answers_equal_tck_reach_on_the_world_model",
+    ) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("tbt-verify-tck-world-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut cases: Vec<(String, Tree, Listed)> = vec![];
+    let spec =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/specs/mobile_robot.tbt")).unwrap();
+    let mission = tbt_core::syntax::parse_text(&spec).unwrap().tree().clone();
+    for battery in [100, 75] {
+        let grid = grid::Grid::case_study(battery);
+        cases.push((format!("grid{battery}"), mission.clone(), listed(&grid, &grid.props(), mission.props())));
+    }
+    let short = tbt_core::syntax::parse_text(&spec.replace("const T = 30;", "const T = 6;")).unwrap().tree().clone();
+    let grid = grid::Grid::case_study(100);
+    cases.push(("grid_short".into(), short.clone(), listed(&grid, &grid.props(), short.props())));
+    for ((name, tree), world) in trees().into_iter().zip(small_worlds(24)) {
+        // The valuations are of `p`, `q`; the tree's props are some of them.
+        let valuations = world
+            .valuations
+            .iter()
+            .map(|v| tree.props().iter().map(|n| if n == "p" { v[0] } else { v[1] }).collect())
+            .collect();
+        cases.push((name, tree, Listed { valuations, transitions: world.transitions }));
+    }
+    for (name, tree, world) in cases {
+        let mut nta = network_with(&tree, Some(1.0), Environment::None).unwrap();
+        tbt_core::automata::add_world_environment(&mut nta, 0, &world.valuations, &world.transitions).unwrap();
+        let path = dir.join(format!("{name}_world.tck"));
+        std::fs::write(&path, tchecker::to_tck(&nta, "world").unwrap()).unwrap();
+        let names = tree.props().to_vec();
+        let props = names.iter().enumerate().fold(tbt_core::Props::new(), |p, (j, n)| {
+            let v: Vec<bool> = world.valuations.iter().map(|v| v[j]).collect();
+            p.with(n.clone(), move |s: &usize| v[*s])
+        });
+        for (goal, label) in [(Goal::Success, tchecker::SUCCESS_LABEL), (Goal::Failure, tchecker::FAILURE_LABEL)] {
+            let options = SynthOptions { goal, ..SynthOptions::default() };
+            let ours = synthesize(&tree, &props, &world, &options).unwrap();
+            let (theirs, states) = reach(&prog, &path, label);
+            eprintln!(
+                "{name} {goal}: synthesize {} ({} states); tck-reach {theirs} ({states})",
+                ours.answer, ours.explored.states
+            );
+            assert_eq!(ours.answer == SynthAnswer::Yes, theirs, "{name}: goal {goal} on {tree}");
+        }
     }
 }

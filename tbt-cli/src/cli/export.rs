@@ -3,7 +3,17 @@
 //! The tree comes from a `.tbt` file (or, with `--json`, from a tree in the
 //! JSON form of INTERCHANGE.md). The exported network is the tree's automata
 //! with a free environment (any valuation at any time), so that a model
-//! checker can ask whether the spec can succeed or fail at all. Errors go to
+//! checker can ask whether the spec can succeed or fail at all.
+//!
+//! With `--world WORLD.json` (a world of INTERCHANGE.md, and a `.tbt` spec
+//! whose props are evaluated on its states as `tbt synth` does) the
+//! environment is the world instead
+//! ([`tbt_core::automata::add_world_environment`]): a location per state, an
+//! edge per transition that waits exactly its duration on a clock, sets the
+//! props to the target's values and broadcasts the observation. `E<>
+//! success` then asks what `tbt synth` answers. The time unit must make every
+//! bound and every duration a whole number of ticks; without `--time-unit`
+//! the first of 1, 0.1, 0.01, 0.001 that does is used. Errors go to
 //! standard error with the file they come from (errors in a `.tbt` spec with
 //! line, column and a caret, as in `tbt monitor`); the exit status is then 2.
 
@@ -37,8 +47,12 @@ pub struct Args {
     output: Option<PathBuf>,
     /// The environment that plays observations: `free` makes any observation at any time,
     /// forever; `finish` may also end the trace after any observation.
-    #[arg(long, value_enum, default_value_t = Env::Free)]
+    #[arg(long, value_enum, default_value_t = Env::Free, conflicts_with = "world")]
     environment: Env,
+    /// Use a world (the JSON of INTERCHANGE.md) as the environment: its runs are the traces, the
+    /// spec's props evaluated on its states (as `tbt synth` does). Needs a `.tbt` spec.
+    #[arg(long, value_name = "WORLD.json", conflicts_with = "json")]
+    world: Option<PathBuf>,
 }
 
 /// The environments of `tbt export`.
@@ -78,17 +92,61 @@ fn export(args: &Args) -> Result<String, Error> {
     if args.format == Format::DotTree {
         return Ok(tbt_uppaal::dot::tree_to_dot(&tree));
     }
-    let env = match args.environment {
-        Env::Free => tbt_uppaal::Environment::Free,
-        Env::Finish => tbt_uppaal::Environment::FreeWithFinish,
+    let nta = match &args.world {
+        Some(world) => world_network(args, &tree, world, &source)?,
+        None => {
+            let env = match args.environment {
+                Env::Free => tbt_uppaal::Environment::Free,
+                Env::Finish => tbt_uppaal::Environment::FreeWithFinish,
+            };
+            tbt_uppaal::network_with(&tree, args.time_unit, env).map_err(context)?
+        }
     };
-    let nta = tbt_uppaal::network_with(&tree, args.time_unit, env).map_err(context)?;
     match args.format {
         Format::Uppaal => tbt_uppaal::uppaal::to_xml(&nta).map_err(context),
         Format::Tchecker => tbt_uppaal::tchecker::to_tck(&nta, &name).map_err(context),
         Format::Dot => tbt_uppaal::dot::to_dot(&tree, &nta).map_err(context),
         Format::DotTree => unreachable!("handled above"),
     }
+}
+
+/// The tree's automata with the world of `path` as their environment, in
+/// the time unit given, else the first default unit that fits every bound
+/// and every duration.
+fn world_network(args: &Args, tree: &Tree, path: &Path, spec_path: &Path) -> Result<tbt_core::automata::Nta, Error> {
+    let world_text = Error::read(path)?;
+    let world = tbt_verify::JsonWorld::parse(&world_text)
+        .map_err(|source| Error::World { path: path.to_path_buf(), source })?;
+    let text = Error::read(spec_path)?;
+    let spec = tbt_core::syntax::parse_text(&text).map_err(|d| Error::spec(spec_path, &text, d))?;
+    let rows = spec.bind(world.signals()).map_err(|d| Error::spec(spec_path, &text, d))?;
+    let valuations = world
+        .valuations(&rows, tree.props())
+        .map_err(|e| Error::Check { path: spec_path.to_path_buf(), source: tbt_verify::Error::Props(e) })?;
+    let units = match args.time_unit {
+        Some(u) => vec![u],
+        None => tbt_uppaal::DEFAULT_TIME_UNITS.to_vec(),
+    };
+    let mut last = None;
+    for u in units {
+        let attempt = tbt_uppaal::network_with(tree, Some(u), tbt_uppaal::Environment::None).and_then(|mut nta| {
+            tbt_core::automata::add_world_environment(
+                &mut nta,
+                world.initial_state(),
+                &valuations,
+                world.transitions(),
+            )?;
+            Ok(nta)
+        });
+        match attempt {
+            Ok(nta) => return Ok(nta),
+            Err(e) => last = Some(e),
+        }
+    }
+    let source = last.expect("at least one time unit is tried");
+    // A duration names its transition: the world is at fault; else the spec.
+    let at_fault = if source.to_string().contains("transition ") { path } else { spec_path };
+    Err(Error::Export { path: at_fault.to_path_buf(), source })
 }
 
 /// The tree, a system name for it, and the file it came from.
@@ -131,6 +189,7 @@ mod tests {
             time_unit: unit,
             output: None,
             environment: Env::Free,
+            world: None,
         }
     }
 

@@ -204,6 +204,122 @@ fn trace_environment(
     Ok(push_environment(nta, &mut names, locations, LocationId(0), edges))
 }
 
+/// Adds an environment that plays the runs of a world: a labelled
+/// transition system whose state `i` gives the propositions the valuation
+/// `valuations[i]` (in the order of [`crate::Tree::props`]; missing entries
+/// read `false`), starting in `initial`, with transitions `(from, to,
+/// duration)` (SEMANTICS.md 7, Problem 1 of the paper). With it, a model
+/// checker's `E<> success` asks whether some run of the world makes the root
+/// succeed, the question `tbt synth` answers.
+///
+/// The template has a location `s{i}` per state and a committed location
+/// `a{i}` ("arrived in `i`"): from `init` at time 0, and from `s{from}` when
+/// its clock has run exactly `duration` (every duration must be a whole
+/// number of ticks of the time unit), an edge sets the propositions to the
+/// target's valuation and resets the clock; `a{to}` then broadcasts the
+/// observation and moves on to `s{to}`. The environment never ends the trace:
+/// what it reaches is decided on the observations (a world run that ends is a
+/// robot that stops, not the end of time).
+///
+/// ```
+/// use tbt_core::automata::{add_world_environment, build};
+/// use tbt_core::{Formula, Node, Tree};
+/// let tree = Tree::new(Node::action(Formula::eventually(0.0, 3.0, Formula::prop("p")).unwrap())).unwrap();
+/// let mut nta = build(&tree, 1.0).unwrap();
+/// let env = add_world_environment(&mut nta, 0, &[vec![false], vec![true]], &[(0, 1, 2.0), (1, 0, 1.0)]).unwrap();
+/// assert_eq!(nta.template(env).locations.len(), 5);
+/// // A duration that is not a whole number of ticks is refused, named.
+/// let e = add_world_environment(&mut nta, 0, &[vec![false]], &[(0, 0, 0.5)]).unwrap_err();
+/// assert!(e.to_string().contains("transition 0"), "{e}");
+/// ```
+///
+/// # Errors
+/// A state index out of range ([`TraceProblem::UnknownState`], at the
+/// position of the transition), a duration that is not a finite number `> 0`
+/// or not a whole number of ticks of [`Nta::time_unit`].
+pub fn add_world_environment(
+    nta: &mut Nta,
+    initial: usize,
+    valuations: &[Vec<bool>],
+    transitions: &[(usize, usize, f64)],
+) -> Result<TemplateId, AutomataError> {
+    let n = valuations.len();
+    let bad_state = |position: usize, index: usize| AutomataError::Trace {
+        position,
+        problem: TraceProblem::UnknownState { index, states: n },
+    };
+    if initial >= n {
+        return Err(bad_state(0, initial));
+    }
+    let mut durations = Vec::with_capacity(transitions.len());
+    for (k, &(from, to, d)) in transitions.iter().enumerate() {
+        if from >= n || to >= n {
+            return Err(bad_state(k, from.max(to)));
+        }
+        let what = format!("transition {k} ({from} -> {to}): duration");
+        if !(d.is_finite() && d > 0.0) {
+            return Err(AutomataError::TimeUnit { what, bound: d, unit: nta.time_unit });
+        }
+        durations.push(to_ticks(d, nta.time_unit, &what)?);
+    }
+    let mut names = Names::with_taken(all_names(nta));
+    let clock = ClockId(nta.clocks.len() as u32);
+    nta.clocks.push(Clock { name: names.fresh("t_env") });
+    let mut locations = vec![Location {
+        name: "init".into(),
+        kind: LocationKind::Normal,
+        invariant: vec![ClockConstraint { clock, op: CmpOp::Le, bound: 0 }],
+        node: None,
+        role: LocationRole::Other,
+    }];
+    for i in 0..n {
+        locations.push(environment_location(format!("s{i}"), LocationKind::Normal));
+    }
+    for i in 0..n {
+        locations.push(environment_location(format!("a{i}"), LocationKind::Committed));
+    }
+    let state = |i: usize| LocationId(1 + i as u32);
+    let arrived = |i: usize| LocationId(1 + (n + i) as u32);
+    let arrive = |to: usize| -> Vec<Update> {
+        let mut updates: Vec<Update> = nta
+            .interface
+            .props
+            .iter()
+            .enumerate()
+            .map(|(j, &p)| Update::Bool { var: p, value: valuations[to].get(j).copied().unwrap_or(false) })
+            .collect();
+        updates.push(Update::ResetClock(clock));
+        updates
+    };
+    let at = |ticks: i64| Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: ticks })]);
+    let mut edges = vec![Edge {
+        source: LocationId(0),
+        target: arrived(initial),
+        guard: at(0),
+        sync: None,
+        updates: arrive(initial),
+    }];
+    for i in 0..n {
+        edges.push(Edge {
+            source: arrived(i),
+            target: state(i),
+            guard: Guard::always(),
+            sync: Some(Sync::send(nta.interface.observe)),
+            updates: vec![],
+        });
+    }
+    for (&(from, to, _), &ticks) in transitions.iter().zip(&durations) {
+        edges.push(Edge {
+            source: state(from),
+            target: arrived(to),
+            guard: at(ticks),
+            sync: None,
+            updates: arrive(to),
+        });
+    }
+    Ok(push_environment(nta, &mut names, locations, LocationId(0), edges))
+}
+
 /// Checks that a trace has one valuation per time stamp, and finite,
 /// increasing time stamps.
 fn check_trace(times: &[f64], valuations: &[Vec<bool>]) -> Result<(), AutomataError> {

@@ -145,6 +145,15 @@ pub enum TraceProblem {
     /// An observation after the end of the trace.
     #[error("the trace is finished: no observation follows `finish()`")]
     AfterFinish,
+    /// A world's initial state or transition names a state it does not have
+    /// ([`super::add_world_environment`]).
+    #[error("unknown state {index} (the world has {states})")]
+    UnknownState {
+        /// The index.
+        index: usize,
+        /// The number of states.
+        states: usize,
+    },
 }
 
 /// How a network failed to run as a deterministic closed system.
