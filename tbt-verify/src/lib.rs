@@ -1,4 +1,4 @@
-//! # tbt-verify: can a Temporal Behavior Tree succeed, can it fail?
+//! # tbt-verify: can a Temporal Behavior Tree succeed, can it fail, and how?
 //!
 //! A zone-based model checker over the networks of timed automata that
 //! [`tbt_core::automata`] builds from a tree, with the free environment that
@@ -18,6 +18,45 @@
 //! are answered by a bounded search with the monitor: a witness found is a
 //! "yes", anything else "unknown" with what was searched.
 //!
+//! ## Synthesis (paper Problem 1)
+//!
+//! [`synthesize`] answers the robot's question: given its world as a
+//! labelled transition system ([`World`]: states carrying the props, lazily
+//! generated successors with durations; or a [`JsonWorld`] read from the
+//! JSON of INTERCHANGE.md), find the shortest run (least duration, then
+//! fewest steps) whose timed word makes the root decide [`Goal::Success`]
+//! (or [`Goal::Failure`]). It searches the product of the world with the
+//! tree's network, run concretely with exact time and finite thanks to
+//! capped clocks, so a [`SynthAnswer::No`] is a proof; a
+//! [`SynthAnswer::Yes`] comes with a [`SynthRun`] replayed through the
+//! monitor, whose node decisions it reports. Semantics, algorithm and why
+//! `finish()` does not count are in [`synth`].
+//!
+//! The API in brief, and where it is more precise than a plain "yes or no":
+//! [`Synthesis::answer`] is a [`SynthAnswer`] (`Yes` or `No`, never
+//! "unknown": a limit of [`SynthOptions`] hit is [`Error::Limit`]);
+//! [`Synthesis::goal`] repeats the goal; [`SynthRun::decisions`] is the
+//! timeline of node events ([`Event`]) from the monitor's replay, and
+//! [`SynthRun::statuses`] every node's status after the last step; a
+//! [`JsonWorld`]'s state is its index (`usize`), and [`JsonWorld::props`]
+//! turns a `.tbt` spec's props over rows of signals into props over those
+//! indices. A leaf outside the automata fragment is an [`Error::Automata`]
+//! (no proof of "no" is available there).
+//!
+//! ```
+//! use tbt_core::syntax::parse_text;
+//! use tbt_verify::{JsonWorld, SynthAnswer, SynthOptions, synthesize};
+//! let spec = parse_text("spec Go { prop there = x >= 2; go: eventually[0, 5] there; }").unwrap();
+//! let world = JsonWorld::parse(r#"{"signals": ["x"], "initial": 0,
+//!     "states": [[0], [1], [2]], "transitions": [[0, 1, 1], [1, 2, 1], [0, 2, 3]]}"#).unwrap();
+//! let props = world.props(&spec.bind(world.signals()).unwrap(), spec.tree().props()).unwrap();
+//! let found = synthesize(spec.tree(), &props, &world, &SynthOptions::default()).unwrap();
+//! assert_eq!(found.answer, SynthAnswer::Yes);
+//! let run = found.run.as_ref().unwrap();
+//! assert_eq!(run.steps, [(0.0, 0), (1.0, 1), (2.0, 2)]);
+//! assert_eq!(world.csv(&run.steps), "t,x\n0,0\n1,1\n2,2\n"); // what `tbt synth -o` writes
+//! ```
+//!
 //! ## Architecture (one job per module)
 //!
 //! * [`dbm`]: difference bound matrices (canonical form, delay, constraints,
@@ -32,7 +71,10 @@
 //!   answers;
 //! * `witness`: from a symbolic path to a concrete run with exact delays;
 //! * [`search`]: the bounded search with the monitor;
-//! * [`report`]: the answers as data, their JSON and their text.
+//! * [`report`]: the answers as data, their JSON and their text;
+//! * [`world`]: worlds ([`World`], [`JsonWorld`]);
+//! * [`synth`]: the product search of a synthesis, its answers and their
+//!   JSON and text.
 //!
 //! ## Example
 //!
