@@ -8,3 +8,4 @@ pub mod monitor;
 pub mod progress;
 pub mod replay;
 pub mod robustness;
+pub mod synth;
