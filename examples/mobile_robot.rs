@@ -14,10 +14,10 @@
 //! it with the online monitor, checks that the 75 % run passes the charger
 //! between A and B and the 100 % run does not, writes each as a CSV trace
 //! that `tbt monitor examples/specs/mobile_robot.tbt DIR/run_75.csv --finish`
-//! accepts, and draws it as SVG and PNG. Then it falsifies: with `T = 18`,
-//! one time unit less than B is away from A, it proves that no run from
-//! 100 % succeeds, finds that from 75 % the stop at the charger still makes
-//! it, and shows the shortest run on which the mission fails.
+//! accepts, and draws it as SVG and PNG. Then it falsifies: with `T = 9`,
+//! too little for the ways from A to the charger and on to B, it proves
+//! that no run from 75 % succeeds, finds that from 100 % (no charge needed)
+//! one still does, and shows the shortest run on which the mission fails.
 //!
 //! Run with
 //!
@@ -47,9 +47,9 @@ use world::{Grid, Mission, SPEC, SPEC_PATH, Trip, Visits, monitor_csv, write_csv
 /// Where the files go without `--out`.
 const DEFAULT_OUT: &str = "target/mobile_robot";
 
-/// The budget of the falsification: one time unit less than the 19 moves
-/// from A to B.
-const SHORT_BUDGET: u32 = 18;
+/// The budget of the falsification: less than the 11 moves from A to the
+/// charger and the 10 from the charger to B.
+const SHORT_BUDGET: u32 = 9;
 
 const USAGE: &str = "usage: mobile_robot [--out DIR]   (default DIR: target/mobile_robot)";
 
@@ -127,8 +127,8 @@ fn run() -> Result<(), Box<dyn Error>> {
     }
 
     // Where the runs went: a robot that arrives at A with at most 80 % must
-    // recharge before B (the 75 % run), one with more must not need to (the
-    // 100 % run, whose shortest way to B avoids the charger).
+    // recharge before B (the 75 % run), one with more need not (the 100 %
+    // run, whose shortest way to B goes over the walls, far from the charger).
     for trip in &trips {
         let Visits { a, b, charger_between, .. } = &trip.visits;
         let (Some(a), Some(b)) = (*a, *b) else {
@@ -154,32 +154,32 @@ fn run() -> Result<(), Box<dyn Error>> {
         }
     }
 
-    // Falsification: with T one less than the 19 moves from A to B, no run
-    // from 100 % succeeds (a proof); from 75 % the stop at the charger splits
-    // the way into legs of 11 and 10 moves, and a run still succeeds.
+    // Falsification: with T less than the 11 moves from A to the charger
+    // (and the 10 from there to B), no run from 75 % succeeds (a proof);
+    // from 100 %, which needs no charge, the legs of 7 and 7 moves still fit.
     let short = Mission::with_budget(SHORT_BUDGET)?;
     println!("\n== falsification: T = {SHORT_BUDGET} ==");
-    match Trip::synthesize(&short, &grid, 100, Goal::Success)? {
+    match Trip::synthesize(&short, &grid, 75, Goal::Success)? {
         Ok(trip) => {
-            failures.push(format!("T = {SHORT_BUDGET}, 100 %: a run succeeds at t = {} (expected none)", trip.duration))
+            failures.push(format!("T = {SHORT_BUDGET}, 75 %: a run succeeds at t = {} (expected none)", trip.duration))
         }
         Err(proof) => println!(
-            "from 100 % battery no run succeeds: proved by exploring all {} product states in {:.3} s",
+            "from 75 % battery no run succeeds: proved by exploring all {} product states in {:.3} s",
             proof.states, proof.seconds
         ),
     }
-    match Trip::synthesize(&short, &grid, 75, Goal::Success)? {
-        Ok(trip) if trip.visits.charges_between() => println!(
-            "from 75 % battery a run succeeds at t = {}, through the charger ({} product states explored)",
+    match Trip::synthesize(&short, &grid, 100, Goal::Success)? {
+        Ok(trip) if !trip.visits.charges_between() => println!(
+            "from 100 % battery a run still succeeds, at t = {} ({} product states explored)",
             trip.duration, trip.explored.states
         ),
-        Ok(_) => failures.push(format!("T = {SHORT_BUDGET}, 75 %: the run succeeds without the charger")),
-        Err(proof) => failures.push(format!("T = {SHORT_BUDGET}, 75 %: no run succeeds ({} states)", proof.states)),
+        Ok(_) => failures.push(format!("T = {SHORT_BUDGET}, 100 %: the run passes the charger")),
+        Err(proof) => failures.push(format!("T = {SHORT_BUDGET}, 100 %: no run succeeds ({} states)", proof.states)),
     }
-    match Trip::synthesize(&short, &grid, 100, Goal::Failure)? {
+    match Trip::synthesize(&short, &grid, 75, Goal::Failure)? {
         Ok(trip) => {
             println!(
-                "the shortest run on which the mission fails, from 100 % ({} product states explored):",
+                "the shortest run on which the mission fails, from 75 % ({} product states explored):",
                 trip.explored.states
             );
             print_trip(&short, &trip);

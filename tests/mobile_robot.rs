@@ -138,23 +138,27 @@ fn the_csv_runs_are_accepted_by_the_command_line_monitor() {
 }
 
 #[test]
-fn with_too_little_time_for_b_no_full_battery_run_succeeds() {
+fn with_too_little_time_for_the_charger_no_low_battery_run_succeeds() {
     let grid = Grid::paper();
-    let a_to_b = distance(&grid, grid.a, grid.b).unwrap();
-    let short = Mission::with_budget(a_to_b - 1).unwrap();
-    let proof = Trip::synthesize(&short, &grid, 100, Goal::Success).unwrap().unwrap_err();
+    let d = |from, to| distance(&grid, from, to).unwrap();
+    // Less than each leg of the recharging run, enough for the direct one.
+    let budget = d(grid.a, grid.charger).min(d(grid.charger, grid.b)) - 1;
+    assert!(budget >= d(grid.start, grid.a).max(d(grid.a, grid.b)));
+    let short = Mission::with_budget(budget).unwrap();
+    let proof = Trip::synthesize(&short, &grid, 75, Goal::Success).unwrap().unwrap_err();
     assert!(proof.states > 0);
-    // From 75 % the charger splits the way to B into shorter legs.
-    let low = Trip::synthesize(&short, &grid, 75, Goal::Success).unwrap().unwrap();
-    assert!(low.visits.charges_between());
-    assert_eq!(low.replay.last.value, Ternary::Success);
+    // From 100 % no charge is needed, and the direct legs fit.
+    let full = Trip::synthesize(&short, &grid, 100, Goal::Success).unwrap().unwrap();
+    assert!(!full.visits.charges_between());
+    assert_eq!(full.replay.last.value, Ternary::Success);
     // The falsifying run: the monitor decides Failure on it.
-    let failing = Trip::synthesize(&short, &grid, 100, Goal::Failure).unwrap().unwrap();
-    assert_legal(&grid, 100, &failing.steps);
+    let failing = Trip::synthesize(&short, &grid, 75, Goal::Failure).unwrap().unwrap();
+    assert_legal(&grid, 75, &failing.steps);
     assert_eq!(failing.replay.last.value, Ternary::Failure);
     assert_eq!(failing.replay.last.at, Some(failing.steps.len() - 1));
-    // With the full budget, it succeeds.
-    assert!(Trip::synthesize(&Mission::with_budget(a_to_b).unwrap(), &grid, 100, Goal::Success).unwrap().is_ok());
+    // One more time unit for the way to the charger, and it succeeds.
+    let enough = Mission::with_budget(d(grid.a, grid.charger)).unwrap();
+    assert!(Trip::synthesize(&enough, &grid, 75, Goal::Success).unwrap().is_ok());
 }
 
 proptest! {

@@ -88,14 +88,15 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// The grid of the paper's Fig. 6, as this case study lays it out:
-    /// 10 × 10 cells, walls in the columns `x = 3` and `x = 6` from row 3 to
-    /// the top, so that the way from A (left) to B (right) leads through the
-    /// open rows 0–2 at the bottom, where the charger is, but not through
-    /// the charger itself. The start is at `(1, 1)`; A, B and the charger
-    /// are the cells of the spec's propositions.
+    /// The grid of the paper's Fig. 6, as this case study lays it out (and
+    /// as tbt-verify's synthesis tests and benchmarks do): 10 × 10 cells,
+    /// walls in the columns `x = 3` and `x = 6` from the bottom row up to
+    /// row 6, so that the way from A (top left) to B (top right) leads over
+    /// the walls, and the charger, at the bottom between the walls, is a
+    /// detour. The start is at `(1, 1)`; A, B and the charger are the cells
+    /// of the spec's propositions.
     pub fn paper() -> Grid {
-        let walls = [3, 6].into_iter().flat_map(|x| (3..10).map(move |y| (x, y))).collect();
+        let walls = [3, 6].into_iter().flat_map(|x| (0..7).map(move |y| (x, y))).collect();
         Grid { width: 10, height: 10, walls, start: (1, 1), charger: (5, 1), a: (1, 8), b: (8, 8), capacity: 100 }
     }
 
