@@ -235,6 +235,16 @@ fn a_selector_child_after_a_child_that_cannot_fail_is_dead() {
     assert!(out.contains("\ncan fail: no\n"), "{out}");
     assert!(out.contains("never fails (A[] not failure): yes"), "{out}");
     assert!(out.contains("\ndead nodes:\n  choose (node 0) can never fail\n  always_ok (node 1) can never fail\n  never (node 2) can never start\n"), "{out}");
+    assert!(out.contains("\ndeadlock freedom: unknown (not checked"), "{out}");
+    let (code, out, err) = tbt(&["check", spec.path(), "--deadlock"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\ndeadlock freedom: yes\n"), "{out}");
+    // A limit leaves the node questions open: said so, with the reason.
+    let (code, out, err) = tbt(&["check", spec.path(), "--max-states", "1", "--deadlock"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("dead nodes: none"), "{out}");
+    assert!(out.contains("dead nodes: unknown for "), "{out}");
+    assert!(out.contains("deadlock freedom: unknown (the limit of 1 symbolic states was reached)"), "{out}");
 }
 
 const LATE: &str = "spec Late {

@@ -1,19 +1,35 @@
-//! Checks every benchmark model once and prints states, time, states per
-//! second and memory per state (`cargo run --release -p tbt-verify --example
-//! measure`); with `--export DIR`, also writes each model's `.tck` file with
-//! the free environment that may end the trace, for `bench/tck_compare.sh`;
-//! with `--no-deadlock`, skips the deadlock test (which needs the whole zone
-//! graph and an exact test on every successor).
+//! Checks every benchmark model once and prints, tab-separated: the model,
+//! states stored, seconds of exploration, states per second, bytes per
+//! stored state, the two root answers, and the seconds of the whole check
+//! (exploration, witnesses and their replay through the monitor).
+//!
+//! `cargo run --release -p tbt-verify --example measure -- [OPTIONS] [MODEL]`
+//!
+//! * `--export DIR` also writes each model's `.tck` file with the free
+//!   environment that may end the trace, for `bench/tck_compare.sh`;
+//! * `--no-deadlock` skips the deadlock test (which needs the whole zone
+//!   graph and an exact test on every successor);
+//! * `--whole` explores the whole zone graph even once every question is
+//!   answered "yes" (what `tck-reach` does when no label is searched);
+//! * `--max-bounds` extrapolates with `Extra_M` instead of `Extra_LU`.
 
 #[path = "../benches/models/mod.rs"]
 mod models;
 
-use tbt_verify::{Options, check_named};
+use std::time::Instant;
+
+use tbt_verify::{Extrapolation, Options, check_named};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let export = args.iter().position(|a| a == "--export").and_then(|i| args.get(i + 1)).cloned();
-    let deadlock = !args.iter().any(|a| a == "--no-deadlock");
+    let flag = |f: &str| args.iter().any(|a| a == f);
+    let options = Options {
+        deadlock: !flag("--no-deadlock"),
+        stop_early: !flag("--whole"),
+        extrapolation: if flag("--max-bounds") { Extrapolation::MaxBounds } else { Extrapolation::LowerUpper },
+        ..Options::default()
+    };
     let only: Option<&String> = args.iter().skip(1).find(|a| !a.starts_with("--") && Some(*a) != export.as_ref());
     for (name, tree) in models::all() {
         if only.is_some_and(|o| *o != name) {
@@ -25,15 +41,17 @@ fn main() {
             let tck = tbt_uppaal::tchecker::to_tck(&nta, &name).expect("the model prints");
             std::fs::write(format!("{dir}/{name}.tck"), tck).expect("the directory is writable");
         }
-        match check_named(&name, &tree, &Options { deadlock, ..Options::default() }) {
+        let start = Instant::now();
+        match check_named(&name, &tree, &options) {
             Ok(r) => println!(
-                "{name}\t{}\t{:.4}\t{:.0}\t{}\t{}\t{}",
+                "{name}\t{}\t{:.4}\t{:.0}\t{}\t{}\t{}\t{:.4}",
                 r.explored.states,
                 r.explored.seconds,
                 r.explored.states as f64 / r.explored.seconds.max(1e-9),
                 r.explored.bytes / r.explored.states.max(1),
                 r.succeed.answer,
-                r.fail.answer
+                r.fail.answer,
+                start.elapsed().as_secs_f64()
             ),
             Err(e) => println!("{name}\terror: {e}"),
         }

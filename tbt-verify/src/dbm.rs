@@ -451,6 +451,66 @@ mod tests {
         }
     }
 
+    /// `v ≼_LU w` (Behrmann, Bouyer, Larsen and Pelánek 2006): for every
+    /// clock, `v` equals `w`, or is above it where `w` is already above the
+    /// clock's lower bound, or below it where `v` is still above the upper
+    /// bound: no guard with those bounds tells `v` from `w` in `v`'s favour.
+    fn simulated(v: &[i64], w: &[i64], lower: &[i64], upper: &[i64]) -> bool {
+        (1..v.len()).all(|x| v[x] == w[x] || (lower[x] < w[x] && w[x] < v[x]) || (upper[x] < v[x] && v[x] < w[x]))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// `Extra_LU` only adds valuations, and adds only valuations of the LU
+        /// abstraction `a_LU(Z) = {v | ∃ w ∈ Z, v ≼_LU w}` (its soundness);
+        /// the result is canonical. Zones and bounds are scaled by 4 so that
+        /// strict bounds have grid points between them; the points of the
+        /// abstraction are searched in a box larger than every constant, so
+        /// that a missing `w` is really missing.
+        #[test]
+        fn lu_extrapolation_is_between_the_zone_and_its_abstraction(
+            cs in proptest::collection::vec(constraint(3), 0..5),
+            bounds in proptest::collection::vec((0i64..=3, 0i64..=3), 2),
+        ) {
+            let mut z = Dbm::universe(3);
+            for &(i, j, b) in &cs { if !z.constrain(i, j, b) { return Ok(()) } }
+            z.scale(4);
+            let lower: Vec<i64> = [0].into_iter().chain(bounds.iter().map(|b| 4 * b.0)).collect();
+            let upper: Vec<i64> = [0].into_iter().chain(bounds.iter().map(|b| 4 * b.1)).collect();
+            let mut x = z.clone();
+            x.extrapolate_lu(&lower, &upper);
+            prop_assert!(x.includes(&z));
+            let mut again = x.clone();
+            prop_assert!(again.close());
+            prop_assert_eq!(&again, &x, "canonical");
+            let inside: Vec<Vec<i64>> = valuations(2, 64).into_iter().filter(|w| z.contains(w)).collect();
+            for v in valuations(2, 30) {
+                if z.contains(&v) {
+                    prop_assert!(x.contains(&v), "lost {:?}", v);
+                }
+                if x.contains(&v) {
+                    prop_assert!(
+                        inside.iter().any(|w| simulated(&v, w, &lower, &upper)),
+                        "{:?} is in Extra_LU({:?}) but not in its LU abstraction (L {:?}, U {:?})",
+                        v, z, lower, upper
+                    );
+                }
+            }
+        }
+
+        /// With bounds at least every constant of the zone, extrapolation
+        /// changes nothing.
+        #[test]
+        fn lu_extrapolation_with_large_bounds_is_the_identity(cs in proptest::collection::vec(constraint(3), 0..5)) {
+            let mut z = Dbm::universe(3);
+            for &(i, j, b) in &cs { if !z.constrain(i, j, b) { return Ok(()) } }
+            let mut x = z.clone();
+            x.extrapolate_lu(&[0, 12, 12], &[0, 12, 12]);
+            prop_assert_eq!(x, z);
+        }
+    }
+
     #[test]
     fn extrapolation_only_grows_and_keeps_small_constraints() {
         // 0 <= x - y <= 1, x <= 100: with L = U = 5 the upper bound on x goes.

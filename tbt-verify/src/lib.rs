@@ -123,6 +123,18 @@ pub enum Order {
     DepthFirst,
 }
 
+/// The abstraction that keeps the zone graph finite.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// `Extra_LU` with, per clock, the largest constant of its lower bounds
+    /// and of its upper bounds ([`dbm::Dbm::extrapolate_lu`]): the coarser.
+    #[default]
+    LowerUpper,
+    /// `Extra_M`: the same with both bounds the clock's largest constant
+    /// (the classic max-constant abstraction; finer, for comparisons).
+    MaxBounds,
+}
+
 /// How far an exploration has come, for a progress bar.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {
@@ -153,6 +165,11 @@ pub struct Options {
     pub progress: Option<ProgressHook>,
     /// The family of traces searched for trees outside the automata fragment.
     pub search: SearchBounds,
+    /// The extrapolation of zones (the answers are the same with either).
+    pub extrapolation: Extrapolation,
+    /// Stop exploring once everything asked is answered "yes" (the default);
+    /// `false` explores the whole zone graph (for measurements).
+    pub stop_early: bool,
 }
 
 impl Default for Options {
@@ -164,6 +181,8 @@ impl Default for Options {
             deadlock: false,
             progress: None,
             search: SearchBounds::default(),
+            extrapolation: Extrapolation::default(),
+            stop_early: true,
         }
     }
 }
@@ -177,6 +196,8 @@ impl std::fmt::Debug for Options {
             .field("deadlock", &self.deadlock)
             .field("progress", &self.progress.is_some())
             .field("search", &self.search)
+            .field("extrapolation", &self.extrapolation)
+            .field("stop_early", &self.stop_early)
             .finish()
     }
 }

@@ -271,6 +271,15 @@ impl Network {
         Ok(Network { nta, processes, broadcast, lower, upper, var_ranges })
     }
 
+    /// Uses the largest constant of each clock as both its lower and upper
+    /// bound (`Extra_M` instead of `Extra_LU`).
+    pub fn use_max_bounds(&mut self) {
+        for (l, u) in self.lower.iter_mut().zip(&mut self.upper) {
+            let m = (*l).max(*u);
+            (*l, *u) = (m, m);
+        }
+    }
+
     /// The number of processes.
     pub fn len(&self) -> usize {
         self.processes.len()

@@ -17,7 +17,8 @@
 //!   zone) has valuations that can take no transition ever, before the end of
 //!   the trace.
 //!
-//! The exploration stops early once everything asked is answered "yes".
+//! The exploration stops early once everything asked is answered "yes"
+//! (unless [`crate::Options::stop_early`] is off).
 //! Every witness is turned into a concrete trace ([`crate::witness`]) and
 //! replayed through [`tbt_core::Monitor`]; a disagreement is an
 //! [`Error::Internal`], never a wrong answer.
@@ -36,7 +37,7 @@ use crate::network::{Network, Part};
 use crate::report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
 use crate::search::{SearchBounds, search};
 use crate::witness::concretize;
-use crate::{Error, Options};
+use crate::{Error, Extrapolation, Options};
 
 /// A transition that reaches a goal: from a stored state, by these parts.
 type Goal = (usize, Vec<Part>);
@@ -180,14 +181,14 @@ pub(crate) fn check(spec: &str, tree: &Tree, options: &Options) -> Result<Report
         Ok((nta, events)) => zones(spec, tree, nta, events, options),
         Err(AutomataError::Unsupported { node, subformula }) => {
             let why = format!("{node}: `{subformula}` is outside the automata fragment");
-            Ok(bounded(spec, tree, &options.search, &why))
+            Ok(bounded(spec, tree, &options.search, options.deadlock, &why))
         }
         Err(e) => Err(e.into()),
     }
 }
 
 /// The answers of a bounded search: a witness is a yes, anything else unknown.
-pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str) -> Report {
+pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, options_deadlock: bool, why: &str) -> Report {
     let start = std::time::Instant::now();
     let unit = search_unit(tree);
     let out = search(tree, unit, bounds);
@@ -213,7 +214,10 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str)
     let fail = answer(&out.fail);
     let flags: Vec<[Option<bool>; 3]> =
         out.nodes.iter().map(|f| f.map(|b| if b { Some(true) } else { None })).collect();
-    let reason = (succeed.answer == Verdict::Unknown || fail.answer == Verdict::Unknown).then(|| {
+    let open = succeed.answer == Verdict::Unknown
+        || fail.answer == Verdict::Unknown
+        || flags.iter().any(|f| f.contains(&None));
+    let reason = open.then(|| {
         format!(
             "{why}; no witness among the traces of at most {} observations with time stamps on a grid of {} up to {}{}",
             bounds.max_observations,
@@ -232,8 +236,12 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str)
             seconds: start.elapsed().as_secs_f64(),
             bytes: 0,
         },
+        deadlock: if options_deadlock {
+            Deadlock::Unknown(format!("{why}: only the zone graph can tell"))
+        } else {
+            Deadlock::NotChecked
+        },
         reason,
-        deadlock: Deadlock::Unknown,
         exhaustive: false,
     }
 }
@@ -258,7 +266,7 @@ struct Goals {
     nodes: Vec<[bool; 3]>,
     /// How many entries of `nodes` are still false.
     open_nodes: usize,
-    deadlock: Option<Option<Goal>>,
+    deadlock: Option<Goal>,
 }
 
 impl Goals {
@@ -311,7 +319,10 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
     let unit = nta.time_unit;
     let (root, success, failure) =
         (nta.interface.root.index(), nta.interface.success.0 as i64, nta.interface.failure.0 as i64);
-    let net = Network::new(nta)?;
+    let mut net = Network::new(nta)?;
+    if options.extrapolation == Extrapolation::MaxBounds {
+        net.use_max_bounds();
+    }
     let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], open_nodes: 3 * tree.len(), ..Goals::default() };
     let ask_deadlock = options.deadlock;
     let goals_initial_deadlock = std::cell::Cell::new(false);
@@ -361,9 +372,9 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
                 && !closed
                 && net.has_deadlock(d, &succ.state.active, &succ.exact)?
             {
-                goals.deadlock = Some(goal());
+                goals.deadlock = goal();
             }
-            Ok(if goals.all_found(ask_deadlock) { Control::Stop } else { Control::Continue })
+            Ok(if options.stop_early && goals.all_found(ask_deadlock) { Control::Stop } else { Control::Continue })
         })?
     };
     let complete = exploration.limit.is_none();
@@ -421,25 +432,29 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             })
         })
         .collect();
+    let limit = exploration.limit.as_ref().map(|l| match l {
+        Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
+        Limit::Time(s) => format!("the time limit of {s} s was reached"),
+    });
     let deadlock = match &goals.deadlock {
+        _ if !ask_deadlock => Deadlock::NotChecked,
         _ if goals_initial_deadlock.get() => Deadlock::Found(vec![]),
-        Some(Some(goal)) => {
+        Some(goal) => {
             let mut path = exploration.path(goal.0);
             path.push(goal.1.clone());
             Deadlock::Found(observations(tree, &run_of(&net, env, &path, unit)?.trace))
         }
-        Some(None) => Deadlock::Unknown,
-        None if complete && ask_deadlock && !exploration.stopped => Deadlock::Free,
-        None => Deadlock::Unknown,
+        None => match &limit {
+            None if exploration.stopped => Deadlock::Unknown("the exploration stopped before the end".into()),
+            None => Deadlock::Free,
+            Some(why) => Deadlock::Unknown(why.clone()),
+        },
     };
     let open = succeed.answer == Verdict::Unknown
         || fail.answer == Verdict::Unknown
         || flags.iter().any(|f| f.contains(&None))
-        || (ask_deadlock && deadlock == Deadlock::Unknown);
-    let reason = exploration.limit.as_ref().filter(|_| open).map(|l| match l {
-        Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
-        Limit::Time(s) => format!("the time limit of {s} s was reached"),
-    });
+        || matches!(deadlock, Deadlock::Unknown(_));
+    let reason = limit.filter(|_| open);
     Ok(Report {
         spec: spec.to_string(),
         succeed,

@@ -146,8 +146,11 @@ pub struct Explored {
 /// before the end of the trace; not part of the JSON contract.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Deadlock {
-    /// Not asked, or not known (a limit, or a tree outside the fragment).
-    Unknown,
+    /// Not asked ([`crate::Options::deadlock`] is off).
+    NotChecked,
+    /// Asked but not known, and why (a limit was hit, or the tree is outside
+    /// the automata fragment).
+    Unknown(String),
     /// No reachable state is stuck.
     Free,
     /// A stuck state is reached by this run of observations (the run up to
@@ -291,6 +294,56 @@ fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &Answer, nodes: &
     Ok(())
 }
 
+impl Report {
+    /// The nodes for which some question is open (`None`), with the
+    /// questions.
+    pub fn open_nodes(&self) -> Vec<(&NodeAnswer, Vec<&'static str>)> {
+        self.nodes
+            .iter()
+            .filter_map(|n| {
+                let open: Vec<&'static str> =
+                    [("start", n.can_start), ("succeed", n.can_succeed), ("fail", n.can_fail)]
+                        .into_iter()
+                        .filter(|(_, known)| known.is_none())
+                        .map(|(q, _)| q)
+                        .collect();
+                (!open.is_empty()).then_some((n, open))
+            })
+            .collect()
+    }
+
+    /// The dead nodes that are proved, then the nodes whose questions are
+    /// open: "none" only when every question about every node is answered.
+    fn write_dead_nodes(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let dead = self.dead_nodes();
+        let open = self.open_nodes();
+        match (dead.is_empty(), open.is_empty()) {
+            (true, true) => return writeln!(f, "dead nodes: none"),
+            (false, true) => writeln!(f, "dead nodes:")?,
+            (_, false) => writeln!(
+                f,
+                "dead nodes: unknown for {} of {} nodes ({}){}",
+                open.len(),
+                self.nodes.len(),
+                self.reason.as_deref().unwrap_or("not every question was answered"),
+                if dead.is_empty() { "" } else { "; proved dead:" }
+            )?,
+        }
+        for (n, never) in dead {
+            writeln!(f, "  {} can never {}", name(&self.nodes, NodeId(n.node as u32)), never.join(" or "))?;
+        }
+        for (n, questions) in open {
+            writeln!(
+                f,
+                "  {}: unknown whether it can {}",
+                name(&self.nodes, NodeId(n.node as u32)),
+                questions.join(", ")
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
@@ -311,19 +364,14 @@ impl fmt::Display for Report {
             if self.never_fails() == Verdict::No { " (counterexample: the failure witness above)" } else { "" }
         )?;
         match &self.deadlock {
-            Deadlock::Unknown => writeln!(f, "deadlock freedom: not known")?,
+            Deadlock::NotChecked => {
+                writeln!(f, "deadlock freedom: unknown (not checked: it needs an exact test on every state)")?
+            }
+            Deadlock::Unknown(why) => writeln!(f, "deadlock freedom: unknown ({why})")?,
             Deadlock::Free => writeln!(f, "deadlock freedom: yes")?,
             Deadlock::Found(run) => writeln!(f, "deadlock freedom: no (stuck after {} observations)", run.len())?,
         }
-        let dead = self.dead_nodes();
-        if dead.is_empty() {
-            writeln!(f, "dead nodes: none")?;
-        } else {
-            writeln!(f, "dead nodes:")?;
-            for (n, never) in dead {
-                writeln!(f, "  {} can never {}", name(&self.nodes, NodeId(n.node as u32)), never.join(" or "))?;
-            }
-        }
+        self.write_dead_nodes(f)?;
         if let Some(r) = &self.reason {
             writeln!(f, "unknown because: {r}")?;
         }

@@ -168,7 +168,31 @@ fn leaves_outside_the_fragment_are_searched_with_the_monitor() {
     assert!(v["succeed"]["answer"] == "unknown" || v["fail"]["answer"] == "unknown");
     assert!(v["reason"].as_str().unwrap().contains("outside the automata fragment"), "{v}");
     assert!(v["nodes"].as_array().unwrap().iter().any(|n| n["can_fail"].is_null()));
-    assert!(r.to_string().contains("unknown because"));
+    let text = r.to_string();
+    assert!(text.contains("unknown because"), "{text}");
+    // What is open is said, never "none".
+    assert!(!text.contains("dead nodes: none"), "{text}");
+    assert!(text.contains("dead nodes: unknown for "), "{text}");
+    assert!(text.contains(": unknown whether it can "), "{text}");
+    assert!(text.contains("deadlock freedom: unknown (not checked"), "{text}");
+    let asked = check(&tree, &Options { deadlock: true, ..small }).unwrap();
+    assert!(
+        matches!(&asked.deadlock, Deadlock::Unknown(why) if why.contains("outside the automata fragment")),
+        "{:?}",
+        asked.deadlock
+    );
+}
+
+#[test]
+fn the_text_says_what_is_known_and_what_is_not_checked() {
+    let (name, tree) = spec("mobile_robot.tbt");
+    let r = check_named(&name, &tree, &Options::default()).unwrap();
+    assert_eq!(r.deadlock, Deadlock::NotChecked);
+    let text = r.to_string();
+    assert!(text.contains("deadlock freedom: unknown (not checked"), "{text}");
+    assert!(text.contains("dead nodes: none"), "{text}");
+    let r = check_named(&name, &tree, &full()).unwrap();
+    assert!(r.to_string().contains("deadlock freedom: yes"), "{r}");
 }
 
 #[test]
@@ -179,7 +203,8 @@ fn limits_give_unknown_answers_with_a_reason() {
     confirm_report(&tree, &r);
     assert!(r.succeed.answer == Verdict::Unknown || r.fail.answer == Verdict::Unknown);
     assert!(r.reason.as_deref().unwrap().contains("limit of 5"));
-    assert_eq!(r.deadlock, Deadlock::Unknown);
+    assert!(matches!(&r.deadlock, Deadlock::Unknown(why) if why.contains("limit of 5")), "{:?}", r.deadlock);
+    assert!(r.to_string().contains("deadlock freedom: unknown (the limit of 5"), "{r}");
     let quick = Options { time_limit: Some(Duration::ZERO), deadlock: true, ..Options::default() };
     let r = check_named(&name, &tree, &quick).unwrap();
     assert!(r.reason.as_deref().unwrap().contains("time limit"), "{:?}", r.reason);

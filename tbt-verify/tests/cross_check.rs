@@ -44,7 +44,7 @@ mod common;
 use common::{Shape, any_tree, confirm_report, simple_tree};
 use proptest::prelude::*;
 use tbt_verify::search::{SearchBounds, search};
-use tbt_verify::{Deadlock, Options, Verdict, check};
+use tbt_verify::{Deadlock, Extrapolation, Options, Verdict, check};
 
 fn cases(default: u32) -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
@@ -88,6 +88,25 @@ proptest! {
             prop_assert_eq!([n.can_start, n.can_succeed, n.can_fail], seen.map(Some), "node {} of {}", n.node, tree);
         }
         prop_assert_eq!(&report.deadlock, &Deadlock::Free);
+    }
+
+    /// `Extra_LU` is as exact as the classic max-constant abstraction: on any
+    /// tree of the fragment (bounds scaled so that lower and upper constants
+    /// differ), both give the same answer to every question.
+    #[test]
+    fn lu_and_max_bounds_extrapolations_answer_the_same(shape in any_tree(), scale in 1u32..=3) {
+        let tree = shape.tree(f64::from(scale));
+        let options = |extrapolation| Options { deadlock: true, extrapolation, ..Options::default() };
+        let lu = check(&tree, &options(Extrapolation::LowerUpper)).unwrap();
+        let max = check(&tree, &options(Extrapolation::MaxBounds)).unwrap();
+        confirm_report(&tree, &lu);
+        confirm_report(&tree, &max);
+        for (a, b, q) in [(&lu.succeed, &max.succeed, "succeed"), (&lu.fail, &max.fail, "fail")] {
+            prop_assert_eq!((a.answer, a.during_finish), (b.answer, b.during_finish), "{} on {}", q, tree);
+        }
+        prop_assert_eq!(&lu.nodes, &max.nodes, "nodes of {}", tree);
+        prop_assert_eq!(&lu.deadlock, &Deadlock::Free, "deadlock in {}", tree);
+        prop_assert_eq!(&max.deadlock, &Deadlock::Free, "deadlock in {}", tree);
     }
 
     /// On any tree of the fragment, whatever a bounded search reaches the

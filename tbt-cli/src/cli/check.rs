@@ -1,4 +1,5 @@
-//! `tbt check SPEC.tbt [--json] [--max-states N] [--time-limit SECONDS]`: a
+//! `tbt check SPEC.tbt [--json] [--max-states N] [--time-limit SECONDS]
+//! [--deadlock]`: a
 //! spec alone, in the free environment (SEMANTICS.md 7, INTERCHANGE.md).
 //!
 //! The spec is parsed with [`parse_text`] (errors drawn with a caret, exit
@@ -16,7 +17,10 @@
 //! without it, [`tbt_verify::Report`]'s text: the answers, each witness as a
 //! timeline of node decisions, and the dead nodes. The exit status is 0
 //! whenever the check ran, whatever its answers: a limit that is hit makes
-//! the open answers "unknown" with a `reason`, it is not an error.
+//! the open answers "unknown" with a `reason`, it is not an error. The
+//! report prints "unknown" (with the reason) for whatever is not known: an
+//! open answer, a node whose questions are open, and deadlock freedom unless
+//! `--deadlock` asks for it.
 //!
 //! A witness's timeline lists, at each observation (and in `finish()`),
 //! what happened to the nodes in the order of the cascade: a node's start,
@@ -73,6 +77,11 @@ pub struct Args {
     /// are "unknown" with the reason.
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub time_limit: Option<Duration>,
+    /// Also check deadlock freedom of the tree's automata with the free environment (a
+    /// construction check: it explores the whole zone graph with an exact test on every state).
+    /// Printed in the report; the JSON object does not carry it.
+    #[arg(long)]
+    pub deadlock: bool,
 }
 
 /// A non-negative, finite number of seconds.
@@ -101,6 +110,7 @@ fn options(args: &Args, progress: &Arc<Mutex<Option<Progress>>>) -> Options {
         options.search.max_steps = n as u64;
     }
     options.time_limit = args.time_limit;
+    options.deadlock = args.deadlock;
     let progress = Arc::clone(progress);
     options.progress = Some(Arc::new(move |p: tbt_verify::Progress| {
         if let Ok(mut guard) = progress.lock()
