@@ -11,7 +11,9 @@
 //!   graph and an exact test on every successor);
 //! * `--whole` explores the whole zone graph even once every question is
 //!   answered "yes" (what `tck-reach` does when no label is searched);
-//! * `--max-bounds` extrapolates with `Extra_M` instead of `Extra_LU`.
+//! * `--max-bounds` extrapolates with `Extra_M` instead of `Extra_LU`;
+//! * `--repeat N` checks each model `N` times and prints the fastest run
+//!   (the least disturbed by other load on the machine).
 
 #[path = "../benches/models/mod.rs"]
 mod models;
@@ -30,7 +32,18 @@ fn main() {
         extrapolation: if flag("--max-bounds") { Extrapolation::MaxBounds } else { Extrapolation::LowerUpper },
         ..Options::default()
     };
-    let only: Option<&String> = args.iter().skip(1).find(|a| !a.starts_with("--") && Some(*a) != export.as_ref());
+    let repeat: usize = args
+        .iter()
+        .position(|a| a == "--repeat")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(1)
+        .max(1);
+    let values: Vec<&String> = [&export].into_iter().flatten().collect();
+    let only: Option<&String> = args.iter().skip(1).find(|a| {
+        // Model names are not numbers (the value of `--repeat`).
+        !a.starts_with("--") && !values.contains(a) && a.parse::<usize>().is_err()
+    });
     for (name, tree) in models::all() {
         if only.is_some_and(|o| *o != name) {
             continue;
@@ -41,9 +54,22 @@ fn main() {
             let tck = tbt_uppaal::tchecker::to_tck(&nta, &name).expect("the model prints");
             std::fs::write(format!("{dir}/{name}.tck"), tck).expect("the directory is writable");
         }
-        let start = Instant::now();
-        match check_named(&name, &tree, &options) {
-            Ok(r) => println!(
+        let mut best: Option<(tbt_verify::Report, f64)> = None;
+        let mut failure = None;
+        for _ in 0..repeat {
+            let start = Instant::now();
+            match check_named(&name, &tree, &options) {
+                Ok(r) => {
+                    let total = start.elapsed().as_secs_f64();
+                    if best.as_ref().is_none_or(|(b, _)| r.explored.seconds < b.explored.seconds) {
+                        best = Some((r, total));
+                    }
+                }
+                Err(e) => failure = Some(e),
+            }
+        }
+        match best.ok_or(failure) {
+            Ok((r, total)) => println!(
                 "{name}\t{}\t{:.4}\t{:.0}\t{}\t{}\t{}\t{:.4}",
                 r.explored.states,
                 r.explored.seconds,
@@ -51,9 +77,9 @@ fn main() {
                 r.explored.bytes / r.explored.states.max(1),
                 r.succeed.answer,
                 r.fail.answer,
-                start.elapsed().as_secs_f64()
+                total
             ),
-            Err(e) => println!("{name}\terror: {e}"),
+            Err(e) => println!("{name}\terror: {e:?}"),
         }
     }
 }
