@@ -239,6 +239,15 @@ fn a_selector_child_after_a_child_that_cannot_fail_is_dead() {
     let (code, out, err) = tbt(&["check", spec.path(), "--deadlock"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\ndeadlock freedom: yes\n"), "{out}");
+    assert!(!out.contains("can start: yes, at observation"), "{out}");
+    let (code, out, err) = tbt(&["check", spec.path(), "--node-witnesses"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("\nalways_ok (node 1) can start: yes, at observation #0\n  witness (1 observations):\n"),
+        "{out}"
+    );
+    assert!(out.contains("\nalways_ok (node 1) can succeed: yes, at observation #0\n"), "{out}");
+    assert!(!out.contains("never (node 2) can start: yes"), "{out}");
     // A limit leaves the node questions open: said so, with the reason.
     let (code, out, err) = tbt(&["check", spec.path(), "--max-states", "1", "--deadlock"]);
     assert_eq!(code, 0, "{err}");

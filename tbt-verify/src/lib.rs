@@ -76,7 +76,10 @@ mod witness;
 use std::sync::Arc;
 use std::time::Duration;
 
-pub use report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+pub use report::{
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, Verdict,
+    Witness,
+};
 pub use search::SearchBounds;
 use tbt_core::Tree;
 use tbt_core::automata::AutomataError;
@@ -170,6 +173,10 @@ pub struct Options {
     /// Stop exploring once everything asked is answered "yes" (the default);
     /// `false` explores the whole zone graph (for measurements).
     pub stop_early: bool,
+    /// Also build a witness for every node question answered "yes"
+    /// ([`Report::node_witnesses`]; off by default: up to three runs per node,
+    /// each made concrete and replayed through the monitor).
+    pub node_witnesses: bool,
 }
 
 impl Default for Options {
@@ -183,6 +190,7 @@ impl Default for Options {
             search: SearchBounds::default(),
             extrapolation: Extrapolation::default(),
             stop_early: true,
+            node_witnesses: false,
         }
     }
 }
@@ -198,6 +206,7 @@ impl std::fmt::Debug for Options {
             .field("search", &self.search)
             .field("extrapolation", &self.extrapolation)
             .field("stop_early", &self.stop_early)
+            .field("node_witnesses", &self.node_witnesses)
             .finish()
     }
 }

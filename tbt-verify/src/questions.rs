@@ -34,7 +34,10 @@ use tbt_core::{Monitor, NodeId, NodeStatus, Props, Ternary, Tree};
 
 use crate::explore::{Control, Limit, explore};
 use crate::network::{Network, Part};
-use crate::report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+use crate::report::{
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, Verdict,
+    Witness,
+};
 use crate::search::{SearchBounds, search};
 use crate::witness::concretize;
 use crate::{Error, Extrapolation, Options};
@@ -243,6 +246,7 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, options_de
         },
         reason,
         exhaustive: false,
+        node_witnesses: vec![],
     }
 }
 
@@ -264,6 +268,9 @@ struct Goals {
     fail: Option<Goal>,
     fail_finish: Option<Goal>,
     nodes: Vec<[bool; 3]>,
+    /// Where each entry of `nodes` became true (kept only when node
+    /// witnesses are asked for).
+    node_goals: Vec<[Option<Goal>; 3]>,
     /// How many entries of `nodes` are still false.
     open_nodes: usize,
     deadlock: Option<Goal>,
@@ -323,7 +330,12 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
     if options.extrapolation == Extrapolation::MaxBounds {
         net.use_max_bounds();
     }
-    let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], open_nodes: 3 * tree.len(), ..Goals::default() };
+    let mut goals = Goals {
+        nodes: vec![[false; 3]; tree.len()],
+        node_goals: vec![[None, None, None]; tree.len()],
+        open_nodes: 3 * tree.len(),
+        ..Goals::default()
+    };
     let ask_deadlock = options.deadlock;
     let goals_initial_deadlock = std::cell::Cell::new(false);
     let exploration = {
@@ -348,6 +360,9 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
                     };
                     if !std::mem::replace(&mut goals.nodes[n.index()][k], true) {
                         goals.open_nodes -= 1;
+                        if options.node_witnesses {
+                            goals.node_goals[n.index()][k] = Some((i, succ.parts.clone()));
+                        }
                     }
                 }
             }
@@ -432,6 +447,15 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             })
         })
         .collect();
+    let mut node_witnesses = vec![];
+    for (n, node_goals) in goals.node_goals.iter().enumerate() {
+        for (goal, question) in node_goals.iter().zip(NodeQuestion::ALL) {
+            let Some(goal) = goal else { continue };
+            let mut path = exploration.path(goal.0);
+            path.push(goal.1.clone());
+            node_witnesses.extend(node_witness(tree, &net, env, &path, unit, n, question)?);
+        }
+    }
     let limit = exploration.limit.as_ref().map(|l| match l {
         Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
         Limit::Time(s) => format!("the time limit of {s} s was reached"),
@@ -468,5 +492,66 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         reason,
         deadlock,
         exhaustive: true,
+        node_witnesses,
     })
+}
+
+/// `true` if a Retry or Repeat is above `node` (it may restart it).
+fn below_a_loop(tree: &Tree, node: NodeId) -> bool {
+    let mut at = tree.node(node).parent();
+    while let Some(p) = at {
+        if matches!(tree.node(p).kind(), tbt_core::NodeKind::Retry(_) | tbt_core::NodeKind::Repeat(_)) {
+            return true;
+        }
+        at = tree.node(p).parent();
+    }
+    false
+}
+
+/// The witness of node `n` doing `question` on the transition that ends
+/// `path`, confirmed by the monitor: the node does it at the last
+/// observation (in `finish()` if the run was closed).
+fn node_witness(
+    tree: &Tree,
+    net: &Network,
+    env: TemplateId,
+    path: &[Vec<Part>],
+    unit: f64,
+    n: usize,
+    question: NodeQuestion,
+) -> Result<Option<NodeWitness>, Error> {
+    let run = run_of(net, env, path, unit)?;
+    let at = run.trace.len().checked_sub(1).ok_or_else(|| Error::Internal("a witness without observations".into()))?;
+    let (_, timeline) = replay(tree, &run.trace, run.closed)?;
+    let node = NodeId(n as u32);
+    let matches = |e: &&Event| {
+        e.node == node
+            && e.position == at
+            && match question {
+                NodeQuestion::Start => e.change == Change::Started,
+                NodeQuestion::Succeed => e.change == Change::Decided(Ternary::Success),
+                NodeQuestion::Fail => e.change == Change::Decided(Ternary::Failure),
+            }
+    };
+    // A decision that a Retry or Repeat above the node answers with a restart
+    // at the same observation leaves no trace in the statuses the timeline is
+    // read from: such a witness cannot be confirmed, and is not given.
+    let Some(event) = timeline.iter().find(matches) else {
+        if below_a_loop(tree, node) {
+            return Ok(None);
+        }
+        return Err(Error::Internal(format!(
+            "the monitor refutes a witness: node {n} does not {} at observation #{at}{}",
+            question.verb(),
+            if run.closed { " or in finish()" } else { "" }
+        )));
+    };
+    let during_finish = event.during_finish;
+    Ok(Some(NodeWitness {
+        node: n,
+        question,
+        witness: Witness { trace: observations(tree, &run.trace), exact_times: run.exact, time_unit: unit, timeline },
+        at,
+        during_finish,
+    }))
 }

@@ -129,6 +129,47 @@ pub struct NodeAnswer {
     pub description: String,
 }
 
+/// A question about one node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NodeQuestion {
+    /// Can it start?
+    Start,
+    /// Can it succeed?
+    Succeed,
+    /// Can it fail?
+    Fail,
+}
+
+impl NodeQuestion {
+    /// The three, in the order of [`NodeAnswer`]'s fields.
+    pub const ALL: [NodeQuestion; 3] = [NodeQuestion::Start, NodeQuestion::Succeed, NodeQuestion::Fail];
+
+    /// The verb: `start`, `succeed` or `fail`.
+    pub fn verb(self) -> &'static str {
+        match self {
+            NodeQuestion::Start => "start",
+            NodeQuestion::Succeed => "succeed",
+            NodeQuestion::Fail => "fail",
+        }
+    }
+}
+
+/// A run on which a node starts, succeeds or fails: the witness of a "yes"
+/// to a node question ([`crate::Options::node_witnesses`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeWitness {
+    /// The node, in pre-order.
+    pub node: usize,
+    /// What it does on the run.
+    pub question: NodeQuestion,
+    /// The run; the node does it at its last observation.
+    pub witness: Witness,
+    /// The position of that observation.
+    pub at: usize,
+    /// Whether it happens only in `finish()`.
+    pub during_finish: bool,
+}
+
 /// The size and duration of the search.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Explored {
@@ -179,6 +220,14 @@ pub struct Report {
     /// `true` if the answers come from the zone graph (proofs); `false` if from
     /// a bounded search with the monitor.
     pub exhaustive: bool,
+    /// With [`crate::Options::node_witnesses`], a witness for every node
+    /// question answered "yes" by the zone graph, by node then question; not
+    /// part of the JSON contract (INTERCHANGE.md's node objects carry the
+    /// three answers only). Every witness is confirmed by the monitor; a
+    /// node below a Retry or Repeat whose decision is answered by a restart
+    /// at the same observation shows no decision in the monitor's statuses,
+    /// and such a witness is left out (the answer stays "yes").
+    pub node_witnesses: Vec<NodeWitness>,
 }
 
 impl Report {
@@ -372,6 +421,18 @@ impl fmt::Display for Report {
             Deadlock::Found(run) => writeln!(f, "deadlock freedom: no (stuck after {} observations)", run.len())?,
         }
         self.write_dead_nodes(f)?;
+        for w in &self.node_witnesses {
+            writeln!(
+                f,
+                "{} can {}: yes, at observation #{}{}",
+                name(&self.nodes, NodeId(w.node as u32)),
+                w.question.verb(),
+                w.at,
+                if w.during_finish { " in finish()" } else { "" }
+            )?;
+            writeln!(f, "  witness ({} observations):", w.witness.trace.len())?;
+            write_witness(f, &self.nodes, &w.witness)?;
+        }
         if let Some(r) = &self.reason {
             writeln!(f, "unknown because: {r}")?;
         }

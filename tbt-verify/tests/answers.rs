@@ -45,6 +45,15 @@ fn the_example_specs_can_succeed_and_fail_and_have_no_dead_node() {
         assert!(r.explored.states > 10);
         let text = r.to_string();
         assert!(text.contains("can succeed: yes") && text.contains("dead nodes: none"), "{text}");
+        assert!(r.node_witnesses.is_empty(), "not asked for");
+        // Asked for: one per node and question (no Retry or Repeat here),
+        // and the JSON object stays the one of INTERCHANGE.md.
+        let w = check_named(&name, &tree, &Options { node_witnesses: true, ..Options::default() }).unwrap();
+        assert_eq!(w.node_witnesses.len(), 3 * tree.len(), "{file}");
+        let v: serde_json::Value = serde_json::from_str(&w.to_json()).unwrap();
+        assert_eq!(v.as_object().unwrap().len(), 5);
+        assert!(v["nodes"].as_array().unwrap().iter().all(|n| n.as_object().unwrap().len() == 5));
+        assert!(w.to_string().contains("can fail: yes, at observation #"), "{w}");
     }
 }
 

@@ -43,8 +43,11 @@ mod common;
 
 use common::{Shape, any_tree, confirm_report, simple_tree};
 use proptest::prelude::*;
+use tbt_core::interchange::parse_trace;
+use tbt_core::replay::{Engine, replay};
+use tbt_core::{NodeStatus, Ternary};
 use tbt_verify::search::{SearchBounds, search};
-use tbt_verify::{Deadlock, Extrapolation, Options, Verdict, check};
+use tbt_verify::{Deadlock, Extrapolation, NodeQuestion, Options, Verdict, check};
 
 fn cases(default: u32) -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
@@ -107,6 +110,58 @@ proptest! {
         prop_assert_eq!(&lu.nodes, &max.nodes, "nodes of {}", tree);
         prop_assert_eq!(&lu.deadlock, &Deadlock::Free, "deadlock in {}", tree);
         prop_assert_eq!(&max.deadlock, &Deadlock::Free, "deadlock in {}", tree);
+    }
+
+    /// With node witnesses asked for, every node question answered "yes" has
+    /// one, and the monitor (replaying its JSON trace) shows the node doing
+    /// it at the witness's last observation, or in `finish()`.
+    #[test]
+    fn node_witnesses_are_confirmed_by_the_monitor(shape in any_tree()) {
+        let tree = shape.tree(1.0);
+        let report = check(&tree, &Options { node_witnesses: true, ..Options::default() }).unwrap();
+        let yes: Vec<(usize, NodeQuestion)> = report
+            .nodes
+            .iter()
+            .flat_map(|n| {
+                [n.can_start, n.can_succeed, n.can_fail]
+                    .into_iter()
+                    .zip(NodeQuestion::ALL)
+                    .filter(|(a, _)| *a == Some(true))
+                    .map(move |(_, q)| (n.node, q))
+            })
+            .collect();
+        let have: Vec<(usize, NodeQuestion)> = report.node_witnesses.iter().map(|w| (w.node, w.question)).collect();
+        // Below a Retry or Repeat a witness may be left out (a decision
+        // erased by a restart at the same observation cannot be confirmed);
+        // everywhere else every "yes" has one.
+        let looped = |n: usize| {
+            let mut at = tree.node(tbt_core::NodeId(n as u32)).parent();
+            let mut found = false;
+            while let Some(p) = at {
+                found |= matches!(tree.node(p).kind(), tbt_core::NodeKind::Retry(_) | tbt_core::NodeKind::Repeat(_));
+                at = tree.node(p).parent();
+            }
+            found
+        };
+        prop_assert!(have.iter().all(|h| yes.contains(h)), "on {}", tree);
+        let missing: Vec<_> = yes.iter().filter(|y| !have.contains(y)).collect();
+        prop_assert!(missing.iter().all(|(n, _)| looped(*n)), "no witness for {:?} on {}", missing, tree);
+        for w in &report.node_witnesses {
+            let json = serde_json::to_string(&w.witness).unwrap();
+            let trace = parse_trace(&json).unwrap();
+            prop_assert_eq!(w.at, trace.len() - 1);
+            let run = replay(Engine::Monitor, &tree, &trace).unwrap();
+            let statuses = if w.during_finish { run.finish_statuses() } else { run.statuses() }.unwrap();
+            let status = statuses[w.node];
+            let done = matches!(status, NodeStatus::Running { since } if since == w.at)
+                || matches!(status, NodeStatus::Done { start, .. } | NodeStatus::Halted { start, .. } if start == w.at);
+            let ok = match w.question {
+                NodeQuestion::Start => done,
+                NodeQuestion::Succeed => matches!(status, NodeStatus::Done { value: Ternary::Success, at, .. } if at == w.at),
+                NodeQuestion::Fail => matches!(status, NodeStatus::Done { value: Ternary::Failure, at, .. } if at == w.at),
+            };
+            prop_assert!(ok, "node {} does not {} at #{} on {} of {}: {:?}", w.node, w.question.verb(), w.at, json, tree, status);
+        }
     }
 
     /// On any tree of the fragment, whatever a bounded search reaches the

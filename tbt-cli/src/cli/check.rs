@@ -1,5 +1,5 @@
 //! `tbt check SPEC.tbt [--json] [--max-states N] [--time-limit SECONDS]
-//! [--deadlock]`: a
+//! [--deadlock] [--node-witnesses]`: a
 //! spec alone, in the free environment (SEMANTICS.md 7, INTERCHANGE.md).
 //!
 //! The spec is parsed with [`parse_text`] (errors drawn with a caret, exit
@@ -20,7 +20,9 @@
 //! the open answers "unknown" with a `reason`, it is not an error. The
 //! report prints "unknown" (with the reason) for whatever is not known: an
 //! open answer, a node whose questions are open, and deadlock freedom unless
-//! `--deadlock` asks for it.
+//! `--deadlock` asks for it. `--node-witnesses` adds, for every node
+//! question answered "yes", a run on which the node does it (text only:
+//! INTERCHANGE.md's node objects carry the three answers alone).
 //!
 //! A witness's timeline lists, at each observation (and in `finish()`),
 //! what happened to the nodes in the order of the cascade: a node's start,
@@ -82,6 +84,11 @@ pub struct Args {
     /// Printed in the report; the JSON object does not carry it.
     #[arg(long)]
     pub deadlock: bool,
+    /// Also print a witness for every node that can start, succeed or fail (each a run on which
+    /// it does, replayed through the monitor). Printed in the report; the JSON object does not
+    /// carry them.
+    #[arg(long)]
+    pub node_witnesses: bool,
 }
 
 /// A non-negative, finite number of seconds.
@@ -111,6 +118,7 @@ fn options(args: &Args, progress: &Arc<Mutex<Option<Progress>>>) -> Options {
     }
     options.time_limit = args.time_limit;
     options.deadlock = args.deadlock;
+    options.node_witnesses = args.node_witnesses;
     let progress = Arc::clone(progress);
     options.progress = Some(Arc::new(move |p: tbt_verify::Progress| {
         if let Ok(mut guard) = progress.lock()
