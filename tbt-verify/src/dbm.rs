@@ -451,12 +451,35 @@ mod tests {
         }
     }
 
-    /// `v ≼_LU w` (Behrmann, Bouyer, Larsen and Pelánek 2006): for every
-    /// clock, `v` equals `w`, or is above it where `w` is already above the
-    /// clock's lower bound, or below it where `v` is still above the upper
-    /// bound: no guard with those bounds tells `v` from `w` in `v`'s favour.
-    fn simulated(v: &[i64], w: &[i64], lower: &[i64], upper: &[i64]) -> bool {
-        (1..v.len()).all(|x| v[x] == w[x] || (lower[x] < w[x] && w[x] < v[x]) || (upper[x] < v[x] && v[x] < w[x]))
+    /// `true` if some `w` of `z` simulates `v` (`v ≼_LU w`, Behrmann, Bouyer,
+    /// Larsen and Pelánek 2006): for every clock, `w` equals `v`, or lies
+    /// between the clock's lower bound and `v` (`L < w < v`), or above `v`
+    /// where `v` is already above the upper bound (`U < v < w`). No guard
+    /// with those bounds tells `v` from `w` in `v`'s favour. The choices are
+    /// intervals per clock, so each combination is a zone: `w` exists iff
+    /// one of them meets `z` (exact, with no grid).
+    fn in_lu_abstraction(z: &Dbm, v: &[i64], lower: &[i64], upper: &[i64]) -> bool {
+        let mut zones = vec![z.clone()];
+        for x in 1..v.len() {
+            let mut next = vec![];
+            for zone in &zones {
+                let mut choices: Vec<Vec<(usize, usize, Raw)>> = vec![vec![(x, 0, le(v[x])), (0, x, le(-v[x]))]];
+                if lower[x] < v[x] {
+                    choices.push(vec![(0, x, lt(-lower[x])), (x, 0, lt(v[x]))]);
+                }
+                if upper[x] < v[x] {
+                    choices.push(vec![(0, x, lt(-v[x]))]);
+                }
+                for c in choices {
+                    let mut w = zone.clone();
+                    if c.iter().all(|&(i, j, b)| w.constrain(i, j, b)) {
+                        next.push(w);
+                    }
+                }
+            }
+            zones = next;
+        }
+        !zones.is_empty()
     }
 
     proptest! {
@@ -465,9 +488,8 @@ mod tests {
         /// `Extra_LU` only adds valuations, and adds only valuations of the LU
         /// abstraction `a_LU(Z) = {v | ∃ w ∈ Z, v ≼_LU w}` (its soundness);
         /// the result is canonical. Zones and bounds are scaled by 4 so that
-        /// strict bounds have grid points between them; the points of the
-        /// abstraction are searched in a box larger than every constant, so
-        /// that a missing `w` is really missing.
+        /// strict bounds have grid points between them; every point of a box
+        /// larger than every constant is tried.
         #[test]
         fn lu_extrapolation_is_between_the_zone_and_its_abstraction(
             cs in proptest::collection::vec(constraint(3), 0..5),
@@ -484,14 +506,13 @@ mod tests {
             let mut again = x.clone();
             prop_assert!(again.close());
             prop_assert_eq!(&again, &x, "canonical");
-            let inside: Vec<Vec<i64>> = valuations(2, 64).into_iter().filter(|w| z.contains(w)).collect();
-            for v in valuations(2, 30) {
+            for v in valuations(2, 32) {
                 if z.contains(&v) {
                     prop_assert!(x.contains(&v), "lost {:?}", v);
                 }
                 if x.contains(&v) {
                     prop_assert!(
-                        inside.iter().any(|w| simulated(&v, w, &lower, &upper)),
+                        in_lu_abstraction(&z, &v, &lower, &upper),
                         "{:?} is in Extra_LU({:?}) but not in its LU abstraction (L {:?}, U {:?})",
                         v, z, lower, upper
                     );

@@ -38,7 +38,7 @@
 //!
 //! ```
 //! use tbt_core::{Formula, Node, Tree};
-//! use tbt_verify::{Options, Verdict, check};
+//! use tbt_verify::{Options, Answer, check};
 //! let reach = |p: &str| Formula::eventually(0.0, 30.0, Formula::prop(p)).unwrap();
 //! let tree = Tree::new(
 //!     Node::sequence([
@@ -53,8 +53,8 @@
 //! )
 //! .unwrap();
 //! let report = check(&tree, &Options::default()).unwrap();
-//! assert_eq!(report.succeed.answer, Verdict::Yes);
-//! assert_eq!(report.fail.answer, Verdict::Yes);
+//! assert_eq!(report.succeed.answer, Answer::Yes);
+//! assert_eq!(report.fail.answer, Answer::Yes);
 //! // The witness is a trace the monitor decides as claimed.
 //! let witness = report.succeed.witness.as_ref().unwrap();
 //! assert_eq!(report.succeed.at, Some(witness.trace.len() - 1));
@@ -77,7 +77,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 pub use report::{
-    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, Verdict,
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, RootAnswer,
     Witness,
 };
 pub use search::SearchBounds;

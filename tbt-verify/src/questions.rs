@@ -35,7 +35,7 @@ use tbt_core::{Monitor, NodeId, NodeStatus, Props, Ternary, Tree};
 use crate::explore::{Control, Limit, explore};
 use crate::network::{Network, Part};
 use crate::report::{
-    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, Verdict,
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, RootAnswer,
     Witness,
 };
 use crate::search::{SearchBounds, search};
@@ -196,12 +196,12 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, options_de
     let unit = search_unit(tree);
     let out = search(tree, unit, bounds);
     let answer = |found: &Option<crate::search::Found>| match found {
-        None => Answer::unknown(),
+        None => RootAnswer::unknown(),
         Some(f) => {
             let trace: Vec<(f64, Vec<bool>)> = f.times.iter().copied().zip(f.valuations.iter().cloned()).collect();
             let timeline = replay(tree, &trace, f.during_finish).map(|(_, t)| t).unwrap_or_default();
-            Answer {
-                answer: Verdict::Yes,
+            RootAnswer {
+                answer: Answer::Yes,
                 witness: Some(Witness {
                     trace: observations(tree, &trace),
                     exact_times: vec![],
@@ -217,9 +217,8 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, options_de
     let fail = answer(&out.fail);
     let flags: Vec<[Option<bool>; 3]> =
         out.nodes.iter().map(|f| f.map(|b| if b { Some(true) } else { None })).collect();
-    let open = succeed.answer == Verdict::Unknown
-        || fail.answer == Verdict::Unknown
-        || flags.iter().any(|f| f.contains(&None));
+    let open =
+        succeed.answer == Answer::Unknown || fail.answer == Answer::Unknown || flags.iter().any(|f| f.contains(&None));
     let reason = open.then(|| {
         format!(
             "{why}; no witness among the traces of at most {} observations with time stamps on a grid of {} up to {}{}",
@@ -393,14 +392,14 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         })?
     };
     let complete = exploration.limit.is_none();
-    let witness = |goal: &Goal| -> Result<Answer, Error> {
+    let witness = |goal: &Goal| -> Result<RootAnswer, Error> {
         let mut path = exploration.path(goal.0);
         path.push(goal.1.clone());
         let run = run_of(&net, env, &path, unit)?;
         let at =
             run.trace.len().checked_sub(1).ok_or_else(|| Error::Internal("a witness without observations".into()))?;
-        Ok(Answer {
-            answer: Verdict::Yes,
+        Ok(RootAnswer {
+            answer: Answer::Yes,
             witness: Some(Witness {
                 trace: observations(tree, &run.trace),
                 exact_times: run.exact,
@@ -411,9 +410,9 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             during_finish: run.closed,
         })
     };
-    let answer = |prefix: &Option<Goal>, finish: &Option<Goal>, value: Ternary| -> Result<Answer, Error> {
+    let answer = |prefix: &Option<Goal>, finish: &Option<Goal>, value: Ternary| -> Result<RootAnswer, Error> {
         let Some(goal) = prefix.as_ref().or(finish.as_ref()) else {
-            return Ok(if complete { Answer::no() } else { Answer::unknown() });
+            return Ok(if complete { RootAnswer::no() } else { RootAnswer::unknown() });
         };
         let mut a = witness(goal)?;
         let w = a.witness.as_mut().expect("a yes has a witness");
@@ -474,8 +473,8 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             Some(why) => Deadlock::Unknown(why.clone()),
         },
     };
-    let open = succeed.answer == Verdict::Unknown
-        || fail.answer == Verdict::Unknown
+    let open = succeed.answer == Answer::Unknown
+        || fail.answer == Answer::Unknown
         || flags.iter().any(|f| f.contains(&None))
         || matches!(deadlock, Deadlock::Unknown(_));
     let reason = limit.filter(|_| open);

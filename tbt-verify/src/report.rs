@@ -9,10 +9,12 @@ use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 use tbt_core::{NodeId, Ternary};
 
-/// `yes`, `no` or `unknown`.
+/// `yes`, `no` or `unknown`: the answer to a question of a check (the
+/// `"answer"` of the JSON object). Not to be confused with the monitor's
+/// [`tbt_core::Verdict`], a tree's value on one trace.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Verdict {
+pub enum Answer {
     /// Proved reachable, with a witness.
     Yes,
     /// Proved unreachable (the exhaustive exploration of the automata).
@@ -21,12 +23,12 @@ pub enum Verdict {
     Unknown,
 }
 
-impl fmt::Display for Verdict {
+impl fmt::Display for Answer {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
-            Verdict::Yes => "yes",
-            Verdict::No => "no",
-            Verdict::Unknown => "unknown",
+            Answer::Yes => "yes",
+            Answer::No => "no",
+            Answer::Unknown => "unknown",
         })
     }
 }
@@ -88,9 +90,9 @@ impl Serialize for Witness {
 
 /// The answer to one question about the root.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Answer {
+pub struct RootAnswer {
     /// Yes, no or unknown.
-    pub answer: Verdict,
+    pub answer: Answer,
     /// The witness, exactly when the answer is yes.
     pub witness: Option<Witness>,
     /// The position where the root decides on the witness.
@@ -99,15 +101,15 @@ pub struct Answer {
     pub during_finish: bool,
 }
 
-impl Answer {
+impl RootAnswer {
     /// A "no".
-    pub fn no() -> Answer {
-        Answer { answer: Verdict::No, witness: None, at: None, during_finish: false }
+    pub fn no() -> RootAnswer {
+        RootAnswer { answer: Answer::No, witness: None, at: None, during_finish: false }
     }
 
     /// An "unknown".
-    pub fn unknown() -> Answer {
-        Answer { answer: Verdict::Unknown, witness: None, at: None, during_finish: false }
+    pub fn unknown() -> RootAnswer {
+        RootAnswer { answer: Answer::Unknown, witness: None, at: None, during_finish: false }
     }
 }
 
@@ -205,10 +207,10 @@ pub struct Report {
     /// The spec's name.
     pub spec: String,
     /// Can the root succeed (`E<> success`)?
-    pub succeed: Answer,
+    pub succeed: RootAnswer,
     /// Can the root fail (`E<> failure`)? `A[] not failure` holds exactly when
     /// this is "no", and the witness is then its counterexample.
-    pub fail: Answer,
+    pub fail: RootAnswer,
     /// Per node, in pre-order.
     pub nodes: Vec<NodeAnswer>,
     /// How much was searched.
@@ -233,11 +235,11 @@ pub struct Report {
 impl Report {
     /// `A[] not failure`: yes if the root can never fail, no (with the failure
     /// witness as counterexample) if it can.
-    pub fn never_fails(&self) -> Verdict {
+    pub fn never_fails(&self) -> Answer {
         match self.fail.answer {
-            Verdict::Yes => Verdict::No,
-            Verdict::No => Verdict::Yes,
-            Verdict::Unknown => Verdict::Unknown,
+            Answer::Yes => Answer::No,
+            Answer::No => Answer::Yes,
+            Answer::Unknown => Answer::Unknown,
         }
     }
 
@@ -330,9 +332,9 @@ fn describe(nodes: &[NodeAnswer], e: &Event) -> String {
     format!("{} {what}", name(nodes, e.node))
 }
 
-fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &Answer, nodes: &[NodeAnswer]) -> fmt::Result {
+fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &RootAnswer, nodes: &[NodeAnswer]) -> fmt::Result {
     write!(f, "{question}: {}", a.answer)?;
-    if let (Verdict::Yes, Some(at)) = (a.answer, a.at) {
+    if let (Answer::Yes, Some(at)) = (a.answer, a.at) {
         write!(f, ", decided at observation #{at}{}", if a.during_finish { " in finish()" } else { "" })?;
     }
     writeln!(f)?;
@@ -410,7 +412,7 @@ impl fmt::Display for Report {
             f,
             "never fails (A[] not failure): {}{}",
             self.never_fails(),
-            if self.never_fails() == Verdict::No { " (counterexample: the failure witness above)" } else { "" }
+            if self.never_fails() == Answer::No { " (counterexample: the failure witness above)" } else { "" }
         )?;
         match &self.deadlock {
             Deadlock::NotChecked => {

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use common::confirm_report;
 use tbt_core::{Formula, Node, Ternary, Tree};
-use tbt_verify::{Deadlock, Options, Verdict, check, check_named};
+use tbt_verify::{Answer, Deadlock, Options, check, check_named};
 
 fn ev(a: f64, b: f64, p: &str) -> Formula {
     Formula::eventually(a, b, Formula::prop(p)).unwrap()
@@ -37,11 +37,11 @@ fn the_example_specs_can_succeed_and_fail_and_have_no_dead_node() {
         let (name, tree) = spec(file);
         let r = check_named(&name, &tree, &full()).unwrap();
         confirm_report(&tree, &r);
-        assert_eq!((r.succeed.answer, r.fail.answer), (Verdict::Yes, Verdict::Yes), "{file}");
+        assert_eq!((r.succeed.answer, r.fail.answer), (Answer::Yes, Answer::Yes), "{file}");
         assert!(!r.succeed.during_finish && !r.fail.during_finish, "{file}");
         assert!(r.dead_nodes().is_empty(), "{file}: {:?}", r.dead_nodes());
         assert_eq!(r.deadlock, Deadlock::Free, "{file}");
-        assert_eq!(r.never_fails(), Verdict::No);
+        assert_eq!(r.never_fails(), Answer::No);
         assert!(r.explored.states > 10);
         let text = r.to_string();
         assert!(text.contains("can succeed: yes") && text.contains("dead nodes: none"), "{text}");
@@ -94,21 +94,21 @@ fn dead_nodes_are_found() {
     confirm_report(&sel, &r);
     assert_eq!(r.nodes[2].can_start, Some(false));
     assert_eq!(r.nodes[1].can_fail, Some(false));
-    assert_eq!(r.fail.answer, Verdict::No);
-    assert_eq!(r.never_fails(), Verdict::Yes);
+    assert_eq!(r.fail.answer, Answer::No);
+    assert_eq!(r.never_fails(), Answer::Yes);
     assert!(r.to_string().contains("can never start"), "{r}");
     // A Sequence child after one that can never succeed never starts.
     let seq = Tree::new(Node::sequence([Node::condition(always_true.not()), Node::action(ev(0.0, 3.0, "q"))])).unwrap();
     let r = check(&seq, &full()).unwrap();
     confirm_report(&seq, &r);
-    assert_eq!((r.nodes[2].can_start, r.succeed.answer), (Some(false), Verdict::No));
+    assert_eq!((r.nodes[2].can_start, r.succeed.answer), (Some(false), Answer::No));
     // A timeout shorter than its child's earliest success never succeeds;
     // the child may still decide S at the observation where the timeout fires.
     let late = Tree::new(Node::timeout(2.0, Node::action(ev(3.0, 10.0, "p")))).unwrap();
     let r = check(&late, &full()).unwrap();
     confirm_report(&late, &r);
-    assert_eq!((r.succeed.answer, r.nodes[0].can_succeed), (Verdict::No, Some(false)));
-    assert_eq!((r.fail.answer, r.nodes[1].can_start), (Verdict::Yes, Some(true)));
+    assert_eq!((r.succeed.answer, r.nodes[0].can_succeed), (Answer::No, Some(false)));
+    assert_eq!((r.fail.answer, r.nodes[1].can_start), (Answer::Yes, Some(true)));
     assert_eq!(r.deadlock, Deadlock::Free);
 }
 
@@ -119,8 +119,8 @@ fn a_verdict_reachable_only_in_finish_says_so() {
     let tree = Tree::new(Node::timeout(2.0, Node::action(Formula::always(0.0, 5.0, p()).unwrap()))).unwrap();
     let r = check(&tree, &full()).unwrap();
     confirm_report(&tree, &r);
-    assert_eq!((r.succeed.answer, r.succeed.during_finish), (Verdict::Yes, true));
-    assert_eq!((r.fail.answer, r.fail.during_finish), (Verdict::Yes, false));
+    assert_eq!((r.succeed.answer, r.succeed.during_finish), (Answer::Yes, true));
+    assert_eq!((r.fail.answer, r.fail.during_finish), (Answer::Yes, false));
     assert!(r.to_string().contains("finish():"), "{r}");
 }
 
@@ -159,7 +159,7 @@ fn leaves_outside_the_fragment_are_searched_with_the_monitor() {
     let r = check(&tree, &Options::default()).unwrap();
     assert!(!r.exhaustive);
     confirm_report(&tree, &r);
-    assert_eq!((r.succeed.answer, r.fail.answer), (Verdict::Yes, Verdict::Yes));
+    assert_eq!((r.succeed.answer, r.fail.answer), (Answer::Yes, Answer::Yes));
     assert_eq!(r.nodes[0].can_start, Some(true));
     // With too small a family, no witness: unknown, never no, with the reason.
     let small = Options {
@@ -171,8 +171,8 @@ fn leaves_outside_the_fragment_are_searched_with_the_monitor() {
     confirm_report(&tree, &r);
     assert!(r.nodes.iter().all(|n| ![n.can_start, n.can_succeed, n.can_fail].contains(&Some(false))));
     assert!(r.nodes.iter().any(|n| n.can_fail.is_none()));
-    assert_ne!(r.succeed.answer, Verdict::No);
-    assert_ne!(r.fail.answer, Verdict::No);
+    assert_ne!(r.succeed.answer, Answer::No);
+    assert_ne!(r.fail.answer, Answer::No);
     let v: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();
     assert!(v["succeed"]["answer"] == "unknown" || v["fail"]["answer"] == "unknown");
     assert!(v["reason"].as_str().unwrap().contains("outside the automata fragment"), "{v}");
@@ -210,14 +210,14 @@ fn limits_give_unknown_answers_with_a_reason() {
     let few = Options { max_states: 5, deadlock: true, ..Options::default() };
     let r = check_named(&name, &tree, &few).unwrap();
     confirm_report(&tree, &r);
-    assert!(r.succeed.answer == Verdict::Unknown || r.fail.answer == Verdict::Unknown);
+    assert!(r.succeed.answer == Answer::Unknown || r.fail.answer == Answer::Unknown);
     assert!(r.reason.as_deref().unwrap().contains("limit of 5"));
     assert!(matches!(&r.deadlock, Deadlock::Unknown(why) if why.contains("limit of 5")), "{:?}", r.deadlock);
     assert!(r.to_string().contains("deadlock freedom: unknown (the limit of 5"), "{r}");
     let quick = Options { time_limit: Some(Duration::ZERO), deadlock: true, ..Options::default() };
     let r = check_named(&name, &tree, &quick).unwrap();
     assert!(r.reason.as_deref().unwrap().contains("time limit"), "{:?}", r.reason);
-    assert_ne!(r.succeed.answer, Verdict::No);
+    assert_ne!(r.succeed.answer, Answer::No);
 }
 
 #[test]
@@ -246,7 +246,7 @@ fn breadth_first_witnesses_are_no_longer_than_depth_first_ones() {
     let dfs =
         check_named(&name, &tree, &Options { order: tbt_verify::Order::DepthFirst, ..Options::default() }).unwrap();
     confirm_report(&tree, &dfs);
-    let len = |a: &tbt_verify::Answer| a.witness.as_ref().unwrap().trace.len();
+    let len = |a: &tbt_verify::RootAnswer| a.witness.as_ref().unwrap().trace.len();
     assert!(len(&bfs.succeed) <= len(&dfs.succeed));
     assert!(len(&bfs.fail) <= len(&dfs.fail));
     assert_eq!(len(&bfs.succeed), 1, "all three goals at once");
@@ -262,13 +262,13 @@ fn tight_timings_are_exact() {
     };
     let r = check(&tight(2.0), &full()).unwrap();
     confirm_report(&tight(2.0), &r);
-    assert_eq!(r.succeed.answer, Verdict::Yes);
+    assert_eq!(r.succeed.answer, Answer::Yes);
     let times: Vec<f64> = r.succeed.witness.as_ref().unwrap().trace.iter().map(|o| o.t).collect();
     assert_eq!(times, [0.0, 1.0, 2.0]);
     for b in [1.5, 1.75, 1.9375] {
         let r = check(&tight(b), &full()).unwrap();
         confirm_report(&tight(b), &r);
-        assert_eq!(r.succeed.answer, Verdict::No, "timeout {b}");
+        assert_eq!(r.succeed.answer, Answer::No, "timeout {b}");
         assert_eq!(r.nodes[0].can_succeed, Some(false), "timeout {b}");
     }
 }

@@ -1,7 +1,7 @@
 //! Answers on small trees whose answers are known by hand.
 
 use tbt_core::{Formula, Node, Tree};
-use tbt_verify::{Options, Verdict, check};
+use tbt_verify::{Answer, Options, check};
 
 fn ev(a: f64, b: f64, p: &str) -> Formula {
     Formula::eventually(a, b, Formula::prop(p)).unwrap()
@@ -25,6 +25,6 @@ fn mission_can_succeed_and_fail() {
     let r = check(&tree, &opts).unwrap();
     println!("{r}");
     println!("{}", r.to_json());
-    assert_eq!(r.succeed.answer, Verdict::Yes);
-    assert_eq!(r.fail.answer, Verdict::Yes);
+    assert_eq!(r.succeed.answer, Answer::Yes);
+    assert_eq!(r.fail.answer, Answer::Yes);
 }

@@ -47,14 +47,14 @@ use tbt_core::interchange::parse_trace;
 use tbt_core::replay::{Engine, replay};
 use tbt_core::{NodeStatus, Ternary};
 use tbt_verify::search::{SearchBounds, search};
-use tbt_verify::{Deadlock, Extrapolation, NodeQuestion, Options, Verdict, check};
+use tbt_verify::{Answer, Deadlock, Extrapolation, NodeQuestion, Options, check};
 
 fn cases(default: u32) -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
-fn yes(v: Verdict) -> bool {
-    v == Verdict::Yes
+fn yes(v: Answer) -> bool {
+    v == Answer::Yes
 }
 
 proptest! {
@@ -181,10 +181,10 @@ proptest! {
         confirm_report(&tree, &report);
         prop_assert!(out.succeed.is_none() || yes(report.succeed.answer), "the search succeeds on {}", tree);
         prop_assert!(out.fail.is_none() || yes(report.fail.answer), "the search fails on {}", tree);
-        if let (Some(f), Verdict::Yes) = (&out.succeed, report.succeed.answer) {
+        if let (Some(f), Answer::Yes) = (&out.succeed, report.succeed.answer) {
             prop_assert!(f.during_finish || !report.succeed.during_finish, "a prefix success missed on {}", tree);
         }
-        if let (Some(f), Verdict::Yes) = (&out.fail, report.fail.answer) {
+        if let (Some(f), Answer::Yes) = (&out.fail, report.fail.answer) {
             prop_assert!(f.during_finish || !report.fail.during_finish, "a prefix failure missed on {}", tree);
         }
         for (n, seen) in report.nodes.iter().zip(&out.nodes) {

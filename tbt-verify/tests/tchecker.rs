@@ -16,7 +16,7 @@ use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 use tbt_core::Tree;
 use tbt_uppaal::{Environment, network_with, tchecker};
-use tbt_verify::{Options, Verdict, check};
+use tbt_verify::{Answer, Options, check};
 
 /// Runs `tck-reach` with `args` on `file`: its output, as `KEY value` lines.
 fn tck_reach(prog: &Path, file: &Path, args: &[&str]) -> String {
@@ -93,8 +93,8 @@ fn answers_equal_tck_reach() {
             whole.explored.states,
             whole_graph(&prog, &path)
         );
-        assert_eq!(ours.succeed.answer == Verdict::Yes, succeed, "{name}: can succeed, on {tree}");
-        assert_eq!(ours.fail.answer == Verdict::Yes, fail, "{name}: can fail, on {tree}");
+        assert_eq!(ours.succeed.answer == Answer::Yes, succeed, "{name}: can succeed, on {tree}");
+        assert_eq!(ours.fail.answer == Answer::Yes, fail, "{name}: can fail, on {tree}");
         assert_eq!((whole.succeed.answer, whole.fail.answer), (ours.succeed.answer, ours.fail.answer), "{name}");
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -7,14 +7,14 @@ use proptest::prelude::*;
 use tbt_core::interchange::parse_trace;
 use tbt_core::replay::{Engine, replay};
 use tbt_core::{Formula, Node, Ternary, Tree};
-use tbt_verify::{Answer, Report, Verdict};
+use tbt_verify::{Answer, Report, RootAnswer};
 
 /// Replays the witness of `answer` (from its JSON form, as another tool
 /// would read it) through the monitor and checks that the root decides
 /// `value` at `answer.at`: on the prefix ending there (and not before), or
 /// in `finish()` when `during_finish`.
-pub fn confirm(tree: &Tree, answer: &Answer, value: Ternary) {
-    if answer.answer != Verdict::Yes {
+pub fn confirm(tree: &Tree, answer: &RootAnswer, value: Ternary) {
+    if answer.answer != Answer::Yes {
         assert!(answer.witness.is_none() && answer.at.is_none(), "a witness without a yes");
         return;
     }
