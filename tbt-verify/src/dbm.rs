@@ -451,6 +451,87 @@ mod tests {
         }
     }
 
+    /// `true` if some `w` of `z` simulates `v` (`v ≼_LU w`, Behrmann, Bouyer,
+    /// Larsen and Pelánek 2006): for every clock, `w` equals `v`, or lies
+    /// between the clock's lower bound and `v` (`L < w < v`), or above `v`
+    /// where `v` is already above the upper bound (`U < v < w`). No guard
+    /// with those bounds tells `v` from `w` in `v`'s favour. The choices are
+    /// intervals per clock, so each combination is a zone: `w` exists iff
+    /// one of them meets `z` (exact, with no grid).
+    fn in_lu_abstraction(z: &Dbm, v: &[i64], lower: &[i64], upper: &[i64]) -> bool {
+        let mut zones = vec![z.clone()];
+        for x in 1..v.len() {
+            let mut next = vec![];
+            for zone in &zones {
+                let mut choices: Vec<Vec<(usize, usize, Raw)>> = vec![vec![(x, 0, le(v[x])), (0, x, le(-v[x]))]];
+                if lower[x] < v[x] {
+                    choices.push(vec![(0, x, lt(-lower[x])), (x, 0, lt(v[x]))]);
+                }
+                if upper[x] < v[x] {
+                    choices.push(vec![(0, x, lt(-v[x]))]);
+                }
+                for c in choices {
+                    let mut w = zone.clone();
+                    if c.iter().all(|&(i, j, b)| w.constrain(i, j, b)) {
+                        next.push(w);
+                    }
+                }
+            }
+            zones = next;
+        }
+        !zones.is_empty()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// `Extra_LU` only adds valuations, and adds only valuations of the LU
+        /// abstraction `a_LU(Z) = {v | ∃ w ∈ Z, v ≼_LU w}` (its soundness);
+        /// the result is canonical. Zones and bounds are scaled by 4 so that
+        /// strict bounds have grid points between them; every point of a box
+        /// larger than every constant is tried.
+        #[test]
+        fn lu_extrapolation_is_between_the_zone_and_its_abstraction(
+            cs in proptest::collection::vec(constraint(3), 0..5),
+            bounds in proptest::collection::vec((0i64..=3, 0i64..=3), 2),
+        ) {
+            let mut z = Dbm::universe(3);
+            for &(i, j, b) in &cs { if !z.constrain(i, j, b) { return Ok(()) } }
+            z.scale(4);
+            let lower: Vec<i64> = [0].into_iter().chain(bounds.iter().map(|b| 4 * b.0)).collect();
+            let upper: Vec<i64> = [0].into_iter().chain(bounds.iter().map(|b| 4 * b.1)).collect();
+            let mut x = z.clone();
+            x.extrapolate_lu(&lower, &upper);
+            prop_assert!(x.includes(&z));
+            let mut again = x.clone();
+            prop_assert!(again.close());
+            prop_assert_eq!(&again, &x, "canonical");
+            for v in valuations(2, 32) {
+                if z.contains(&v) {
+                    prop_assert!(x.contains(&v), "lost {:?}", v);
+                }
+                if x.contains(&v) {
+                    prop_assert!(
+                        in_lu_abstraction(&z, &v, &lower, &upper),
+                        "{:?} is in Extra_LU({:?}) but not in its LU abstraction (L {:?}, U {:?})",
+                        v, z, lower, upper
+                    );
+                }
+            }
+        }
+
+        /// With bounds at least every constant of the zone, extrapolation
+        /// changes nothing.
+        #[test]
+        fn lu_extrapolation_with_large_bounds_is_the_identity(cs in proptest::collection::vec(constraint(3), 0..5)) {
+            let mut z = Dbm::universe(3);
+            for &(i, j, b) in &cs { if !z.constrain(i, j, b) { return Ok(()) } }
+            let mut x = z.clone();
+            x.extrapolate_lu(&[0, 12, 12], &[0, 12, 12]);
+            prop_assert_eq!(x, z);
+        }
+    }
+
     #[test]
     fn extrapolation_only_grows_and_keeps_small_constraints() {
         // 0 <= x - y <= 1, x <= 100: with L = U = 5 the upper bound on x goes.

@@ -80,7 +80,7 @@
 //!
 //! ```
 //! use tbt_core::{Formula, Node, Tree};
-//! use tbt_verify::{Options, Verdict, check};
+//! use tbt_verify::{Options, Answer, check};
 //! let reach = |p: &str| Formula::eventually(0.0, 30.0, Formula::prop(p)).unwrap();
 //! let tree = Tree::new(
 //!     Node::sequence([
@@ -95,8 +95,8 @@
 //! )
 //! .unwrap();
 //! let report = check(&tree, &Options::default()).unwrap();
-//! assert_eq!(report.succeed.answer, Verdict::Yes);
-//! assert_eq!(report.fail.answer, Verdict::Yes);
+//! assert_eq!(report.succeed.answer, Answer::Yes);
+//! assert_eq!(report.fail.answer, Answer::Yes);
 //! // The witness is a trace the monitor decides as claimed.
 //! let witness = report.succeed.witness.as_ref().unwrap();
 //! assert_eq!(report.succeed.at, Some(witness.trace.len() - 1));
@@ -120,7 +120,10 @@ pub mod world;
 use std::sync::Arc;
 use std::time::Duration;
 
-pub use report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+pub use report::{
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, RootAnswer,
+    Witness,
+};
 pub use search::SearchBounds;
 pub use synth::{Goal, SynthAnswer, SynthOptions, SynthRun, Synthesis, synthesize};
 use tbt_core::Tree;
@@ -192,6 +195,18 @@ pub enum Order {
     DepthFirst,
 }
 
+/// The abstraction that keeps the zone graph finite.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// `Extra_LU` with, per clock, the largest constant of its lower bounds
+    /// and of its upper bounds ([`dbm::Dbm::extrapolate_lu`]): the coarser.
+    #[default]
+    LowerUpper,
+    /// `Extra_M`: the same with both bounds the clock's largest constant
+    /// (the classic max-constant abstraction; finer, for comparisons).
+    MaxBounds,
+}
+
 /// How far an exploration has come, for a progress bar.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {
@@ -222,6 +237,15 @@ pub struct Options {
     pub progress: Option<ProgressHook>,
     /// The family of traces searched for trees outside the automata fragment.
     pub search: SearchBounds,
+    /// The extrapolation of zones (the answers are the same with either).
+    pub extrapolation: Extrapolation,
+    /// Stop exploring once everything asked is answered "yes" (the default);
+    /// `false` explores the whole zone graph (for measurements).
+    pub stop_early: bool,
+    /// Also build a witness for every node question answered "yes"
+    /// ([`Report::node_witnesses`]; off by default: up to three runs per node,
+    /// each made concrete and replayed through the monitor).
+    pub node_witnesses: bool,
 }
 
 impl Default for Options {
@@ -233,6 +257,9 @@ impl Default for Options {
             deadlock: false,
             progress: None,
             search: SearchBounds::default(),
+            extrapolation: Extrapolation::default(),
+            stop_early: true,
+            node_witnesses: false,
         }
     }
 }
@@ -246,6 +273,9 @@ impl std::fmt::Debug for Options {
             .field("deadlock", &self.deadlock)
             .field("progress", &self.progress.is_some())
             .field("search", &self.search)
+            .field("extrapolation", &self.extrapolation)
+            .field("stop_early", &self.stop_early)
+            .field("node_witnesses", &self.node_witnesses)
             .finish()
     }
 }

@@ -17,7 +17,8 @@
 //!   zone) has valuations that can take no transition ever, before the end of
 //!   the trace.
 //!
-//! The exploration stops early once everything asked is answered "yes".
+//! The exploration stops early once everything asked is answered "yes"
+//! (unless [`crate::Options::stop_early`] is off).
 //! Every witness is turned into a concrete trace ([`crate::witness`]) and
 //! replayed through [`tbt_core::Monitor`]; a disagreement is an
 //! [`Error::Internal`], never a wrong answer.
@@ -33,10 +34,13 @@ use tbt_core::{Monitor, NodeId, NodeStatus, Props, Ternary, Tree};
 
 use crate::explore::{Control, Limit, explore};
 use crate::network::{Network, Part};
-use crate::report::{Answer, Change, Deadlock, Event, Explored, NodeAnswer, Observation, Report, Verdict, Witness};
+use crate::report::{
+    Answer, Change, Deadlock, Event, Explored, NodeAnswer, NodeQuestion, NodeWitness, Observation, Report, RootAnswer,
+    Witness,
+};
 use crate::search::{SearchBounds, search};
 use crate::witness::concretize;
-use crate::{Error, Options};
+use crate::{Error, Extrapolation, Options};
 
 /// A transition that reaches a goal: from a stored state, by these parts.
 type Goal = (usize, Vec<Part>);
@@ -194,24 +198,24 @@ pub(crate) fn check(spec: &str, tree: &Tree, options: &Options) -> Result<Report
         Ok((nta, events)) => zones(spec, tree, nta, events, options),
         Err(AutomataError::Unsupported { node, subformula }) => {
             let why = format!("{node}: `{subformula}` is outside the automata fragment");
-            Ok(bounded(spec, tree, &options.search, &why))
+            Ok(bounded(spec, tree, &options.search, options.deadlock, &why))
         }
         Err(e) => Err(e.into()),
     }
 }
 
 /// The answers of a bounded search: a witness is a yes, anything else unknown.
-pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str) -> Report {
+pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, options_deadlock: bool, why: &str) -> Report {
     let start = std::time::Instant::now();
     let unit = search_unit(tree);
     let out = search(tree, unit, bounds);
     let answer = |found: &Option<crate::search::Found>| match found {
-        None => Answer::unknown(),
+        None => RootAnswer::unknown(),
         Some(f) => {
             let trace: Vec<(f64, Vec<bool>)> = f.times.iter().copied().zip(f.valuations.iter().cloned()).collect();
             let timeline = replay(tree, &trace, f.during_finish).map(|(_, t)| t).unwrap_or_default();
-            Answer {
-                answer: Verdict::Yes,
+            RootAnswer {
+                answer: Answer::Yes,
                 witness: Some(Witness {
                     trace: observations(tree, &trace),
                     exact_times: vec![],
@@ -227,7 +231,9 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str)
     let fail = answer(&out.fail);
     let flags: Vec<[Option<bool>; 3]> =
         out.nodes.iter().map(|f| f.map(|b| if b { Some(true) } else { None })).collect();
-    let reason = (succeed.answer == Verdict::Unknown || fail.answer == Verdict::Unknown).then(|| {
+    let open =
+        succeed.answer == Answer::Unknown || fail.answer == Answer::Unknown || flags.iter().any(|f| f.contains(&None));
+    let reason = open.then(|| {
         format!(
             "{why}; no witness among the traces of at most {} observations with time stamps on a grid of {} up to {}{}",
             bounds.max_observations,
@@ -246,9 +252,14 @@ pub(crate) fn bounded(spec: &str, tree: &Tree, bounds: &SearchBounds, why: &str)
             seconds: start.elapsed().as_secs_f64(),
             bytes: 0,
         },
+        deadlock: if options_deadlock {
+            Deadlock::Unknown(format!("{why}: only the zone graph can tell"))
+        } else {
+            Deadlock::NotChecked
+        },
         reason,
-        deadlock: Deadlock::Unknown,
         exhaustive: false,
+        node_witnesses: vec![],
     }
 }
 
@@ -270,9 +281,12 @@ struct Goals {
     fail: Option<Goal>,
     fail_finish: Option<Goal>,
     nodes: Vec<[bool; 3]>,
+    /// Where each entry of `nodes` became true (kept only when node
+    /// witnesses are asked for).
+    node_goals: Vec<[Option<Goal>; 3]>,
     /// How many entries of `nodes` are still false.
     open_nodes: usize,
-    deadlock: Option<Option<Goal>>,
+    deadlock: Option<Goal>,
 }
 
 impl Goals {
@@ -325,8 +339,16 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
     let unit = nta.time_unit;
     let (root, success, failure) =
         (nta.interface.root.index(), nta.interface.success.0 as i64, nta.interface.failure.0 as i64);
-    let net = Network::new(nta)?;
-    let mut goals = Goals { nodes: vec![[false; 3]; tree.len()], open_nodes: 3 * tree.len(), ..Goals::default() };
+    let mut net = Network::new(nta)?;
+    if options.extrapolation == Extrapolation::MaxBounds {
+        net.use_max_bounds();
+    }
+    let mut goals = Goals {
+        nodes: vec![[false; 3]; tree.len()],
+        node_goals: vec![[None, None, None]; tree.len()],
+        open_nodes: 3 * tree.len(),
+        ..Goals::default()
+    };
     let ask_deadlock = options.deadlock;
     let goals_initial_deadlock = std::cell::Cell::new(false);
     let exploration = {
@@ -351,6 +373,9 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
                     };
                     if !std::mem::replace(&mut goals.nodes[n.index()][k], true) {
                         goals.open_nodes -= 1;
+                        if options.node_witnesses {
+                            goals.node_goals[n.index()][k] = Some((i, succ.parts.clone()));
+                        }
                     }
                 }
             }
@@ -375,20 +400,20 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
                 && !closed
                 && net.has_deadlock(d, &succ.state.active, &succ.exact)?
             {
-                goals.deadlock = Some(goal());
+                goals.deadlock = goal();
             }
-            Ok(if goals.all_found(ask_deadlock) { Control::Stop } else { Control::Continue })
+            Ok(if options.stop_early && goals.all_found(ask_deadlock) { Control::Stop } else { Control::Continue })
         })?
     };
     let complete = exploration.limit.is_none();
-    let witness = |goal: &Goal| -> Result<Answer, Error> {
+    let witness = |goal: &Goal| -> Result<RootAnswer, Error> {
         let mut path = exploration.path(goal.0);
         path.push(goal.1.clone());
         let run = run_of(&net, env, &path, unit)?;
         let at =
             run.trace.len().checked_sub(1).ok_or_else(|| Error::Internal("a witness without observations".into()))?;
-        Ok(Answer {
-            answer: Verdict::Yes,
+        Ok(RootAnswer {
+            answer: Answer::Yes,
             witness: Some(Witness {
                 trace: observations(tree, &run.trace),
                 exact_times: run.exact,
@@ -399,9 +424,9 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             during_finish: run.closed,
         })
     };
-    let answer = |prefix: &Option<Goal>, finish: &Option<Goal>, value: Ternary| -> Result<Answer, Error> {
+    let answer = |prefix: &Option<Goal>, finish: &Option<Goal>, value: Ternary| -> Result<RootAnswer, Error> {
         let Some(goal) = prefix.as_ref().or(finish.as_ref()) else {
-            return Ok(if complete { Answer::no() } else { Answer::unknown() });
+            return Ok(if complete { RootAnswer::no() } else { RootAnswer::unknown() });
         };
         let mut a = witness(goal)?;
         let w = a.witness.as_mut().expect("a yes has a witness");
@@ -435,25 +460,38 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
             })
         })
         .collect();
+    let mut node_witnesses = vec![];
+    for (n, node_goals) in goals.node_goals.iter().enumerate() {
+        for (goal, question) in node_goals.iter().zip(NodeQuestion::ALL) {
+            let Some(goal) = goal else { continue };
+            let mut path = exploration.path(goal.0);
+            path.push(goal.1.clone());
+            node_witnesses.extend(node_witness(tree, &net, env, &path, unit, n, question)?);
+        }
+    }
+    let limit = exploration.limit.as_ref().map(|l| match l {
+        Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
+        Limit::Time(s) => format!("the time limit of {s} s was reached"),
+    });
     let deadlock = match &goals.deadlock {
+        _ if !ask_deadlock => Deadlock::NotChecked,
         _ if goals_initial_deadlock.get() => Deadlock::Found(vec![]),
-        Some(Some(goal)) => {
+        Some(goal) => {
             let mut path = exploration.path(goal.0);
             path.push(goal.1.clone());
             Deadlock::Found(observations(tree, &run_of(&net, env, &path, unit)?.trace))
         }
-        Some(None) => Deadlock::Unknown,
-        None if complete && ask_deadlock && !exploration.stopped => Deadlock::Free,
-        None => Deadlock::Unknown,
+        None => match &limit {
+            None if exploration.stopped => Deadlock::Unknown("the exploration stopped before the end".into()),
+            None => Deadlock::Free,
+            Some(why) => Deadlock::Unknown(why.clone()),
+        },
     };
-    let open = succeed.answer == Verdict::Unknown
-        || fail.answer == Verdict::Unknown
+    let open = succeed.answer == Answer::Unknown
+        || fail.answer == Answer::Unknown
         || flags.iter().any(|f| f.contains(&None))
-        || (ask_deadlock && deadlock == Deadlock::Unknown);
-    let reason = exploration.limit.as_ref().filter(|_| open).map(|l| match l {
-        Limit::States(n) => format!("the limit of {n} symbolic states was reached"),
-        Limit::Time(s) => format!("the time limit of {s} s was reached"),
-    });
+        || matches!(deadlock, Deadlock::Unknown(_));
+    let reason = limit.filter(|_| open);
     Ok(Report {
         spec: spec.to_string(),
         succeed,
@@ -467,5 +505,66 @@ fn zones(spec: &str, tree: &Tree, mut nta: Nta, events: EdgeEvents, options: &Op
         reason,
         deadlock,
         exhaustive: true,
+        node_witnesses,
     })
+}
+
+/// `true` if a Retry or Repeat is above `node` (it may restart it).
+fn below_a_loop(tree: &Tree, node: NodeId) -> bool {
+    let mut at = tree.node(node).parent();
+    while let Some(p) = at {
+        if matches!(tree.node(p).kind(), tbt_core::NodeKind::Retry(_) | tbt_core::NodeKind::Repeat(_)) {
+            return true;
+        }
+        at = tree.node(p).parent();
+    }
+    false
+}
+
+/// The witness of node `n` doing `question` on the transition that ends
+/// `path`, confirmed by the monitor: the node does it at the last
+/// observation (in `finish()` if the run was closed).
+fn node_witness(
+    tree: &Tree,
+    net: &Network,
+    env: TemplateId,
+    path: &[Vec<Part>],
+    unit: f64,
+    n: usize,
+    question: NodeQuestion,
+) -> Result<Option<NodeWitness>, Error> {
+    let run = run_of(net, env, path, unit)?;
+    let at = run.trace.len().checked_sub(1).ok_or_else(|| Error::Internal("a witness without observations".into()))?;
+    let (_, timeline) = replay(tree, &run.trace, run.closed)?;
+    let node = NodeId(n as u32);
+    let matches = |e: &&Event| {
+        e.node == node
+            && e.position == at
+            && match question {
+                NodeQuestion::Start => e.change == Change::Started,
+                NodeQuestion::Succeed => e.change == Change::Decided(Ternary::Success),
+                NodeQuestion::Fail => e.change == Change::Decided(Ternary::Failure),
+            }
+    };
+    // A decision that a Retry or Repeat above the node answers with a restart
+    // at the same observation leaves no trace in the statuses the timeline is
+    // read from: such a witness cannot be confirmed, and is not given.
+    let Some(event) = timeline.iter().find(matches) else {
+        if below_a_loop(tree, node) {
+            return Ok(None);
+        }
+        return Err(Error::Internal(format!(
+            "the monitor refutes a witness: node {n} does not {} at observation #{at}{}",
+            question.verb(),
+            if run.closed { " or in finish()" } else { "" }
+        )));
+    };
+    let during_finish = event.during_finish;
+    Ok(Some(NodeWitness {
+        node: n,
+        question,
+        witness: Witness { trace: observations(tree, &run.trace), exact_times: run.exact, time_unit: unit, timeline },
+        at,
+        during_finish,
+    }))
 }

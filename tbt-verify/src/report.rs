@@ -9,10 +9,12 @@ use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 use tbt_core::{NodeId, Ternary};
 
-/// `yes`, `no` or `unknown`.
+/// `yes`, `no` or `unknown`: the answer to a question of a check (the
+/// `"answer"` of the JSON object). Not to be confused with the monitor's
+/// [`tbt_core::Verdict`], a tree's value on one trace.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Verdict {
+pub enum Answer {
     /// Proved reachable, with a witness.
     Yes,
     /// Proved unreachable (the exhaustive exploration of the automata).
@@ -21,12 +23,12 @@ pub enum Verdict {
     Unknown,
 }
 
-impl fmt::Display for Verdict {
+impl fmt::Display for Answer {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
-            Verdict::Yes => "yes",
-            Verdict::No => "no",
-            Verdict::Unknown => "unknown",
+            Answer::Yes => "yes",
+            Answer::No => "no",
+            Answer::Unknown => "unknown",
         })
     }
 }
@@ -88,9 +90,9 @@ impl Serialize for Witness {
 
 /// The answer to one question about the root.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Answer {
+pub struct RootAnswer {
     /// Yes, no or unknown.
-    pub answer: Verdict,
+    pub answer: Answer,
     /// The witness, exactly when the answer is yes.
     pub witness: Option<Witness>,
     /// The position where the root decides on the witness.
@@ -99,15 +101,15 @@ pub struct Answer {
     pub during_finish: bool,
 }
 
-impl Answer {
+impl RootAnswer {
     /// A "no".
-    pub fn no() -> Answer {
-        Answer { answer: Verdict::No, witness: None, at: None, during_finish: false }
+    pub fn no() -> RootAnswer {
+        RootAnswer { answer: Answer::No, witness: None, at: None, during_finish: false }
     }
 
     /// An "unknown".
-    pub fn unknown() -> Answer {
-        Answer { answer: Verdict::Unknown, witness: None, at: None, during_finish: false }
+    pub fn unknown() -> RootAnswer {
+        RootAnswer { answer: Answer::Unknown, witness: None, at: None, during_finish: false }
     }
 }
 
@@ -129,6 +131,47 @@ pub struct NodeAnswer {
     pub description: String,
 }
 
+/// A question about one node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NodeQuestion {
+    /// Can it start?
+    Start,
+    /// Can it succeed?
+    Succeed,
+    /// Can it fail?
+    Fail,
+}
+
+impl NodeQuestion {
+    /// The three, in the order of [`NodeAnswer`]'s fields.
+    pub const ALL: [NodeQuestion; 3] = [NodeQuestion::Start, NodeQuestion::Succeed, NodeQuestion::Fail];
+
+    /// The verb: `start`, `succeed` or `fail`.
+    pub fn verb(self) -> &'static str {
+        match self {
+            NodeQuestion::Start => "start",
+            NodeQuestion::Succeed => "succeed",
+            NodeQuestion::Fail => "fail",
+        }
+    }
+}
+
+/// A run on which a node starts, succeeds or fails: the witness of a "yes"
+/// to a node question ([`crate::Options::node_witnesses`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeWitness {
+    /// The node, in pre-order.
+    pub node: usize,
+    /// What it does on the run.
+    pub question: NodeQuestion,
+    /// The run; the node does it at its last observation.
+    pub witness: Witness,
+    /// The position of that observation.
+    pub at: usize,
+    /// Whether it happens only in `finish()`.
+    pub during_finish: bool,
+}
+
 /// The size and duration of the search.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Explored {
@@ -146,8 +189,11 @@ pub struct Explored {
 /// before the end of the trace; not part of the JSON contract.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Deadlock {
-    /// Not asked, or not known (a limit, or a tree outside the fragment).
-    Unknown,
+    /// Not asked ([`crate::Options::deadlock`] is off).
+    NotChecked,
+    /// Asked but not known, and why (a limit was hit, or the tree is outside
+    /// the automata fragment).
+    Unknown(String),
     /// No reachable state is stuck.
     Free,
     /// A stuck state is reached by this run of observations (the run up to
@@ -161,10 +207,10 @@ pub struct Report {
     /// The spec's name.
     pub spec: String,
     /// Can the root succeed (`E<> success`)?
-    pub succeed: Answer,
+    pub succeed: RootAnswer,
     /// Can the root fail (`E<> failure`)? `A[] not failure` holds exactly when
     /// this is "no", and the witness is then its counterexample.
-    pub fail: Answer,
+    pub fail: RootAnswer,
     /// Per node, in pre-order.
     pub nodes: Vec<NodeAnswer>,
     /// How much was searched.
@@ -176,16 +222,24 @@ pub struct Report {
     /// `true` if the answers come from the zone graph (proofs); `false` if from
     /// a bounded search with the monitor.
     pub exhaustive: bool,
+    /// With [`crate::Options::node_witnesses`], a witness for every node
+    /// question answered "yes" by the zone graph, by node then question; not
+    /// part of the JSON contract (INTERCHANGE.md's node objects carry the
+    /// three answers only). Every witness is confirmed by the monitor; a
+    /// node below a Retry or Repeat whose decision is answered by a restart
+    /// at the same observation shows no decision in the monitor's statuses,
+    /// and such a witness is left out (the answer stays "yes").
+    pub node_witnesses: Vec<NodeWitness>,
 }
 
 impl Report {
     /// `A[] not failure`: yes if the root can never fail, no (with the failure
     /// witness as counterexample) if it can.
-    pub fn never_fails(&self) -> Verdict {
+    pub fn never_fails(&self) -> Answer {
         match self.fail.answer {
-            Verdict::Yes => Verdict::No,
-            Verdict::No => Verdict::Yes,
-            Verdict::Unknown => Verdict::Unknown,
+            Answer::Yes => Answer::No,
+            Answer::No => Answer::Yes,
+            Answer::Unknown => Answer::Unknown,
         }
     }
 
@@ -278,9 +332,9 @@ fn describe(nodes: &[NodeAnswer], e: &Event) -> String {
     format!("{} {what}", name(nodes, e.node))
 }
 
-fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &Answer, nodes: &[NodeAnswer]) -> fmt::Result {
+fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &RootAnswer, nodes: &[NodeAnswer]) -> fmt::Result {
     write!(f, "{question}: {}", a.answer)?;
-    if let (Verdict::Yes, Some(at)) = (a.answer, a.at) {
+    if let (Answer::Yes, Some(at)) = (a.answer, a.at) {
         write!(f, ", decided at observation #{at}{}", if a.during_finish { " in finish()" } else { "" })?;
     }
     writeln!(f)?;
@@ -289,6 +343,56 @@ fn write_answer(f: &mut fmt::Formatter<'_>, question: &str, a: &Answer, nodes: &
         write_witness(f, nodes, w)?;
     }
     Ok(())
+}
+
+impl Report {
+    /// The nodes for which some question is open (`None`), with the
+    /// questions.
+    pub fn open_nodes(&self) -> Vec<(&NodeAnswer, Vec<&'static str>)> {
+        self.nodes
+            .iter()
+            .filter_map(|n| {
+                let open: Vec<&'static str> =
+                    [("start", n.can_start), ("succeed", n.can_succeed), ("fail", n.can_fail)]
+                        .into_iter()
+                        .filter(|(_, known)| known.is_none())
+                        .map(|(q, _)| q)
+                        .collect();
+                (!open.is_empty()).then_some((n, open))
+            })
+            .collect()
+    }
+
+    /// The dead nodes that are proved, then the nodes whose questions are
+    /// open: "none" only when every question about every node is answered.
+    fn write_dead_nodes(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let dead = self.dead_nodes();
+        let open = self.open_nodes();
+        match (dead.is_empty(), open.is_empty()) {
+            (true, true) => return writeln!(f, "dead nodes: none"),
+            (false, true) => writeln!(f, "dead nodes:")?,
+            (_, false) => writeln!(
+                f,
+                "dead nodes: unknown for {} of {} nodes ({}){}",
+                open.len(),
+                self.nodes.len(),
+                self.reason.as_deref().unwrap_or("not every question was answered"),
+                if dead.is_empty() { "" } else { "; proved dead:" }
+            )?,
+        }
+        for (n, never) in dead {
+            writeln!(f, "  {} can never {}", name(&self.nodes, NodeId(n.node as u32)), never.join(" or "))?;
+        }
+        for (n, questions) in open {
+            writeln!(
+                f,
+                "  {}: unknown whether it can {}",
+                name(&self.nodes, NodeId(n.node as u32)),
+                questions.join(", ")
+            )?;
+        }
+        Ok(())
+    }
 }
 
 impl fmt::Display for Report {
@@ -308,21 +412,28 @@ impl fmt::Display for Report {
             f,
             "never fails (A[] not failure): {}{}",
             self.never_fails(),
-            if self.never_fails() == Verdict::No { " (counterexample: the failure witness above)" } else { "" }
+            if self.never_fails() == Answer::No { " (counterexample: the failure witness above)" } else { "" }
         )?;
         match &self.deadlock {
-            Deadlock::Unknown => writeln!(f, "deadlock freedom: not known")?,
+            Deadlock::NotChecked => {
+                writeln!(f, "deadlock freedom: unknown (not checked: it needs an exact test on every state)")?
+            }
+            Deadlock::Unknown(why) => writeln!(f, "deadlock freedom: unknown ({why})")?,
             Deadlock::Free => writeln!(f, "deadlock freedom: yes")?,
             Deadlock::Found(run) => writeln!(f, "deadlock freedom: no (stuck after {} observations)", run.len())?,
         }
-        let dead = self.dead_nodes();
-        if dead.is_empty() {
-            writeln!(f, "dead nodes: none")?;
-        } else {
-            writeln!(f, "dead nodes:")?;
-            for (n, never) in dead {
-                writeln!(f, "  {} can never {}", name(&self.nodes, NodeId(n.node as u32)), never.join(" or "))?;
-            }
+        self.write_dead_nodes(f)?;
+        for w in &self.node_witnesses {
+            writeln!(
+                f,
+                "{} can {}: yes, at observation #{}{}",
+                name(&self.nodes, NodeId(w.node as u32)),
+                w.question.verb(),
+                w.at,
+                if w.during_finish { " in finish()" } else { "" }
+            )?;
+            writeln!(f, "  witness ({} observations):", w.witness.trace.len())?;
+            write_witness(f, &self.nodes, &w.witness)?;
         }
         if let Some(r) = &self.reason {
             writeln!(f, "unknown because: {r}")?;
