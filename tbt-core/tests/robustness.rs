@@ -59,6 +59,51 @@ fn naive(f: &Formula, i: usize, times: &[f64], states: &[State]) -> f64 {
     }
 }
 
+/// The interval of `ρ(f, i)` after the prefix `times`/`states` (no
+/// observation after its last one yet), straight from SEMANTICS.md 6: the
+/// table in interval arithmetic, every position of an open window that is
+/// not observed yet contributing `[-∞, +∞]`.
+fn naive_bounds(f: &Formula, i: usize, times: &[f64], states: &[State]) -> Bounds {
+    let last = times[times.len() - 1];
+    let r = |g: &Formula, l: usize| naive_bounds(g, l, times, states);
+    let window = |a: f64, b: f64| {
+        (i..times.len()).filter(move |&l| diff_ge(times[l], times[i], a) && diff_le(times[l], times[i], b))
+    };
+    // A later observation can still fall in `[t_i + a, t_i + b]`.
+    let open = |b: f64| !diff_ge(last, times[i], b);
+    let min = |x: Bounds, y: Bounds| Bounds { lo: x.lo.min(y.lo), hi: x.hi.min(y.hi) };
+    let max = |x: Bounds, y: Bounds| Bounds { lo: x.lo.max(y.lo), hi: x.hi.max(y.hi) };
+    let neg = |x: Bounds| Bounds { lo: -x.hi, hi: -x.lo };
+    let (top, bottom) = (Bounds::point(f64::INFINITY), Bounds::point(f64::NEG_INFINITY));
+    match f {
+        Formula::True => top,
+        Formula::False => bottom,
+        Formula::Prop(p) => Bounds::point(prop_rho(p, &states[i])),
+        Formula::Not(g) => neg(r(g, i)),
+        Formula::And(gs) => gs.iter().map(|g| r(g, i)).fold(top, min),
+        Formula::Or(gs) => gs.iter().map(|g| r(g, i)).fold(bottom, max),
+        Formula::Implies(g, h) => max(neg(r(g, i)), r(h, i)),
+        Formula::Eventually(iv, g) => {
+            let seen = window(iv.lo(), iv.hi()).map(|l| r(g, l)).fold(bottom, max);
+            if open(iv.hi()) { max(seen, Bounds::UNKNOWN) } else { seen }
+        }
+        Formula::Always(iv, g) => {
+            let seen = window(iv.lo(), iv.hi()).map(|l| r(g, l)).fold(top, min);
+            if open(iv.hi()) { min(seen, Bounds::UNKNOWN) } else { seen }
+        }
+        Formula::Until(iv, g, h) => {
+            let seen = window(iv.lo(), iv.hi()).map(|l| (i..l).map(|m| r(g, m)).fold(r(h, l), min)).fold(bottom, max);
+            if open(iv.hi()) {
+                // A later `l`: psi unknown there, phi on `[i, l)` seen up to the last observation.
+                let later = (i..times.len()).map(|m| r(g, m)).fold(Bounds::UNKNOWN, min);
+                max(seen, later)
+            } else {
+                seen
+            }
+        }
+    }
+}
+
 // ---------------------------------------------------------------- generators
 
 fn interval() -> impl Strategy<Value = (f64, f64)> {
@@ -211,6 +256,27 @@ proptest! {
         }
         prop_assert!(m.finish().values.is_empty(), "finish is idempotent");
         prop_assert!(m.open_bounds().bounds.is_empty());
+    }
+
+    /// After every observation, the interval of every position (decided
+    /// points and [`RobustnessMonitor::open_bounds`]) is the interval table
+    /// recomputed from scratch on the prefix.
+    #[test]
+    fn open_bounds_are_the_interval_table(f in formula(), (times, states) in trace()) {
+        let mut m = RobustnessMonitor::new(&f, props()).expect("every proposition");
+        let mut decided: Vec<f64> = Vec::new();
+        let mut open = Vec::new();
+        for k in 0..times.len() {
+            decided.extend_from_slice(m.step(times[k], &states[k]).expect("increasing").values);
+            let first = m.open_bounds_into(&mut open);
+            prop_assert_eq!(first, decided.len());
+            let now = decided.iter().map(|&x| Bounds::point(x)).chain(open.iter().copied());
+            for (i, got) in now.enumerate() {
+                let want = naive_bounds(&f, i, &times[..=k], &states[..=k]);
+                prop_assert!(same(got.lo, want.lo) && same(got.hi, want.hi),
+                    "{} at {} after {}: {:?} != {:?}", f, i, k, got, want);
+            }
+        }
     }
 
     /// The sign agrees with the signal monitor's values on the whole trace.

@@ -1,7 +1,6 @@
 //! The online robustness monitor: intervals of open positions, decided
 //! points in position order.
 
-use std::collections::VecDeque;
 use std::fmt;
 
 use super::compile::{Compiled, Op};
@@ -39,33 +38,62 @@ pub struct OpenBounds {
     pub bounds: Vec<Bounds>,
 }
 
-/// The final values of one node for the positions `base .. base + vals.len()`.
+/// The final values of one node for the positions `base .. done()`, in a
+/// vector whose first `head` entries are forgotten (so that every range of
+/// positions is one slice); the forgotten front is dropped once it is as
+/// long as what is kept, so the work stays amortized O(1) per value and the
+/// room at most a few times what is kept.
 #[derive(Clone, Debug, Default)]
 struct Buffer {
     base: usize,
-    vals: VecDeque<f64>,
+    head: usize,
+    vals: Vec<f64>,
 }
 
 impl Buffer {
     #[inline]
     fn done(&self) -> usize {
-        self.base + self.vals.len()
+        self.base + self.vals.len() - self.head
     }
     #[inline]
     fn get(&self, l: usize) -> f64 {
-        self.vals[l - self.base]
+        self.vals[self.head + l - self.base]
+    }
+    /// The values of the positions `from .. done()`.
+    #[inline]
+    fn from(&self, from: usize) -> &[f64] {
+        &self.vals[self.head + from - self.base..]
+    }
+    /// The values kept, oldest first.
+    #[inline]
+    fn live(&self) -> &[f64] {
+        &self.vals[self.head..]
+    }
+    #[inline]
+    fn last(&self) -> Option<f64> {
+        self.vals.last().copied().filter(|_| self.vals.len() > self.head)
     }
     #[inline]
     fn push(&mut self, v: f64) {
-        self.vals.push_back(v);
+        self.vals.push(v);
+    }
+    /// Forgets every value (they were handed out).
+    fn clear(&mut self) {
+        self.base = self.done();
+        self.head = 0;
+        self.vals.clear();
     }
     /// Forgets the positions below `keep`.
+    #[inline]
     fn trim(&mut self, keep: usize) {
-        let drop = keep.saturating_sub(self.base).min(self.vals.len());
-        for _ in 0..drop {
-            self.vals.pop_front();
-        }
+        let live = self.vals.len() - self.head;
+        let drop = keep.saturating_sub(self.base).min(live);
+        self.head += drop;
         self.base += drop;
+        if self.head >= (live - drop).max(16) {
+            self.vals.drain(..self.head);
+            self.head = 0;
+        }
     }
 }
 
@@ -253,7 +281,7 @@ impl<S: ?Sized> RobustnessMonitor<S> {
 
     /// The time stamp of the last observation.
     pub fn last_time(&self) -> Option<f64> {
-        self.times.vals.back().copied()
+        self.times.last()
     }
 
     /// Number of observations accepted.
@@ -320,8 +348,8 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 Op::Const(_) | Op::Prop(_) => {}
                 Op::Not(a) => {
                     let a = &done[*a];
-                    for l in out.done()..a.done() {
-                        out.push(-a.get(l));
+                    if out.done() < a.done() {
+                        out.vals.extend(a.from(out.done()).iter().map(|v| -v));
                     }
                 }
                 Op::Junction { and, parts } => {
@@ -438,10 +466,9 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         let root = self.compiled.root();
         let buf = &mut self.bufs[root];
         self.out.clear();
-        self.out.extend(buf.vals.iter());
-        buf.vals.clear();
+        self.out.extend_from_slice(buf.live());
         let first = buf.base;
-        buf.base += self.out.len();
+        buf.clear();
         Points { first, values: &self.out }
     }
 
@@ -471,13 +498,6 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         (self.bufs[root].done(), self.open_of(root, true).into_iter().map(|b| b.lo).collect())
     }
 
-    /// The value at `l` of node `j` as an interval: a point if decided,
-    /// else from `open` (the intervals of `j`'s open positions).
-    fn at(&self, j: usize, open: &[Bounds], l: usize) -> Bounds {
-        let b = &self.bufs[j];
-        if l < b.done() { Bounds::point(b.get(l)) } else { open[l - b.done()] }
-    }
-
     /// The intervals of node `j`'s open positions (`closed`: as if no
     /// observation followed).
     fn open_of(&self, j: usize, closed: bool) -> Vec<Bounds> {
@@ -486,23 +506,37 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         out
     }
 
-    /// `true` if the window `[t_i, t_i + b]` of every position from `first`
-    /// on holds every observation from it on (`a = 0`, and the last
-    /// observation is within `b` of `first`): then the window aggregates
-    /// are suffix aggregates, computed in one backward pass.
-    fn covers(&self, iv: Interval, first: usize) -> bool {
-        iv.lo() == 0.0 && diff_le(self.time(self.len - 1), self.time(first), iv.hi())
+    /// Appends the intervals of node `j` at the positions `from .. len()`:
+    /// points where decided, the open intervals after.
+    fn bounds_from(&self, j: usize, from: usize, closed: bool, out: &mut Vec<Bounds>) {
+        let b = &self.bufs[j];
+        let done = b.done();
+        let base = out.len();
+        if from < done {
+            // Positions already forgotten lie before the parent's windows
+            // and are never read.
+            let kept = from.max(b.base);
+            out.resize(base + (kept - from), Bounds::UNKNOWN);
+            out.extend(b.from(kept).iter().map(|&v| Bounds::point(v)));
+        }
+        self.open_into(j, closed, out);
+        if from > done {
+            // Rare: decided further than its operand (empty windows).
+            out.drain(base..base + (from - done));
+        }
     }
 
-    /// Appends the intervals of node `j`'s open positions to `out`.
+    /// Appends the intervals of node `j`'s open positions to `out`, using
+    /// the room after them as scratch (so that a caller that keeps `out`
+    /// allocates nothing once it has grown).
     fn open_into(&self, j: usize, closed: bool, out: &mut Vec<Bounds>) {
         let n = self.len;
         let first = self.bufs[j].done();
         if first >= n {
             return;
         }
+        let count = n - first;
         let base = out.len();
-        let is_open = |i: usize, b: f64| !closed && !diff_ge(self.time(n - 1), self.time(i), b);
         match &self.compiled.ops[j] {
             Op::Const(_) | Op::Prop(_) => {}
             Op::Not(a) => {
@@ -512,132 +546,220 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 }
             }
             Op::Junction { and, parts } => {
-                // The operands' open intervals, one after the other in one buffer.
-                let mut flat = Vec::new();
-                let mut starts = Vec::with_capacity(parts.len() + 1);
+                // The operands' intervals from `first` on, one block each,
+                // combined into a block after them, moved down at the end.
                 for &p in parts {
-                    starts.push(flat.len());
-                    self.open_into(p, closed, &mut flat);
+                    self.bounds_from(p, first, closed, out);
                 }
-                starts.push(flat.len());
-                out.extend((first..n).map(|l| {
-                    let it = parts.iter().enumerate().map(|(k, &p)| self.at(p, &flat[starts[k]..starts[k + 1]], l));
+                let start = out.len();
+                let unit = Bounds::point(if *and { f64::INFINITY } else { f64::NEG_INFINITY });
+                out.resize(start + count, unit);
+                let (operands, result) = out.split_at_mut(start);
+                for block in operands[base..].chunks_exact(count) {
                     if *and {
-                        it.fold(Bounds::point(f64::INFINITY), |x, y| Bounds { lo: x.lo.min(y.lo), hi: x.hi.min(y.hi) })
+                        for (r, b) in result.iter_mut().zip(block) {
+                            *r = Bounds { lo: r.lo.min(b.lo), hi: r.hi.min(b.hi) };
+                        }
                     } else {
-                        it.fold(Bounds::point(f64::NEG_INFINITY), |x, y| Bounds {
-                            lo: x.lo.max(y.lo),
-                            hi: x.hi.max(y.hi),
-                        })
+                        for (r, b) in result.iter_mut().zip(block) {
+                            *r = Bounds { lo: r.lo.max(b.lo), hi: r.hi.max(b.hi) };
+                        }
                     }
-                }));
+                }
+                out.copy_within(start.., base);
+                out.truncate(base + count);
             }
             Op::Window { max, iv, child } => {
-                let open = self.open_of(*child, closed);
-                let empty = if *max { f64::NEG_INFINITY } else { f64::INFINITY };
-                let finish = |l: f64, h: f64, open_now: bool| match (*max, open_now) {
-                    (true, true) => Bounds { lo: l, hi: f64::INFINITY },
-                    (false, true) => Bounds { lo: f64::NEG_INFINITY, hi: h },
-                    _ => Bounds { lo: l, hi: h },
-                };
-                if self.covers(*iv, first) {
-                    out.resize(base + (n - first), Bounds::UNKNOWN);
-                    let (mut l, mut h) = (empty, empty);
-                    for i in (first..n).rev() {
-                        let b = self.at(*child, &open, i);
-                        if *max {
-                            l = l.max(b.lo);
-                            h = h.max(b.hi);
-                        } else {
-                            l = l.min(b.lo);
-                            h = h.min(b.hi);
-                        }
-                        out[base + i - first] = finish(l, h, is_open(i, iv.hi()));
-                    }
-                    return;
-                }
-                let (mut dlo, mut dhi) = (MonoDeque::new(*max), MonoDeque::new(*max));
-                let (mut lo, mut hi) = (first, first);
-                for i in first..n {
-                    let ti = self.time(i);
-                    while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
-                        lo += 1;
-                    }
-                    dlo.pop_below(lo);
-                    dhi.pop_below(lo);
-                    hi = hi.max(lo);
-                    while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
-                        let b = self.at(*child, &open, hi);
-                        dlo.push(hi, b.lo);
-                        dhi.push(hi, b.hi);
-                        hi += 1;
-                    }
-                    out.push(finish(dlo.get(empty), dhi.get(empty), is_open(i, iv.hi())));
-                }
+                self.bounds_from(*child, first, closed, out);
+                let start = out.len();
+                out.resize(start + count, Bounds::UNKNOWN);
+                let (operand, result) = out.split_at_mut(start);
+                self.window_bounds(*max, *iv, first, closed, &operand[base..], result);
+                out.copy_within(start.., base);
+                out.truncate(base + count);
             }
             Op::Until { iv, phi, psi } => {
-                let (ophi, opsi) = (self.open_of(*phi, closed), self.open_of(*psi, closed));
-                if self.covers(*iv, first) {
-                    // G_i = max(psi_i, min(phi_i, G_{i+1})), G_n = -inf, for
-                    // the lower and the upper bounds; the open term is the
-                    // least upper bound of phi on [i, n).
-                    out.resize(base + (n - first), Bounds::UNKNOWN);
-                    let (mut gl, mut gh, mut phi_hi) = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
-                    for i in (first..n).rev() {
-                        let (p, q) = (self.at(*phi, &ophi, i), self.at(*psi, &opsi, i));
-                        gl = q.lo.max(p.lo.min(gl));
-                        gh = q.hi.max(p.hi.min(gh));
-                        phi_hi = phi_hi.min(p.hi);
-                        let h = if is_open(i, iv.hi()) { gh.max(phi_hi) } else { gh };
-                        out[base + i - first] = Bounds { lo: gl, hi: h };
-                    }
-                    return;
-                }
-                let phis: Vec<Bounds> = (first..n).map(|l| self.at(*phi, &ophi, l)).collect();
-                // suffix[m - first] = min of phi's upper bounds on [m, n).
-                let mut suffix = vec![f64::INFINITY; phis.len() + 1];
-                for m in (0..phis.len()).rev() {
-                    suffix[m] = suffix[m + 1].min(phis[m].hi);
-                }
-                let (mut blo, mut bhi) = (MonoDeque::new(false), MonoDeque::new(false));
-                let (mut qlo, mut qhi) = (ClampQueue::new(), ClampQueue::new());
-                let (mut lo, mut hi, mut pushed) = (first, first, first);
-                for i in first..n {
-                    let ti = self.time(i);
-                    lo = lo.max(i);
-                    while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
-                        lo += 1;
-                    }
-                    while pushed < lo {
-                        let b = phis[pushed - first];
-                        blo.push(pushed, b.lo);
-                        bhi.push(pushed, b.hi);
-                        pushed += 1;
-                    }
-                    blo.pop_below(i);
-                    bhi.pop_below(i);
-                    qlo.pop_below(lo);
-                    qhi.pop_below(lo);
-                    hi = hi.max(lo);
-                    while hi < n && diff_le(self.time(hi), ti, iv.hi()) {
-                        let (p, s) = (phis[hi - first], self.at(*psi, &opsi, hi));
-                        qlo.push(hi, Clamp { l: s.lo, h: p.lo });
-                        qhi.push(hi, Clamp { l: s.hi, h: p.hi });
-                        hi += 1;
-                    }
-                    let (l, mut h) = if qlo.len() == 0 {
-                        (f64::NEG_INFINITY, f64::NEG_INFINITY)
-                    } else {
-                        (blo.get(f64::INFINITY).min(qlo.get().l), bhi.get(f64::INFINITY).min(qhi.get().l))
-                    };
-                    if is_open(i, iv.hi()) {
-                        // A later observation in the window: psi unknown
-                        // there, phi on [i, n) as seen.
-                        h = h.max(suffix[i - first]);
-                    }
-                    out.push(Bounds { lo: l, hi: h });
-                }
+                self.bounds_from(*phi, first, closed, out);
+                self.bounds_from(*psi, first, closed, out);
+                let start = out.len();
+                out.resize(start + count, Bounds::UNKNOWN);
+                let (operands, result) = out.split_at_mut(start);
+                let (phis, psis) = operands[base..].split_at(count);
+                self.until_bounds(*iv, first, closed, phis, psis, result);
+                out.copy_within(start.., base);
+                out.truncate(base + count);
             }
+        }
+    }
+
+    /// `true` if a later observation could still fall in the window
+    /// `[t_i + a, t_i + b]` of position `i`.
+    #[inline]
+    fn window_open(&self, i: usize, b: f64, closed: bool) -> bool {
+        !closed && !diff_ge(self.time(self.len - 1), self.time(i), b)
+    }
+
+    /// The first position from `first` on whose window `[t_i, t_i + b]`
+    /// holds every observation from `i` on (`len()` if none): from there
+    /// on, the window aggregates are suffix aggregates.
+    fn suffix_start(&self, b: f64, first: usize) -> usize {
+        let last = self.time(self.len - 1);
+        if diff_le(last, self.time(first), b) {
+            return first;
+        }
+        let mut s = self.len;
+        while s > first && diff_le(last, self.time(s - 1), b) {
+            s -= 1;
+        }
+        s
+    }
+
+    /// The intervals of `eventually` (`max`) or `always` over `iv` at the
+    /// positions `first ..`, from the operand's intervals `child` at the
+    /// same positions.
+    ///
+    /// With `a = 0`, the positions whose window reaches the last
+    /// observation take suffix aggregates (one backward pass); the others,
+    /// when their windows share a position `c` (the last of them), take the
+    /// aggregate of `[i, c]` (a backward pass) and of `(c, end of window)`
+    /// (a forward pass). Otherwise, a sliding window with monotone deques.
+    fn window_bounds(&self, max: bool, iv: Interval, first: usize, closed: bool, child: &[Bounds], out: &mut [Bounds]) {
+        let n = self.len;
+        let empty = if max { f64::NEG_INFINITY } else { f64::INFINITY };
+        let join = |x: Bounds, y: Bounds| {
+            if max {
+                Bounds { lo: x.lo.max(y.lo), hi: x.hi.max(y.hi) }
+            } else {
+                Bounds { lo: x.lo.min(y.lo), hi: x.hi.min(y.hi) }
+            }
+        };
+        let finish = |b: Bounds, open_now: bool| match (max, open_now) {
+            (true, true) => Bounds { lo: b.lo, hi: f64::INFINITY },
+            (false, true) => Bounds { lo: f64::NEG_INFINITY, hi: b.hi },
+            _ => b,
+        };
+        let b = iv.hi();
+        if iv.lo() == 0.0 {
+            let s = self.suffix_start(b, first);
+            let mut acc = Bounds::point(empty);
+            for i in (s..n).rev() {
+                acc = join(acc, child[i - first]);
+                out[i - first] = finish(acc, self.window_open(i, b, closed));
+            }
+            if s == first {
+                return;
+            }
+            // Positions `first .. s`: closed windows, all holding `s - 1`?
+            let c = s - 1;
+            if diff_le(self.time(c), self.time(first), b) {
+                let mut acc = Bounds::point(empty);
+                for i in (first..s).rev() {
+                    acc = join(acc, child[i - first]);
+                    out[i - first] = acc;
+                }
+                let (mut acc, mut h) = (Bounds::point(empty), s);
+                for i in first..s {
+                    let ti = self.time(i);
+                    while h < n && diff_le(self.time(h), ti, b) {
+                        acc = join(acc, child[h - first]);
+                        h += 1;
+                    }
+                    out[i - first] = join(out[i - first], acc);
+                }
+                return;
+            }
+        }
+        let (mut dlo, mut dhi) = (MonoDeque::new(max), MonoDeque::new(max));
+        let (mut lo, mut hi) = (first, first);
+        for i in first..n {
+            let ti = self.time(i);
+            while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
+                lo += 1;
+            }
+            dlo.pop_below(lo);
+            dhi.pop_below(lo);
+            hi = hi.max(lo);
+            while hi < n && diff_le(self.time(hi), ti, b) {
+                let c = child[hi - first];
+                dlo.push(hi, c.lo);
+                dhi.push(hi, c.hi);
+                hi += 1;
+            }
+            let agg = Bounds { lo: dlo.get(empty), hi: dhi.get(empty) };
+            out[i - first] = finish(agg, self.window_open(i, b, closed));
+        }
+    }
+
+    /// The intervals of `phi until[a,b] psi` at the positions `first ..`,
+    /// from the operands' intervals at the same positions.
+    fn until_bounds(
+        &self,
+        iv: Interval,
+        first: usize,
+        closed: bool,
+        phis: &[Bounds],
+        psis: &[Bounds],
+        out: &mut [Bounds],
+    ) {
+        let n = self.len;
+        let b = iv.hi();
+        if iv.lo() == 0.0 && diff_le(self.time(n - 1), self.time(first), b) {
+            // G_i = max(psi_i, min(phi_i, G_{i+1})), G_n = -inf, for the
+            // lower and the upper bounds; the open term is the least upper
+            // bound of phi on [i, n).
+            let (mut gl, mut gh, mut phi_hi) = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+            for i in (first..n).rev() {
+                let (p, q) = (phis[i - first], psis[i - first]);
+                gl = q.lo.max(p.lo.min(gl));
+                gh = q.hi.max(p.hi.min(gh));
+                phi_hi = phi_hi.min(p.hi);
+                let h = if self.window_open(i, b, closed) { gh.max(phi_hi) } else { gh };
+                out[i - first] = Bounds { lo: gl, hi: h };
+            }
+            return;
+        }
+        // suffix[m - first] = min of phi's upper bounds on [m, n).
+        let mut suffix = vec![f64::INFINITY; phis.len() + 1];
+        for m in (0..phis.len()).rev() {
+            suffix[m] = suffix[m + 1].min(phis[m].hi);
+        }
+        let (mut blo, mut bhi) = (MonoDeque::new(false), MonoDeque::new(false));
+        let (mut qlo, mut qhi) = (ClampQueue::new(), ClampQueue::new());
+        let (mut lo, mut hi, mut pushed) = (first, first, first);
+        for i in first..n {
+            let ti = self.time(i);
+            lo = lo.max(i);
+            while lo < n && diff_lt(self.time(lo), ti, iv.lo()) {
+                lo += 1;
+            }
+            while pushed < lo {
+                let p = phis[pushed - first];
+                blo.push(pushed, p.lo);
+                bhi.push(pushed, p.hi);
+                pushed += 1;
+            }
+            blo.pop_below(i);
+            bhi.pop_below(i);
+            qlo.pop_below(lo);
+            qhi.pop_below(lo);
+            hi = hi.max(lo);
+            while hi < n && diff_le(self.time(hi), ti, b) {
+                let (p, s) = (phis[hi - first], psis[hi - first]);
+                qlo.push(hi, Clamp { l: s.lo, h: p.lo });
+                qhi.push(hi, Clamp { l: s.hi, h: p.hi });
+                hi += 1;
+            }
+            let (l, mut h) = if qlo.len() == 0 {
+                (f64::NEG_INFINITY, f64::NEG_INFINITY)
+            } else {
+                (blo.get(f64::INFINITY).min(qlo.get().l), bhi.get(f64::INFINITY).min(qhi.get().l))
+            };
+            if self.window_open(i, b, closed) {
+                // A later observation in the window: psi unknown there,
+                // phi on [i, n) as seen.
+                h = h.max(suffix[i - first]);
+            }
+            out[i - first] = Bounds { lo: l, hi: h };
         }
     }
 }
