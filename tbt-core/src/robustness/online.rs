@@ -372,7 +372,8 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                         let i = *next;
                         let ti = times.get(i);
                         *lo = (*lo).max(i);
-                        while *lo < n && diff_lt(times.get(*lo), ti, iv.lo()) {
+                        // With `a = 0` the window starts at `i` itself.
+                        while iv.lo() > 0.0 && *lo < n && diff_lt(times.get(*lo), ti, iv.lo()) {
                             *lo += 1;
                         }
                         deque.pop_below(*lo);
@@ -399,7 +400,7 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                         let i = *next;
                         let ti = times.get(i);
                         *lo = (*lo).max(i);
-                        while *lo < n && diff_lt(times.get(*lo), ti, iv.lo()) {
+                        while iv.lo() > 0.0 && *lo < n && diff_lt(times.get(*lo), ti, iv.lo()) {
                             *lo += 1;
                         }
                         *pushed = (*pushed).max(i);
@@ -551,11 +552,9 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 for &p in parts {
                     self.bounds_from(p, first, closed, out);
                 }
-                let start = out.len();
-                let unit = Bounds::point(if *and { f64::INFINITY } else { f64::NEG_INFINITY });
-                out.resize(start + count, unit);
-                let (operands, result) = out.split_at_mut(start);
-                for block in operands[base..].chunks_exact(count) {
+                // Junctions of no operand are constants: never open.
+                let (result, rest) = out[base..].split_at_mut(count);
+                for block in rest.chunks_exact(count) {
                     if *and {
                         for (r, b) in result.iter_mut().zip(block) {
                             *r = Bounds { lo: r.lo.min(b.lo), hi: r.hi.min(b.hi) };
@@ -566,11 +565,14 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                         }
                     }
                 }
-                out.copy_within(start.., base);
                 out.truncate(base + count);
             }
             Op::Window { max, iv, child } => {
                 self.bounds_from(*child, first, closed, out);
+                if self.covers(*iv, first) {
+                    self.window_suffix(*max, iv.hi(), first, closed, &mut out[base..]);
+                    return;
+                }
                 let start = out.len();
                 out.resize(start + count, Bounds::UNKNOWN);
                 let (operand, result) = out.split_at_mut(start);
@@ -581,6 +583,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             Op::Until { iv, phi, psi } => {
                 self.bounds_from(*phi, first, closed, out);
                 self.bounds_from(*psi, first, closed, out);
+                if self.covers(*iv, first) {
+                    self.until_suffix(iv.hi(), first, closed, &mut out[base..]);
+                    out.truncate(base + count);
+                    return;
+                }
                 let start = out.len();
                 out.resize(start + count, Bounds::UNKNOWN);
                 let (operands, result) = out.split_at_mut(start);
@@ -592,11 +599,85 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         }
     }
 
+    /// `true` if the window `[t_i, t_i + b]` of every position from `first`
+    /// on holds every observation from it on (`a = 0`, and the last
+    /// observation is within `b` of `first`): then the window aggregates
+    /// are suffix aggregates, computed in one backward pass in place.
+    fn covers(&self, iv: Interval, first: usize) -> bool {
+        iv.lo() == 0.0 && diff_le(self.time(self.len - 1), self.time(first), iv.hi())
+    }
+
+    /// `eventually[0,b]` (`max`) or `always[0,b]` when the windows
+    /// [`covers`](Self::covers): `values` holds the operand's intervals at
+    /// the positions `first ..` and is overwritten with the result.
+    fn window_suffix(&self, max: bool, b: f64, first: usize, closed: bool, values: &mut [Bounds]) {
+        let o = self.open_start(b, first, closed) - first;
+        let empty = if max { f64::NEG_INFINITY } else { f64::INFINITY };
+        let (mut lo, mut hi) = (empty, empty);
+        let (closed_part, open_part) = values.split_at_mut(o);
+        if max {
+            // Open windows: a later value may be larger.
+            for v in open_part.iter_mut().rev() {
+                lo = lo.max(v.lo);
+                hi = hi.max(v.hi);
+                *v = Bounds { lo, hi: f64::INFINITY };
+            }
+            for v in closed_part.iter_mut().rev() {
+                lo = lo.max(v.lo);
+                hi = hi.max(v.hi);
+                *v = Bounds { lo, hi };
+            }
+        } else {
+            for v in open_part.iter_mut().rev() {
+                lo = lo.min(v.lo);
+                hi = hi.min(v.hi);
+                *v = Bounds { lo: f64::NEG_INFINITY, hi };
+            }
+            for v in closed_part.iter_mut().rev() {
+                lo = lo.min(v.lo);
+                hi = hi.min(v.hi);
+                *v = Bounds { lo, hi };
+            }
+        }
+    }
+
+    /// `phi until[0,b] psi` when the windows [`covers`](Self::covers):
+    /// `values` holds phi's intervals at the positions `first ..`, then
+    /// psi's; the first half is overwritten with the result. The recurrence
+    /// is `G_i = max(psi_i, min(phi_i, G_{i+1}))`, `G_n = -∞`, for the lower
+    /// and the upper bounds; an open window adds the least upper bound of
+    /// phi on `[i, n)` (psi unknown at a later position).
+    fn until_suffix(&self, b: f64, first: usize, closed: bool, values: &mut [Bounds]) {
+        let o = self.open_start(b, first, closed) - first;
+        let (phis, psis) = values.split_at_mut(self.len - first);
+        let (mut gl, mut gh, mut phi_hi) = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+        for (k, (p, q)) in phis.iter_mut().zip(psis.iter()).enumerate().rev() {
+            gl = q.lo.max(p.lo.min(gl));
+            gh = q.hi.max(p.hi.min(gh));
+            phi_hi = phi_hi.min(p.hi);
+            *p = Bounds { lo: gl, hi: if k >= o { gh.max(phi_hi) } else { gh } };
+        }
+    }
+
     /// `true` if a later observation could still fall in the window
     /// `[t_i + a, t_i + b]` of position `i`.
     #[inline]
     fn window_open(&self, i: usize, b: f64, closed: bool) -> bool {
         !closed && !diff_ge(self.time(self.len - 1), self.time(i), b)
+    }
+
+    /// The first position from `from` on whose window `[t_i + a, t_i + b]`
+    /// is still open (`len()` if none, or if `closed`): windows close in
+    /// position order, so one scan from `from` finds it.
+    fn open_start(&self, b: f64, from: usize, closed: bool) -> usize {
+        if closed {
+            return self.len;
+        }
+        let mut o = from;
+        while o < self.len && !self.window_open(o, b, closed) {
+            o += 1;
+        }
+        o
     }
 
     /// The first position from `first` on whose window `[t_i, t_i + b]`
@@ -641,10 +722,15 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         let b = iv.hi();
         if iv.lo() == 0.0 {
             let s = self.suffix_start(b, first);
+            let o = self.open_start(b, s, closed);
             let mut acc = Bounds::point(empty);
-            for i in (s..n).rev() {
+            for i in (o..n).rev() {
                 acc = join(acc, child[i - first]);
-                out[i - first] = finish(acc, self.window_open(i, b, closed));
+                out[i - first] = finish(acc, true);
+            }
+            for i in (s..o).rev() {
+                acc = join(acc, child[i - first]);
+                out[i - first] = acc;
             }
             if s == first {
                 return;
@@ -703,21 +789,6 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     ) {
         let n = self.len;
         let b = iv.hi();
-        if iv.lo() == 0.0 && diff_le(self.time(n - 1), self.time(first), b) {
-            // G_i = max(psi_i, min(phi_i, G_{i+1})), G_n = -inf, for the
-            // lower and the upper bounds; the open term is the least upper
-            // bound of phi on [i, n).
-            let (mut gl, mut gh, mut phi_hi) = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
-            for i in (first..n).rev() {
-                let (p, q) = (phis[i - first], psis[i - first]);
-                gl = q.lo.max(p.lo.min(gl));
-                gh = q.hi.max(p.hi.min(gh));
-                phi_hi = phi_hi.min(p.hi);
-                let h = if self.window_open(i, b, closed) { gh.max(phi_hi) } else { gh };
-                out[i - first] = Bounds { lo: gl, hi: h };
-            }
-            return;
-        }
         // suffix[m - first] = min of phi's upper bounds on [m, n).
         let mut suffix = vec![f64::INFINITY; phis.len() + 1];
         for m in (0..phis.len()).rev() {
