@@ -10,48 +10,55 @@
 //!   queue made of two stacks of partial compositions (each element is moved
 //!   from the back stack to the front stack at most once).
 
-use std::collections::VecDeque;
-
 /// The maximum (`max = true`) or minimum of a sliding window of
 /// `(position, value)` pairs pushed in position order.
+///
+/// The candidates are `items[head..]` (a vector whose popped front is
+/// dropped once it is as long as what is kept, so that every operation is
+/// amortized O(1) and the room stays within a few times the window).
 #[derive(Clone, Debug)]
 pub(crate) struct MonoDeque {
     max: bool,
-    items: VecDeque<(usize, f64)>,
+    head: usize,
+    items: Vec<(usize, f64)>,
 }
 
 impl MonoDeque {
     pub(crate) fn new(max: bool) -> MonoDeque {
-        MonoDeque { max, items: VecDeque::new() }
+        MonoDeque { max, head: 0, items: Vec::new() }
     }
 
     /// Appends position `l` with value `v`; drops the candidates it dominates.
     #[inline]
     pub(crate) fn push(&mut self, l: usize, v: f64) {
         if self.max {
-            while self.items.back().is_some_and(|&(_, w)| w <= v) {
-                self.items.pop_back();
+            while self.items.len() > self.head && self.items[self.items.len() - 1].1 <= v {
+                self.items.pop();
             }
         } else {
-            while self.items.back().is_some_and(|&(_, w)| w >= v) {
-                self.items.pop_back();
+            while self.items.len() > self.head && self.items[self.items.len() - 1].1 >= v {
+                self.items.pop();
             }
         }
-        self.items.push_back((l, v));
+        self.items.push((l, v));
     }
 
     /// Forgets every position below `lo`.
     #[inline]
     pub(crate) fn pop_below(&mut self, lo: usize) {
-        while self.items.front().is_some_and(|&(l, _)| l < lo) {
-            self.items.pop_front();
+        while self.head < self.items.len() && self.items[self.head].0 < lo {
+            self.head += 1;
+        }
+        if self.head >= (self.items.len() - self.head).max(16) {
+            self.items.drain(..self.head);
+            self.head = 0;
         }
     }
 
     /// The aggregate, or `empty` if the window is empty.
     #[inline]
     pub(crate) fn get(&self, empty: f64) -> f64 {
-        self.items.front().map_or(empty, |&(_, v)| v)
+        self.items.get(self.head).map_or(empty, |&(_, v)| v)
     }
 }
 
