@@ -40,20 +40,7 @@ fn online(f: &Formula, props: &Props<Xy>, trace: &[Xy], intervals: bool) -> f64 
     sum + m.finish().values.iter().sum::<f64>()
 }
 
-fn peak_retained(f: &Formula, props: &Props<Xy>, n: usize) -> (usize, usize) {
-    let mut m = RobustnessMonitor::new(f, props.clone()).expect("every proposition is defined");
-    let (mut peak, mut cap) = (0, 0);
-    for i in 0..n {
-        black_box(m.step(i as f64, &workload::observation(i)).expect("increasing time stamps").values.len());
-        peak = peak.max(m.retained());
-        cap = cap.max(m.capacity());
-    }
-    black_box(m.finish().values.len());
-    (peak.max(m.retained()), cap.max(m.capacity()))
-}
-
 fn memory_table() {
-    let props = workload::robust_props();
     let sizes = [10_000, 1_000_000, 10_000_000];
     println!(
         "peak RobustnessMonitor::retained() / capacity() (observations held / room in the largest buffer), period 1"
@@ -61,7 +48,7 @@ fn memory_table() {
     println!("{:<4} {:>8} {:>10} {:>10} {:>10}", "", "horizon", "N=10^4", "N=10^6", "N=10^7");
     for (name, f) in workload::formulas() {
         let peaks: Vec<String> =
-            sizes.iter().map(|&n| peak_retained(&f, &props, n)).map(|(r, c)| format!("{r}/{c}")).collect();
+            sizes.iter().map(|&n| workload::peak_retained(&f, n)).map(|(r, c)| format!("{r}/{c}")).collect();
         println!("{name:<4} {:>8} {:>10} {:>10} {:>10}", f.horizon(), peaks[0], peaks[1], peaks[2]);
     }
     println!();

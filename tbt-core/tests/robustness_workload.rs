@@ -5,7 +5,6 @@
 #[path = "../benches/workload/mod.rs"]
 mod workload;
 
-use tbt_core::Formula;
 use tbt_core::robustness::{self, RobustnessMonitor};
 use workload::Xy;
 
@@ -57,24 +56,12 @@ fn offline_and_online_values_match_the_definitions() {
     }
 }
 
-fn peak_retained(f: &Formula, n: usize) -> (usize, usize) {
-    let mut m = RobustnessMonitor::new(f, workload::robust_props()).unwrap();
-    let (mut peak, mut cap) = (0, 0);
-    for i in 0..n {
-        m.step(i as f64, &workload::observation(i)).unwrap();
-        peak = peak.max(m.retained());
-        cap = cap.max(m.capacity());
-    }
-    m.finish();
-    (peak.max(m.retained()), cap.max(m.capacity()))
-}
-
 #[test]
 fn memory_stays_within_the_horizon() {
     for (name, f) in workload::formulas() {
         let bound = f.horizon() as usize + 2;
-        let (small, small_cap) = peak_retained(&f, 10_000);
-        let (large, large_cap) = peak_retained(&f, 100_000);
+        let (small, small_cap) = workload::peak_retained(&f, 10_000);
+        let (large, large_cap) = workload::peak_retained(&f, 100_000);
         assert!(small <= bound, "{name}: {small} observations retained, bound {bound}");
         assert!(large <= bound, "{name}: {large} observations retained, bound {bound}");
         assert!(large_cap <= (4 * bound).max(16), "{name}: room for {large_cap} values, bound {bound}");

@@ -14,6 +14,6 @@ PYTHON="${PYTHON:-python3}"
 "$PYTHON" -c "import stlrom" 2>/dev/null || "$PYTHON" -m pip install stlrom
 cd "$root"
 if [[ "${ROBUSTNESS_BENCH:-0}" == 1 || ! -d target/criterion/robustness_offline ]]; then
-    cargo bench -p tbt-core --bench robustness -- robustness_offline robustness_online
+    cargo bench -p tbt-core --bench robustness -- "robustness_(offline|online)/"
 fi
 "$PYTHON" "$root/tbt-core/benches/peers/robustness_peers.py" --criterion "$root/target/criterion" "$@"

@@ -8,6 +8,7 @@
 
 #![allow(dead_code)]
 
+use tbt_core::robustness::RobustnessMonitor;
 use tbt_core::{Formula, Node, Props, Tree};
 
 /// The seed of the SplitMix64 stream.
@@ -153,4 +154,23 @@ pub fn robust_props() -> Props<Xy> {
         p = p.with_comparison(x_ge(th), |s: &Xy| s.x, Ge, move |_: &Xy| th);
     }
     p
+}
+
+/// The peak of [`RobustnessMonitor::retained`] (observations still held)
+/// and of [`RobustnessMonitor::capacity`] (room in the largest buffer) while
+/// the online robustness monitor of `f` runs over the first `n`
+/// observations of the trace and `finish`es. Shared by the memory test
+/// (`tests/robustness_workload.rs`) and the table the robustness bench
+/// prints.
+pub fn peak_retained(f: &Formula, n: usize) -> (usize, usize) {
+    let mut m = RobustnessMonitor::new(f, robust_props()).expect("every proposition is defined");
+    let (mut peak, mut cap) = (0, 0);
+    for i in 0..n {
+        let decided = m.step(i as f64, &observation(i)).expect("increasing time stamps").values.len();
+        std::hint::black_box(decided);
+        peak = peak.max(m.retained());
+        cap = cap.max(m.capacity());
+    }
+    std::hint::black_box(m.finish().values.len());
+    (peak.max(m.retained()), cap.max(m.capacity()))
 }
