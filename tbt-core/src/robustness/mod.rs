@@ -90,21 +90,33 @@
 //! `always` has `lo = -∞`, an open `until` has `hi` at least
 //! `min phi[i .. k]`. Decided values are points; the open positions of each
 //! node are those after its last final one, at most a horizon's worth, and
-//! [`RobustnessMonitor::open_bounds`] computes their intervals on demand with
-//! one sliding-window pass per node over them (the work is linear in what it
-//! returns). When a window starts at `a = 0` and holds every observation
-//! from the first open position on (the usual case), its aggregates are
-//! suffix aggregates and the pass runs backwards with no deque at all; for
-//! `until` the suffix form is the recurrence
-//! `G_i = max(psi_i, min(phi_i, G_{i+1}))`. The intervals only narrow as observations come, a position's
-//! interval is a point once `t_k - t_i >= H(phi)` (often sooner), and
-//! `finish()` closes every window.
+//! [`RobustnessMonitor::open_bounds`] computes their intervals on demand,
+//! node by node, with work linear in what it returns and, in the two
+//! common cases below, no allocation once the caller's buffer
+//! ([`RobustnessMonitor::open_bounds_into`]) has grown: each node's
+//! intervals are built in that buffer right after its operands', which
+//! serve as scratch. When a window starts at `a = 0` and
+//! holds every observation from the first open position on (the usual
+//! case), its aggregates are suffix aggregates: one backward pass in place,
+//! no deque; for `until` the suffix form is the recurrence
+//! `G_i = max(psi_i, min(phi_i, G_{i+1}))`. When some open positions'
+//! windows are already closed (an `always[0,50]` over an `eventually`
+//! whose values are not final yet, say), and they all hold their last
+//! position `c`, each aggregate is that of `[i, c]` (a backward pass)
+//! joined with that of the rest of its window (a forward pass); otherwise
+//! (windows from `a > 0`, say) a sliding window with monotone deques. The intervals only narrow as
+//! observations come, a position's interval is a point once
+//! `t_k - t_i >= H(phi)` (often sooner), and `finish()` closes every
+//! window. A property test checks every interval against the table
+//! recomputed from scratch on the prefix (`tests/robustness.rs`).
 //!
 //! **Memory.** Each node keeps its final values only from the first position
 //! its parent's open window still needs, and the time stamps from the first
 //! undecided position of any temporal node: at most a horizon's worth of
-//! observations ([`RobustnessMonitor::retained`]), in buffers that grow by
-//! doubling and never shrink.
+//! observations ([`RobustnessMonitor::retained`]), each in one vector
+//! whose forgotten front is dropped once it is as long as what is kept
+//! (amortized O(1) per value, room a few times the horizon, and every range
+//! of positions one slice).
 //!
 //! No crate is used for the sliding windows: the two small structures
 //! (a monotone deque, a two-stack queue of clamps) are a few dozen lines,

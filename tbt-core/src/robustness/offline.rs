@@ -125,7 +125,8 @@ fn window(child: &[f64], max: bool, iv: Interval, times: &[f64]) -> Vec<f64> {
         .map(|i| {
             let ti = times[i];
             lo = lo.max(i);
-            while lo < n && diff_lt(times[lo], ti, iv.lo()) {
+            // With `a = 0` the window starts at `i` itself.
+            while iv.lo() > 0.0 && lo < n && diff_lt(times[lo], ti, iv.lo()) {
                 lo += 1;
             }
             dq.pop_below(lo);
@@ -152,7 +153,8 @@ fn until(phi: &[f64], psi: &[f64], iv: Interval, times: &[f64]) -> Vec<f64> {
         .map(|i| {
             let ti = times[i];
             lo = lo.max(i);
-            while lo < n && diff_lt(times[lo], ti, iv.lo()) {
+            // With `a = 0` the window starts at `i` itself.
+            while iv.lo() > 0.0 && lo < n && diff_lt(times[lo], ti, iv.lo()) {
                 lo += 1;
             }
             pushed = pushed.max(i);

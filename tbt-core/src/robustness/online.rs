@@ -313,7 +313,8 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     }
 
     /// Number of values the monitor has memory for in its largest buffer
-    /// (buffers grow by doubling and never shrink).
+    /// (a buffer drops its forgotten front once it is as long as what is
+    /// kept, so this stays within a few times the horizon).
     pub fn capacity(&self) -> usize {
         self.bufs.iter().map(|b| b.vals.capacity()).chain([self.times.vals.capacity()]).max().unwrap_or(0)
     }
