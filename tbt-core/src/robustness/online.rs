@@ -468,7 +468,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         let root = self.compiled.root();
         let buf = &mut self.bufs[root];
         self.out.clear();
-        self.out.extend_from_slice(buf.live());
+        match buf.live() {
+            // Usually one value per observation: no copy call for it.
+            [v] => self.out.push(*v),
+            values => self.out.extend_from_slice(values),
+        }
         let first = buf.base;
         buf.clear();
         Points { first, values: &self.out }
