@@ -13,8 +13,9 @@ of the SplitMix64 trace (period 1):
   (default 2000: its evaluation at one time scans the signal from there);
   and, separately, "stlrom once": N samples added and one value computed,
   at time 0 (not the signal workload: shown for its cost of taking samples).
-  stlrom 0.3 crashes evaluating until at every position; such a cell reads
-  "crash".
+  stlrom 0.3.0 (the latest release on PyPI) crashes (bus error or
+  segmentation fault) evaluating until at a position whose window runs past
+  the last sample (F3 at position N - 10 on); such a cell reads "crash".
 
 It prints samples per second (median of 3 runs) and, when criterion results
 of `cargo bench -p tbt-core --bench robustness` are found under DIR (default
@@ -125,9 +126,9 @@ def stlrom_once_rate(name, xs, ys):
 
 
 def isolated(kind, name, n):
-    """Runs one stlrom measurement in a child process: stlrom 0.3 crashes
-    (bus error) evaluating until at every position, and a crash must not
-    end the table. Returns the rate, or the string "crash"."""
+    """Runs one stlrom measurement in a child process: stlrom 0.3.0 crashes
+    evaluating until where the window runs past the last sample, and a crash
+    must not end the table. Returns the rate, or the string "crash"."""
     out = subprocess.run([sys.executable, __file__, "--one", kind, name, str(n)], capture_output=True, text=True)
     if out.returncode != 0:
         return "crash"
