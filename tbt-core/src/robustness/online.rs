@@ -573,6 +573,13 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 out.truncate(base + count);
             }
             Op::Window { max, iv, child } => {
+                let c = &self.bufs[*child];
+                if c.done() == n && first >= c.base && self.covers(*iv, first) {
+                    // The operand is decided at every position (a
+                    // proposition, say): read its values directly.
+                    self.window_suffix_points(*max, iv.hi(), first, closed, c.from(first), out);
+                    return;
+                }
                 self.bounds_from(*child, first, closed, out);
                 if self.covers(*iv, first) {
                     self.window_suffix(*max, iv.hi(), first, closed, &mut out[base..]);
@@ -642,6 +649,46 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 lo = lo.min(v.lo);
                 hi = hi.min(v.hi);
                 *v = Bounds { lo, hi };
+            }
+        }
+    }
+
+    /// [`window_suffix`](Self::window_suffix) when the operand's values at
+    /// the positions `first ..` are all decided (`values`): appends the
+    /// result to `out`.
+    fn window_suffix_points(
+        &self,
+        max: bool,
+        b: f64,
+        first: usize,
+        closed: bool,
+        values: &[f64],
+        out: &mut Vec<Bounds>,
+    ) {
+        let o = self.open_start(b, first, closed) - first;
+        let base = out.len();
+        out.resize(base + values.len(), Bounds::UNKNOWN);
+        let result = &mut out[base..];
+        let (closed_part, open_part) = result.split_at_mut(o);
+        let (closed_values, open_values) = values.split_at(o);
+        let mut acc = if max { f64::NEG_INFINITY } else { f64::INFINITY };
+        if max {
+            for (r, &v) in open_part.iter_mut().zip(open_values).rev() {
+                acc = acc.max(v);
+                *r = Bounds { lo: acc, hi: f64::INFINITY };
+            }
+            for (r, &v) in closed_part.iter_mut().zip(closed_values).rev() {
+                acc = acc.max(v);
+                *r = Bounds::point(acc);
+            }
+        } else {
+            for (r, &v) in open_part.iter_mut().zip(open_values).rev() {
+                acc = acc.min(v);
+                *r = Bounds { lo: f64::NEG_INFINITY, hi: acc };
+            }
+            for (r, &v) in closed_part.iter_mut().zip(closed_values).rev() {
+                acc = acc.min(v);
+                *r = Bounds::point(acc);
             }
         }
     }
