@@ -4,7 +4,6 @@
 //! verdicts after each update), for F1-F5 at `N = 10^5`.
 
 #[path = "../../../workload/mod.rs"]
-#[allow(dead_code)]
 mod workload;
 
 use std::hint::black_box;

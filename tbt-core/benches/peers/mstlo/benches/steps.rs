@@ -11,7 +11,6 @@
 //! which cancels the set-up.
 
 #[path = "../../../workload/mod.rs"]
-#[allow(dead_code)]
 mod workload;
 
 use std::time::Duration;
