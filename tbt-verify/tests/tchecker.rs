@@ -216,11 +216,8 @@ fn synthesis_answers_equal_tck_reach_on_the_world_model() {
         for (goal, label) in [(Goal::Success, tchecker::SUCCESS_LABEL), (Goal::Failure, tchecker::FAILURE_LABEL)] {
             let options = SynthOptions { goal, ..SynthOptions::default() };
             let ours = synthesize(&tree, &props, &world, &options).unwrap();
-            let (theirs, states) = reach(&prog, &path, label);
-            eprintln!(
-                "{name} {goal}: synthesize {} ({} states); tck-reach {theirs} ({states})",
-                ours.answer, ours.explored.states
-            );
+            let theirs = reach(&prog, &path, label);
+            eprintln!("{name} {goal}: synthesize {} ({} states); tck-reach {theirs}", ours.answer, ours.explored.states);
             assert_eq!(ours.answer == SynthAnswer::Yes, theirs, "{name}: goal {goal} on {tree}");
         }
     }
