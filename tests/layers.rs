@@ -23,6 +23,7 @@ const RANKS: &[(&str, u32)] = &[
     ("props", 3),
     ("trace", 3),
     ("status", 3),
+    ("typed", 4),
     ("engine", 4),
     ("execute", 5),
     ("monitor", 6),

@@ -92,6 +92,7 @@ pub mod ternary;
 pub mod time;
 pub mod trace;
 pub mod tree;
+pub mod typed;
 
 /// Not part of the stable API: the items that `tbt!` and its expansion use.
 #[doc(hidden)]

@@ -10,6 +10,9 @@
 //!   robustness of a comparison prop (`robustness_fn`, `sides` and the two
 //!   traits `NumericSides` and `OtherSides`): helpers that only generated
 //!   code calls.
+//! * At compile time, the typed network of a spec (`typed_network`) and the
+//!   data model it is made of (`network`), which the macro prints as Rust;
+//!   the generated code calls [`crate::typed`] at run time.
 
 #[cfg(feature = "syntax")]
 pub use crate::syntax::ast::{
@@ -18,7 +21,16 @@ pub use crate::syntax::ast::{
 #[cfg(feature = "syntax")]
 pub use crate::syntax::macro_input::{RustComparison, RustSpecs, parse_rust, rust_comparison};
 #[cfg(feature = "syntax")]
+pub use crate::syntax::typed::{TypedNetwork, typed_network};
+#[cfg(feature = "syntax")]
 pub use crate::syntax::valid::variant_name;
+/// The data model of networks, as the macro reads the typed network it prints
+/// (the macro reaches tbt-core only through this module).
+#[cfg(feature = "syntax")]
+pub mod network {
+    pub use crate::automata::EdgeEvent;
+    pub use crate::automata::model::*;
+}
 
 use crate::props::Comparison;
 

@@ -8,7 +8,7 @@ use quote::{format_ident, quote, quote_spanned};
 use syn::spanned::Spanned;
 use tbt_core::__private::{
     Bound, BoundValue, FormulaAst, IntervalAst, NodeAst, NodeKindAst, PropBody, RustComparison, SpecAst, parse_rust,
-    rust_comparison, variant_name,
+    rust_comparison, typed_network, variant_name,
 };
 use tbt_core::props::Comparison;
 
@@ -21,6 +21,27 @@ pub(crate) fn expand(tokens: TokenStream) -> TokenStream {
         return quote! { #(#errors)* #(#stand_ins)* };
     }
     parsed.specs.iter().map(spec).collect()
+}
+
+/// Whether `attr` is `#[automaton]`, the request for the typed form.
+fn is_automaton(attr: &syn::Attribute) -> bool {
+    attr.path().is_ident("automaton")
+}
+
+/// The typed network of `spec` when it has one; an error at the offending
+/// tokens when it has none and `#[automaton]` asks for it; else nothing.
+fn typed_items(spec: &SpecAst) -> TokenStream {
+    let asked = spec.attrs.iter().find(|a| is_automaton(a));
+    if let Some(a) = asked
+        && !matches!(a.meta, syn::Meta::Path(_))
+    {
+        return syn::Error::new_spanned(a, "`#[automaton]` takes no arguments").to_compile_error();
+    }
+    match typed_network(spec) {
+        Ok(net) => crate::typed::typed(spec, &net),
+        Err(e) if asked.is_some() => e.to_compile_error(),
+        Err(_) => quote!(),
+    }
 }
 
 /// The state type (`()` if missing, which is an error reported already).
@@ -96,7 +117,9 @@ pub(crate) fn node_enum(spec: &SpecAst) -> (Ident, TokenStream) {
 }
 
 fn spec(spec: &SpecAst) -> TokenStream {
-    let SpecAst { attrs, vis, name, .. } = spec;
+    let SpecAst { vis, name, .. } = spec;
+    let attrs: Vec<&syn::Attribute> = spec.attrs.iter().filter(|a| !is_automaton(a)).collect();
+    let typed = typed_items(spec);
     let state = state_type(spec);
     let (enum_name, node_enum) = node_enum(spec);
     let name_str = name.to_string();
@@ -204,6 +227,8 @@ fn spec(spec: &SpecAst) -> TokenStream {
         }
 
         #(#asserts)*
+
+        #typed
     }
 }
 
@@ -397,6 +422,41 @@ mod tests {
         let out = expand(input);
         let file: syn::File = syn::parse2(out).expect("the expansion is valid Rust");
         insta::assert_snapshot!(prettyplease::unparse(&file));
+    }
+
+    /// The typed network of a small spec, formatted as `cargo expand` would
+    /// show it: location enums, one struct, small methods.
+    #[test]
+    fn typed_expansion() {
+        let input: TokenStream = quote! {
+            pub spec Reach for Robot {
+                prop at_a = |r| r.at_a;
+                prop at_b = |r| r.at_b;
+
+                reach: sequence {
+                    reach_a: eventually[0, 30] at_a;
+                    reach_b: eventually[0, 30] at_b;
+                }
+            }
+        };
+        let out = expand(input);
+        let file: syn::File = syn::parse2(out).expect("the expansion is valid Rust");
+        let text = prettyplease::unparse(&file);
+        assert!(text.contains("pub struct ReachAutomaton"), "{text}");
+        insta::assert_snapshot!(text);
+    }
+
+    #[test]
+    fn a_spec_with_rust_constants_keeps_only_the_monitor() {
+        let input: TokenStream = quote! {
+            spec S for St { prop p = |s| s.ok; eventually[0, T] p; }
+        };
+        assert!(!expand(input).to_string().contains("SAutomaton"));
+        let asked: TokenStream = quote! {
+            #[automaton] spec S for St { prop p = |s| s.ok; eventually[0, T] p; }
+        };
+        let out = expand(asked).to_string();
+        assert!(out.contains("compile_error") && out.contains("Rust constant"), "{out}");
     }
 
     #[test]

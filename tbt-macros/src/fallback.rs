@@ -10,7 +10,8 @@ use crate::expand::{node_enum, state_type};
 
 /// The stand-in items of `spec`.
 pub(crate) fn stand_in(spec: &SpecAst) -> TokenStream {
-    let SpecAst { attrs, vis, name, .. } = spec;
+    let SpecAst { vis, name, .. } = spec;
+    let attrs = spec.attrs.iter().filter(|a| !a.path().is_ident("automaton"));
     let state = state_type(spec);
     let (enum_name, node_enum) = node_enum(spec);
     let mut names: Vec<&proc_macro2::Ident> = Vec::new();

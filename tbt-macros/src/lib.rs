@@ -8,6 +8,7 @@
 
 mod expand;
 mod fallback;
+mod typed;
 
 use proc_macro::TokenStream;
 

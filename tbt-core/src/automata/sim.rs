@@ -34,6 +34,7 @@ use crate::ternary::Ternary;
 use crate::time::cmp_diff;
 use crate::trace::check_time;
 use crate::tree::{NodeId, Tree};
+use crate::typed;
 
 /// The most transitions one observation may cause (a guard against networks
 /// that do not come to rest).
@@ -72,19 +73,12 @@ impl Statuses {
         match e {
             EdgeEvent::Start(id) => {
                 let end = self.tree.node(id).subtree_end().index();
-                self.nodes[id.index()..end].fill(NodeStatus::Idle);
-                self.nodes[id.index()] = NodeStatus::Running { since: k };
+                typed::start(&mut self.nodes, id.index(), end, k);
             }
             EdgeEvent::Decide(id, value) => {
-                let NodeStatus::Running { since } = self.nodes[id.index()] else {
-                    return Err(AutomataError::Simulation(SimulationError::DecidesIdle { position: k, node: id }));
-                };
-                self.nodes[id.index()] = NodeStatus::Done { value, start: since, at: k };
                 let end = self.tree.node(id).subtree_end().index();
-                for d in &mut self.nodes[id.index() + 1..end] {
-                    if let NodeStatus::Running { since } = *d {
-                        *d = NodeStatus::Halted { start: since, at: k };
-                    }
+                if !typed::decide(&mut self.nodes, id.index(), end, value, k) {
+                    return Err(AutomataError::Simulation(SimulationError::DecidesIdle { position: k, node: id }));
                 }
             }
         }

@@ -22,7 +22,7 @@ pub struct RustSpecs {
 }
 
 /// Names the spec type takes itself, which props may not use.
-const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton"];
+const RESERVED: &[&str] = &["monitor", "tree", "props", "automaton", "automaton_monitor"];
 
 /// Parses and validates the input of `tbt!`: one or more
 /// `VIS spec NAME for STATE { … }`.

@@ -44,6 +44,7 @@ mod kw;
 pub(crate) mod macro_input;
 mod parse;
 pub mod signal;
+pub(crate) mod typed;
 pub(crate) mod valid;
 
 use std::fmt;
