@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 const RANKS: &[(&str, u32)] = &[
     ("ternary", 0),
     ("time", 0),
+    ("node_id", 0),
     ("formula", 1),
     ("tree", 2),
     ("props", 3),

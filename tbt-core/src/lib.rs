@@ -63,6 +63,14 @@
 //! assert_eq!((v.value, v.at), (Ternary::Success, Some(2)));
 //! ```
 //!
+//! ## Without `std`
+//!
+//! The feature `std` (on by default) is everything above. Without it the
+//! crate is `#![no_std]` and needs no allocator: it is then only what the
+//! typed automata that `tbt!` generates call at run time ([`typed`],
+//! [`time`], [`ternary`], [`NodeId`], [`Verdict`], [`NodeStatus`],
+//! [`ObservationError`]).
+//!
 //! ## Time
 //!
 //! Time stamps are `f64` in the spec's time unit and must strictly increase.
@@ -72,18 +80,33 @@
 //! need exact window edges use integer ticks of a time unit.
 
 #![warn(missing_docs)]
+#![cfg_attr(not(feature = "std"), no_std)]
 
+mod node_id;
+
+#[cfg(feature = "std")]
 pub mod automata;
+#[cfg(feature = "std")]
 pub mod csv;
+#[cfg(feature = "std")]
 mod engine;
+#[cfg(feature = "std")]
 mod execute;
+#[cfg(feature = "std")]
 pub mod formula;
+#[cfg(feature = "std")]
 pub mod interchange;
+#[cfg(feature = "std")]
 pub mod monitor;
+#[cfg(feature = "std")]
 pub mod offline;
+#[cfg(feature = "std")]
 pub mod props;
+#[cfg(feature = "std")]
 pub mod replay;
+#[cfg(feature = "std")]
 pub mod robustness;
+#[cfg(feature = "std")]
 pub mod spec;
 pub mod status;
 #[cfg(feature = "syntax")]
@@ -91,6 +114,7 @@ pub mod syntax;
 pub mod ternary;
 pub mod time;
 pub mod trace;
+#[cfg(feature = "std")]
 pub mod tree;
 pub mod typed;
 
@@ -99,14 +123,27 @@ pub mod typed;
 #[path = "private.rs"]
 pub mod __private;
 
+#[cfg(feature = "std")]
 pub use formula::{Formula, Interval, IntervalError};
+#[cfg(feature = "std")]
 pub use interchange::{JsonError, JsonErrorKind, StatusEntry};
+#[cfg(feature = "std")]
 pub use monitor::{BuildError, Decided, Monitor, SignalMonitor};
+pub use node_id::NodeId;
+#[cfg(feature = "std")]
 pub use props::{Comparison, MissingProp, Props};
+#[cfg(feature = "std")]
 pub use replay::ReplayError;
+#[cfg(feature = "std")]
 pub use robustness::{Bounds, RobustnessMonitor};
+#[cfg(feature = "std")]
 pub use spec::{Spec, SpecError};
-pub use status::{NodeStatus, Run, Snapshot, Verdict};
+pub use status::{NodeStatus, Verdict};
+#[cfg(feature = "std")]
+pub use status::{Run, Snapshot};
 pub use ternary::Ternary;
-pub use trace::{Observation, ObservationError};
-pub use tree::{Node, NodeId, NodeKind, Tree, TreeError, TreeErrorKind, TreeNode};
+#[cfg(feature = "std")]
+pub use trace::Observation;
+pub use trace::ObservationError;
+#[cfg(feature = "std")]
+pub use tree::{Node, NodeKind, Tree, TreeError, TreeErrorKind, TreeNode};

@@ -32,6 +32,7 @@ pub mod network {
     pub use crate::automata::model::*;
 }
 
+#[cfg(feature = "std")]
 use crate::props::Comparison;
 
 /// The identity, with the type a proposition must have: the `tbt!` macro
@@ -48,6 +49,7 @@ pub fn robustness_fn<S: ?Sized, F: Fn(&S) -> f64>(f: F) -> F {
     f
 }
 
+#[cfg(feature = "std")]
 /// The two sides of a comparison prop of `tbt!`, `lhs OP rhs`, borrowed.
 ///
 /// The expansion calls `(&sides(&(lhs), &(rhs))).robustness(op)` with both
@@ -57,6 +59,7 @@ pub fn robustness_fn<S: ?Sized, F: Fn(&S) -> f64>(f: F) -> F {
 /// otherwise only [`OtherSides`] applies, and the prop is Boolean.
 pub struct Sides<'a, L: ?Sized, R: ?Sized>(pub &'a L, pub &'a R);
 
+#[cfg(feature = "std")]
 /// The sides of `lhs OP rhs`; the bound gives a literal side the type it has
 /// in the comparison itself.
 #[inline]
@@ -89,12 +92,14 @@ impl<T: Real + ?Sized> Real for &T {
     }
 }
 
+#[cfg(feature = "std")]
 /// The robustness of a comparison of numbers: the difference of its sides.
 pub trait NumericSides {
     /// `op.robustness(lhs, rhs)` on the sides as `f64`.
     fn robustness(&self, op: Comparison) -> f64;
 }
 
+#[cfg(feature = "std")]
 impl<L: Real + ?Sized, R: Real + ?Sized> NumericSides for Sides<'_, L, R> {
     #[inline]
     fn robustness(&self, op: Comparison) -> f64 {
@@ -102,12 +107,14 @@ impl<L: Real + ?Sized, R: Real + ?Sized> NumericSides for Sides<'_, L, R> {
     }
 }
 
+#[cfg(feature = "std")]
 /// The robustness of a comparison of other types: `±∞` by its truth value.
 pub trait OtherSides {
     /// `+∞` if `lhs OP rhs`, else `-∞`.
     fn robustness(&self, op: Comparison) -> f64;
 }
 
+#[cfg(feature = "std")]
 impl<L: PartialOrd<R> + ?Sized, R: ?Sized> OtherSides for &Sides<'_, L, R> {
     #[inline]
     fn robustness(&self, op: Comparison) -> f64 {
@@ -120,6 +127,32 @@ impl<L: PartialOrd<R> + ?Sized, R: ?Sized> OtherSides for &Sides<'_, L, R> {
         })
     }
 }
+
+/// Its input, when tbt-core has the feature `std`; nothing otherwise: `tbt!`
+/// wraps in it the items that need `std` (the tree, `Spec`, `Monitor`), so
+/// that the expansion builds without `std` too.
+#[cfg(feature = "std")]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __with_std {
+    ($($item:tt)*) => { $($item)* };
+}
+
+/// Its input, when tbt-core has the feature `std`; nothing otherwise.
+#[cfg(not(feature = "std"))]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __with_std {
+    ($($item:tt)*) => {};
+}
+
+pub use crate::__with_std as with_std;
+
+/// The standard library, for the items of the expansion that need it: named
+/// through this path, they build in a `#![no_std]` crate too, when another
+/// crate of the build turns on `std`.
+#[cfg(feature = "std")]
+pub extern crate std;
 
 /// The rules of the tree, as `const fn`s: `tbt!` checks the bounds written as
 /// Rust constants with `const _: () = check::interval(0.0, T as f64);`, so

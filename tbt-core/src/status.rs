@@ -7,7 +7,7 @@
 //! written by the formats of [`interchange`](crate::interchange); this module
 //! sits below all of them.
 
-use std::fmt;
+use core::fmt;
 
 use crate::ternary::Ternary;
 
@@ -78,6 +78,7 @@ impl fmt::Display for NodeStatus {
     }
 }
 
+#[cfg(feature = "std")]
 /// The state of a run at one moment: the root's verdict and, when the engine
 /// reports them, every node's status in pre-order.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -88,6 +89,7 @@ pub struct Snapshot {
     pub status: Option<Vec<NodeStatus>>,
 }
 
+#[cfg(feature = "std")]
 impl Snapshot {
     /// A snapshot with every node's status.
     pub fn new(verdict: Verdict, status: Vec<NodeStatus>) -> Snapshot {
@@ -95,6 +97,7 @@ impl Snapshot {
     }
 }
 
+#[cfg(feature = "std")]
 /// What an engine reports for a whole trace: the root's verdict after every
 /// prefix, the state after the last observation, and the state after
 /// `finish()` (SEMANTICS.md 4.2). Every engine returns this one type.
@@ -111,6 +114,7 @@ pub struct Run {
     pub finish: Snapshot,
 }
 
+#[cfg(feature = "std")]
 impl Run {
     /// Every node's status after the last observation, if the engine reported them.
     pub fn statuses(&self) -> Option<&[NodeStatus]> {

@@ -4,8 +4,8 @@
 //! `Success` and `Failure` and keeps `Running`; conjunction is `min`,
 //! disjunction is `max`, implication `a -> b` is `max(not a, b)`.
 
-use std::fmt;
-use std::ops::Not;
+use core::fmt;
+use core::ops::Not;
 
 /// A ternary verdict: `Failure < Running < Success`.
 ///
@@ -131,12 +131,14 @@ impl fmt::Display for Ternary {
     }
 }
 
+#[cfg(feature = "std")]
 impl serde::Serialize for Ternary {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(self.letter())
     }
 }
 
+#[cfg(feature = "std")]
 impl<'de> serde::Deserialize<'de> for Ternary {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Ternary, D::Error> {
         let s = <std::borrow::Cow<'de, str>>::deserialize(d)?;

@@ -15,7 +15,7 @@
 //! assert!(diff_le(3.0, 0.0, 3.0) && !diff_lt(3.0, 0.0, 3.0));
 //! ```
 
-use std::cmp::Ordering;
+use core::cmp::Ordering;
 
 /// Compares the exact real value of `x - y` with `b` (all finite doubles).
 #[inline]

@@ -5,7 +5,7 @@
 #[non_exhaustive]
 pub enum ObservationError {
     /// The time stamp is NaN or infinite.
-    #[error("observation {position}: time stamp {time} is not finite (previous time stamp: {})", fmt_prev(*.previous))]
+    #[error("observation {position}: time stamp {time} is not finite (previous time stamp: {})", Previous(*.previous))]
     NotFinite {
         /// The position the observation would have taken.
         position: usize,
@@ -32,8 +32,16 @@ pub enum ObservationError {
     },
 }
 
-fn fmt_prev(p: Option<f64>) -> String {
-    p.map_or_else(|| "none".to_string(), |t| t.to_string())
+/// A previous time stamp in a message: the number, or `none`.
+struct Previous(Option<f64>);
+
+impl core::fmt::Display for Previous {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self.0 {
+            Some(t) => write!(f, "{t}"),
+            None => f.write_str("none"),
+        }
+    }
 }
 
 impl ObservationError {
@@ -59,6 +67,7 @@ pub fn check_time(position: usize, t: f64, previous: Option<f64>) -> Result<(), 
     }
 }
 
+#[cfg(feature = "std")]
 /// One observation of a trace whose state is the valuation of named
 /// propositions (the JSON trace format of INTERCHANGE.md).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -8,28 +8,7 @@ use std::fmt;
 
 use crate::formula::{Formula, Num};
 
-/// The index of a node of a [`Tree`], in pre-order (root `0`, then children
-/// left to right, depth first; a decorator's child follows it).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(transparent)]
-pub struct NodeId(pub u32);
-
-impl NodeId {
-    /// The root of every tree.
-    pub const ROOT: NodeId = NodeId(0);
-
-    /// The pre-order index as a `usize`.
-    #[inline]
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-}
-
-impl fmt::Display for NodeId {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "node {}", self.0)
-    }
-}
+pub use crate::node_id::NodeId;
 
 /// What a node is, without its children.
 #[derive(Clone, Debug, PartialEq)]

@@ -178,14 +178,19 @@ fn spec(spec: &SpecAst) -> TokenStream {
 
         impl #name {
             #(#prop_fns)*
+        }
 
+        // The tree, its monitor and `Spec` need `std`; the typed network
+        // below needs only `core`.
+        ::tbt::__private::with_std! {
+        impl #name {
             #[doc = #monitor_doc]
             pub fn monitor() -> ::tbt::Monitor<#state> {
                 <#name as ::tbt::Spec>::monitor()
             }
 
             /// The tree (built once, shared).
-            pub fn tree() -> ::std::sync::Arc<::tbt::Tree> {
+            pub fn tree() -> ::tbt::__private::std::sync::Arc<::tbt::Tree> {
                 <#name as ::tbt::Spec>::tree()
             }
 
@@ -205,25 +210,26 @@ fn spec(spec: &SpecAst) -> TokenStream {
             type Node = #enum_name;
             const NAME: &'static str = #name_str;
 
-            fn tree() -> ::std::sync::Arc<::tbt::Tree> {
+            fn tree() -> ::tbt::__private::std::sync::Arc<::tbt::Tree> {
                 fn build() -> ::core::result::Result<::tbt::Tree, ::tbt::SpecError> {
                     use ::tbt::{Formula, Node};
                     ::core::result::Result::Ok(::tbt::Tree::new(#root)?)
                 }
-                static TREE: ::std::sync::LazyLock<::std::sync::Arc<::tbt::Tree>> =
-                    ::std::sync::LazyLock::new(|| match build() {
-                        ::core::result::Result::Ok(tree) => ::std::sync::Arc::new(tree),
+                static TREE: ::tbt::__private::std::sync::LazyLock<::tbt::__private::std::sync::Arc<::tbt::Tree>> =
+                    ::tbt::__private::std::sync::LazyLock::new(|| match build() {
+                        ::core::result::Result::Ok(tree) => ::tbt::__private::std::sync::Arc::new(tree),
                         ::core::result::Result::Err(e) => {
                             ::core::panic!("spec `{}` (checked by `tbt!` at compile time): {}", #name_str, e)
                         }
                     });
-                ::std::sync::Arc::clone(&TREE)
+                ::tbt::__private::std::sync::Arc::clone(&TREE)
             }
 
             fn props() -> ::tbt::Props<#state> {
                 ::tbt::Props::new()
                     #(#with)*
             }
+        }
         }
 
         #(#asserts)*
@@ -365,11 +371,11 @@ fn formula(f: &FormulaAst, asserts: &mut Vec<TokenStream>) -> TokenStream {
         }
         FormulaAst::And(xs) => {
             let xs = xs.iter().map(|x| formula(x, asserts));
-            quote!(Formula::And(::std::vec![#(#xs),*]))
+            quote!(Formula::And(::tbt::__private::std::vec![#(#xs),*]))
         }
         FormulaAst::Or(xs) => {
             let xs = xs.iter().map(|x| formula(x, asserts));
-            quote!(Formula::Or(::std::vec![#(#xs),*]))
+            quote!(Formula::Or(::tbt::__private::std::vec![#(#xs),*]))
         }
         FormulaAst::Implies(_, l, r) => {
             let (l, r) = (formula(l, asserts), formula(r, asserts));

@@ -36,8 +36,13 @@ pub(crate) fn stand_in(spec: &SpecAst) -> TokenStream {
         #[allow(dead_code, missing_docs)]
         impl #name {
             #(#props)*
+        }
+
+        ::tbt::__private::with_std! {
+        #[allow(dead_code, missing_docs)]
+        impl #name {
             pub fn monitor() -> ::tbt::Monitor<#state> { ::core::unreachable!() }
-            pub fn tree() -> ::std::sync::Arc<::tbt::Tree> { ::core::unreachable!() }
+            pub fn tree() -> ::tbt::__private::std::sync::Arc<::tbt::Tree> { ::core::unreachable!() }
             pub fn props() -> ::tbt::Props<#state> { ::core::unreachable!() }
             pub fn automaton() -> ::core::result::Result<::tbt::automata::Nta, ::tbt::automata::AutomataError> {
                 ::core::unreachable!()
@@ -48,8 +53,9 @@ pub(crate) fn stand_in(spec: &SpecAst) -> TokenStream {
             type State = #state;
             type Node = #enum_name;
             const NAME: &'static str = ::core::stringify!(#name);
-            fn tree() -> ::std::sync::Arc<::tbt::Tree> { ::core::unreachable!() }
+            fn tree() -> ::tbt::__private::std::sync::Arc<::tbt::Tree> { ::core::unreachable!() }
             fn props() -> ::tbt::Props<#state> { ::core::unreachable!() }
+        }
         }
     }
 }
