@@ -43,8 +43,17 @@
 //! `docs/grammar.md`. Everything of [`tbt_core`] is re-exported here: the
 //! builder API ([`Node`], [`Formula`], [`Tree`]), the monitors ([`Monitor`]),
 //! and the parser of the grammar ([`syntax`]).
+//!
+//! ## Features
+//!
+//! `std` (on by default) is everything. Without it (`tbt = {
+//! default-features = false }`) the crate is `#![no_std]`: `tbt!` then gives
+//! the typed automata of a spec (`Mission::automaton_monitor()`, see
+//! [`grammar`]) and the items they use, which need only `core` and no
+//! allocator; the tree, `Spec` and `Monitor` need `std`.
 
 #![warn(missing_docs)]
+#![cfg_attr(not(feature = "std"), no_std)]
 
 // The expansion of `tbt!` names `::tbt`, also inside this crate's own docs.
 extern crate self as tbt;
