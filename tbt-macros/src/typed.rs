@@ -10,8 +10,9 @@
 //!   automaton, every clock (the time stamp of its last reset), every
 //!   variable and every node's status are fields of one `Copy` struct;
 //! * one method per edge (`take_…`): its events, its updates, its target;
-//! * one method per automaton and channel (`receive_…`): the edge that
-//!   receives on the channel in the current location, if its guard holds;
+//! * one method per automaton and channel (`receive_…`): the number of the
+//!   edge that receives on the channel in the current location, if its guard
+//!   holds, and one per automaton (`take_AUTOMATON`) that takes it;
 //! * `observe` / `close`, the environment's broadcasts; `cascade`, one
 //!   transition while an automaton is in a committed location (internal
 //!   edges of committed locations, binary and broadcast synchronisations, in
@@ -42,7 +43,6 @@ struct Automaton {
 struct Printer<'a> {
     net: &'a TypedNetwork,
     automata: Vec<Automaton>,
-    ty: Ident,
 }
 
 fn ident(s: &str) -> Ident {
@@ -129,6 +129,33 @@ impl Printer<'_> {
 
     fn receive_name(&self, channel: usize, a: &Automaton) -> Ident {
         format_ident!("receive_{}_{}", self.nta().channels[channel].name, a.name)
+    }
+
+    fn dispatch_name(&self, a: &Automaton) -> Ident {
+        format_ident!("take_{}", a.name)
+    }
+
+    /// `take_AUTOMATON`: takes the receiving edge of `a` numbered `edge`.
+    fn dispatch(&self, a: &Automaton) -> TokenStream {
+        let template = &self.nta().templates[a.index];
+        let arms =
+            template.edges.iter().enumerate().filter(|(_, e)| e.sync.is_some_and(|s| s.dir == SyncDir::Receive)).map(
+                |(i, _)| {
+                    let take = self.take_name(a, i);
+                    quote!(#i => self.#take(now, k),)
+                },
+            );
+        let name = self.dispatch_name(a);
+        let doc = format!("Takes the receiving edge number `edge` of `{}`.", a.name);
+        quote! {
+            #[doc = #doc]
+            fn #name(&mut self, edge: usize, now: f64, k: usize) {
+                match edge {
+                    #(#arms)*
+                    _ => {}
+                }
+            }
+        }
     }
 
     fn committed_name(&self, a: &Automaton) -> Ident {
@@ -221,18 +248,19 @@ impl Printer<'_> {
             }
             let source = self.location(a, e.source.index());
             let guard = self.guard(&e.guard);
-            let take = self.take_name(a, i);
-            let ty = &self.ty;
-            Some(quote!(#source if #guard => ::core::option::Option::Some(#ty::#take),))
+            Some(quote!(#source if #guard => ::core::option::Option::Some(#i),))
         });
         let name = self.receive_name(channel, a);
         let field = &a.field;
-        let ty = &self.ty;
-        let doc =
-            format!("The edge of `{}` that receives on `{}` now, if any.", a.name, self.nta().channels[channel].name);
+        let doc = format!(
+            "The edge of `{}` that receives on `{}` now, if any (its number; [`Self::{}`] takes it).",
+            a.name,
+            self.nta().channels[channel].name,
+            self.dispatch_name(a)
+        );
         quote! {
             #[doc = #doc]
-            fn #name(&self, now: f64) -> ::core::option::Option<fn(&mut #ty, f64, usize)> {
+            fn #name(&self, now: f64) -> ::core::option::Option<usize> {
                 match self.#field {
                     #(#arms)*
                     _ => ::core::option::Option::None,
@@ -269,7 +297,8 @@ impl Printer<'_> {
         });
         let takes = receivers.iter().map(|a| {
             let v = format_ident!("edge_{}", a.name);
-            quote!(if let ::core::option::Option::Some(take) = #v { take(self, now, k); })
+            let d = self.dispatch_name(a);
+            quote!(if let ::core::option::Option::Some(edge) = #v { self.#d(edge, now, k); })
         });
         quote! {
             #[doc = #doc]
@@ -308,6 +337,7 @@ impl Printer<'_> {
                         ChannelKind::Binary => {
                             let pairs = others.iter().map(|b| {
                                 let receive = self.receive_name(channel, b);
+                                let d = self.dispatch_name(b);
                                 let condition = if committed {
                                     quote!(true)
                                 } else {
@@ -318,7 +348,7 @@ impl Printer<'_> {
                                     if let ::core::option::Option::Some(answer) = self.#receive(now) {
                                         if #condition {
                                             self.#take(now, k);
-                                            answer(self, now, k);
+                                            self.#d(answer, now, k);
                                             return true;
                                         }
                                     }
@@ -344,7 +374,8 @@ impl Printer<'_> {
                             }));
                             let takes = others.iter().map(|b| {
                                 let v = format_ident!("edge_{}", b.name);
-                                quote!(if let ::core::option::Option::Some(take) = #v { take(self, now, k); })
+                                let d = self.dispatch_name(b);
+                                quote!(if let ::core::option::Option::Some(edge) = #v { self.#d(edge, now, k); })
                             });
                             tries.push(quote! {
                                 if #guard {
@@ -409,7 +440,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             }
         })
         .collect();
-    let printer = Printer { net, automata, ty: ty.clone() };
+    let printer = Printer { net, automata };
     let p = &printer;
 
     let enums = p.automata.iter().map(|a| {
@@ -488,6 +519,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         .iter()
         .flat_map(|a| (0..nta.channels.len()).filter(move |&c| p.receives(a, c)).map(move |c| p.receive(c, a)));
     let committed_fns = p.automata.iter().map(|a| p.committed_fn(a));
+    let dispatches = p.automata.iter().map(|a| p.dispatch(a));
     let committed_calls = p.automata.iter().map(|a| {
         let c = p.committed_name(a);
         quote!(self.#c())
@@ -676,6 +708,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             #close
             #(#committed_fns)*
             #(#receives)*
+            #(#dispatches)*
             #(#takes)*
         }
 
