@@ -18,11 +18,13 @@ use std::path::{Path, PathBuf};
 const RANKS: &[(&str, u32)] = &[
     ("ternary", 0),
     ("time", 0),
+    ("node_id", 0),
     ("formula", 1),
     ("tree", 2),
     ("props", 3),
     ("trace", 3),
     ("status", 3),
+    ("typed", 4),
     ("engine", 4),
     ("execute", 5),
     ("monitor", 6),
