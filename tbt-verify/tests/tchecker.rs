@@ -217,7 +217,10 @@ fn synthesis_answers_equal_tck_reach_on_the_world_model() {
             let options = SynthOptions { goal, ..SynthOptions::default() };
             let ours = synthesize(&tree, &props, &world, &options).unwrap();
             let theirs = reach(&prog, &path, label);
-            eprintln!("{name} {goal}: synthesize {} ({} states); tck-reach {theirs}", ours.answer, ours.explored.states);
+            eprintln!(
+                "{name} {goal}: synthesize {} ({} states); tck-reach {theirs}",
+                ours.answer, ours.explored.states
+            );
             assert_eq!(ours.answer == SynthAnswer::Yes, theirs, "{name}: goal {goal} on {tree}");
         }
     }
