@@ -41,9 +41,11 @@ fn field<'a>(text: &'a str, key: &str) -> Option<&'a str> {
     text.lines().find_map(|l| l.strip_prefix(key).map(str::trim))
 }
 
-/// `tck-reach`'s verdict on `label` (breadth-first reachability).
+/// `tck-reach`'s verdict on `label` (breadth-first reachability with zone
+/// inclusion: `-a reach` keeps every zone and does not finish on the
+/// grid worlds).
 fn reach(prog: &Path, file: &Path, label: &str) -> bool {
-    let text = tck_reach(prog, file, &["-a", "reach", "-s", "bfs", "-l", label]);
+    let text = tck_reach(prog, file, &["-a", "covreach", "-s", "bfs", "-l", label]);
     match field(&text, "REACHABLE") {
         Some("true") => true,
         Some("false") => false,
