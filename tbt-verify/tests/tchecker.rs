@@ -12,8 +12,6 @@
 //! `TBT_REQUIRE_TOOLS=1`.
 
 mod common;
-#[path = "common/grid.rs"]
-mod grid;
 
 use std::path::Path;
 use std::process::Command;
@@ -125,28 +123,6 @@ impl tbt_verify::World for Listed {
     }
 }
 
-/// The reachable part of a world given in Rust, listed.
-fn listed<W: tbt_verify::World>(world: &W, props: &tbt_core::Props<W::State>, names: &[String]) -> Listed {
-    let mut index = std::collections::HashMap::new();
-    let mut states = vec![world.initial()];
-    index.insert(world.initial(), 0usize);
-    let (mut transitions, mut out, mut k) = (vec![], vec![], 0);
-    while k < states.len() {
-        out.clear();
-        world.successors(&states[k], &mut out);
-        for (next, d) in out.drain(..) {
-            let j = *index.entry(next.clone()).or_insert_with(|| {
-                states.push(next);
-                states.len() - 1
-            });
-            transitions.push((k, j, d));
-        }
-        k += 1;
-    }
-    let valuations = states.iter().map(|s| names.iter().map(|n| props.holds(n, s).unwrap()).collect()).collect();
-    Listed { valuations, transitions }
-}
-
 /// Random small worlds over `p`, `q` (a deterministic stream).
 fn small_worlds(count: usize) -> Vec<Listed> {
     let mut x = 11u64;
@@ -171,8 +147,7 @@ fn small_worlds(count: usize) -> Vec<Listed> {
 
 /// `tck-reach` on the tree's network with a world as its environment (the
 /// model of `tbt export --world`) against `synthesize`, for success and
-/// failure: the mobile robot's grid from 100 % and 75 %, a deadline too short,
-/// and random trees on random small worlds.
+/// failure: random trees on random small worlds.
 #[test]
 fn synthesis_answers_equal_tck_reach_on_the_world_model() {
     use tbt_verify::{Goal, SynthAnswer, SynthOptions, synthesize};
@@ -186,16 +161,11 @@ fn synthesis_answers_equal_tck_reach_on_the_world_model() {
     let dir = std::env::temp_dir().join(format!("tbt-verify-tck-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut cases: Vec<(String, Tree, Listed)> = vec![];
-    let spec =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/specs/mobile_robot.tbt")).unwrap();
-    let mission = tbt_core::syntax::parse_text(&spec).unwrap().tree().clone();
-    for battery in [100, 75] {
-        let grid = grid::Grid::case_study(battery);
-        cases.push((format!("grid{battery}"), mission.clone(), listed(&grid, &grid.props(), mission.props())));
-    }
-    let short = tbt_core::syntax::parse_text(&spec.replace("const T = 30;", "const T = 6;")).unwrap().tree().clone();
-    let grid = grid::Grid::case_study(100);
-    cases.push(("grid_short".into(), short.clone(), listed(&grid, &grid.props(), short.props())));
+    // The random small worlds only: on the case-study grid, tck-reach (which
+    // keeps every clock in every zone, as the side-by-side in the README
+    // shows for long sequences) finds the failure at once but had not found
+    // the success after ten minutes; tests/synth.rs checks the grid against
+    // an exhaustive search instead.
     for ((name, tree), world) in trees().into_iter().zip(small_worlds(24)) {
         // The valuations are of `p`, `q`; the tree's props are some of them.
         let valuations = world
