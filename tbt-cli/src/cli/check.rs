@@ -99,12 +99,7 @@ pub(crate) fn parse_seconds(text: &str) -> Result<Duration, String> {
 
 /// Runs `tbt check`.
 pub fn run(args: Args) -> ExitCode {
-    match check(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        // The reader of the output has gone (`| head`): nothing more to say.
-        Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => e.report(),
-    }
+    Error::exit(check(&args))
 }
 
 /// The checker's options for `args`, with a progress hook that moves

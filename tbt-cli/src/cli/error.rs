@@ -193,6 +193,19 @@ pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) ->
     out
 }
 
+impl Error {
+    /// The exit status of a command that ended with `result`: success, also
+    /// when the reader of the output has gone (`| head`: nothing more to
+    /// say); otherwise the error, reported.
+    pub fn exit(result: Result<(), Error>) -> ExitCode {
+        match result {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+            Err(e) => e.report(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,3 +9,7 @@ pub mod progress;
 pub mod replay;
 pub mod robustness;
 pub mod synth;
+
+/// The input buffer of the commands that read a file: large enough that a
+/// file is read in few system calls.
+pub const INPUT_BUFFER: usize = 64 << 10;

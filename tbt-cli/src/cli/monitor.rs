@@ -46,16 +46,8 @@ pub struct Args {
 
 /// Runs `tbt monitor`.
 pub fn run(args: Args) -> ExitCode {
-    match monitor(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        // The reader of the output has gone (`| head`): nothing more to say.
-        Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => e.report(),
-    }
+    Error::exit(monitor(&args))
 }
-
-/// The input buffer: large enough that a file is read in few system calls.
-const INPUT_BUFFER: usize = 64 << 10;
 
 fn monitor(args: &Args) -> Result<(), Error> {
     let spec_text = Error::read(&args.spec)?;
@@ -68,7 +60,7 @@ fn monitor(args: &Args) -> Result<(), Error> {
         Box::new(File::open(&args.trace).map_err(|source| Error::Read { path: args.trace.clone(), source })?)
     };
     let trace_error = |source| Error::Trace { name: name.clone(), source };
-    let mut reader = Reader::new(BufReader::with_capacity(INPUT_BUFFER, source)).map_err(trace_error)?;
+    let mut reader = Reader::new(BufReader::with_capacity(super::INPUT_BUFFER, source)).map_err(trace_error)?;
     let props = spec.bind(reader.signals()).map_err(|d| Error::spec(&args.spec, &spec_text, d))?;
     let mut m =
         Monitor::new(spec.tree().clone(), props).map_err(|source| Error::Build { path: args.spec.clone(), source })?;

@@ -88,16 +88,8 @@ pub struct Args {
 
 /// Runs `tbt robustness`.
 pub fn run(args: Args) -> ExitCode {
-    match robustness(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        // The reader of the output has gone (`| head`): nothing more to say.
-        Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => e.report(),
-    }
+    Error::exit(robustness(&args))
 }
-
-/// The input buffer: large enough that a file is read in few system calls.
-const INPUT_BUFFER: usize = 64 << 10;
 
 /// The log being read, and how its errors are named.
 struct Log {
@@ -114,7 +106,7 @@ impl Log {
         } else {
             Box::new(File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?)
         };
-        let reader = Reader::new(BufReader::with_capacity(INPUT_BUFFER, source))
+        let reader = Reader::new(BufReader::with_capacity(super::INPUT_BUFFER, source))
             .map_err(|source| Error::Trace { name: name.clone(), source })?;
         Ok(Log { name, reader })
     }

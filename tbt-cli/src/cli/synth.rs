@@ -87,11 +87,7 @@ pub enum GoalArg {
 
 /// Runs `tbt synth`.
 pub fn run(args: Args) -> ExitCode {
-    match synth(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Error::Write { source, .. }) if source.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => e.report(),
-    }
+    Error::exit(synth(&args))
 }
 
 fn options(args: &Args, progress: &Arc<Mutex<Option<Progress>>>) -> SynthOptions {
