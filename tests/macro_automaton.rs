@@ -3,29 +3,9 @@
 use tbt::automata::{self, AutomataError};
 use tbt::tbt;
 
-/// The robot's state.
-pub struct Robot {
-    cell: (i32, i32),
-    battery: f64,
-}
-
-tbt! {
-    spec Mission for Robot {
-        prop at_a = |r| r.cell == (1, 8);
-        prop at_b = |r| r.cell == (8, 8);
-        prop at_charger = |r| r.cell == (5, 1);
-        prop charged = |r| r.battery > 80.0;
-
-        mission: sequence {
-            reach_a: eventually[0, 30] at_a;
-            recharge_if_low: selector {
-                enough: condition charged;
-                go_charge: eventually[0, 30] at_charger;
-            }
-            reach_b: eventually[0, 30] at_b;
-        }
-    }
-}
+#[path = "common/mission.rs"]
+mod mission;
+use mission::{Mission, Robot};
 
 tbt! {
     spec Nested for Robot {
