@@ -473,17 +473,18 @@ pub(crate) struct Shapes {
 }
 
 impl Shapes {
-    /// The automaton of `f`: built, or found among the shapes seen before.
-    pub(crate) fn machine(&mut self, f: &Formula) -> Result<Rc<LeafMachine>, LeafError> {
+    /// The automaton of `f`, built or found among the shapes seen before,
+    /// and the propositions of `f` in the order its edges index them.
+    pub(crate) fn machine<'f>(&mut self, f: &'f Formula) -> Result<(Rc<LeafMachine>, Vec<&'f str>), LeafError> {
         let props = f.props();
         let key = format!("{:?}", renamed(f, &props));
         if let Some(machine) = self.machines.get(&key) {
-            return Ok(Rc::clone(machine));
+            return Ok((Rc::clone(machine), props));
         }
         // Built from `f` itself, so that an error names its own subformula.
         let machine = Rc::new(LeafMachine::new(f)?);
         self.machines.insert(key, Rc::clone(&machine));
-        Ok(machine)
+        Ok((machine, props))
     }
 }
 
@@ -737,14 +738,16 @@ mod tests {
     fn leaves_of_one_shape_share_their_automaton() {
         let mut shapes = Shapes::default();
         let reach = |x: &str| Formula::eventually(0.0, 5.0, p(x)).unwrap();
-        let a = shapes.machine(&reach("p")).unwrap();
-        let b = shapes.machine(&reach("q")).unwrap();
+        let (reach_q, reach_p) = (reach("q"), reach("p"));
+        let a = shapes.machine(&reach_p).unwrap().0;
+        let (b, b_props) = shapes.machine(&reach_q).unwrap();
         assert!(Rc::ptr_eq(&a, &b), "only the proposition differs");
-        let later = shapes.machine(&Formula::eventually(0.0, 6.0, p("p")).unwrap()).unwrap();
+        assert_eq!(b_props, ["q"], "each leaf keeps its own propositions");
+        let later = shapes.machine(&Formula::eventually(0.0, 6.0, p("p")).unwrap()).unwrap().0;
         assert!(!Rc::ptr_eq(&a, &later), "another interval is another shape");
         // `p && p` reads one proposition, `p && q` two: different shapes.
-        let same = shapes.machine(&p("p").and(p("p"))).unwrap();
-        let two = shapes.machine(&p("p").and(p("q"))).unwrap();
+        let same = shapes.machine(&p("p").and(p("p"))).unwrap().0;
+        let two = shapes.machine(&p("p").and(p("q"))).unwrap().0;
         assert!(!Rc::ptr_eq(&same, &two));
         assert_eq!(two.entry.len(), LeafMachine::new(&p("x").and(p("y"))).unwrap().entry.len());
         // An error names the leaf's own subformula, never a renamed one.

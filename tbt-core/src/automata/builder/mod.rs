@@ -376,11 +376,11 @@ impl<'a> Builder<'a> {
         for (id, n) in tree.iter() {
             leaves.push(match n.kind() {
                 NodeKind::Action(f) | NodeKind::Condition(f) => {
-                    let machine = shapes.machine(f).map_err(|e| match e {
+                    let leaf = shapes.machine(f).map_err(|e| match e {
                         LeafError::Unsupported(subformula) => AutomataError::Unsupported { node: id, subformula },
                         LeafError::TooLarge(limit) => AutomataError::TooLarge(leaf_limit(id, f.to_string(), limit)),
                     })?;
-                    Some((machine, f.props()))
+                    Some(leaf)
                 }
                 _ => None,
             });
