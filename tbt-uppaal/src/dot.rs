@@ -169,13 +169,13 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
     let t = nta.template(template_id);
     let title = match crate::process_index(nta, template_id) {
         Some(p) => format!("{} (process {})", names.templates[template_index], names.processes[p]),
-        None => names.templates[template_index].clone(),
+        None => names.templates[template_index].to_string(),
     };
     let _ = writeln!(out, "{pad}label={};", quote(&title));
     let node = |l: usize| quote(&format!("t{template_index}_l{l}"));
     let i = &nta.interface;
     for (location_index, loc) in t.locations.iter().enumerate() {
-        let mut lines = vec![names.locations[template_index][location_index].clone()];
+        let mut lines = vec![names.locations[template_index][location_index].to_string()];
         let mut attrs: Vec<String> = Vec::new();
         match loc.kind {
             LocationKind::Normal => {}
@@ -206,7 +206,7 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
         let text: Vec<String> = Label::of(e)
             .map(|label| {
                 let mut text = String::new();
-                label.write(&mut text, e, names);
+                label.write(&mut text, e, names, Syntax::Uppaal);
                 text
             })
             .collect();

@@ -9,7 +9,9 @@
 //! the straight line, alternately left and right, so that no two edges are
 //! drawn on top of each other. Each edge has a point where its labels start.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use rustc_hash::FxHashMap;
 
 use tbt_core::automata::Template;
 
@@ -130,7 +132,7 @@ pub(crate) fn layout(t: &Template) -> Layout {
             first_seen[m] = i + 1;
         }
     }
-    order.sort_by_key(|&l| (depth[l], first_seen[l], l));
+    order.sort_unstable_by_key(|&l| (depth[l], first_seen[l], l));
     // Layers are numbered `0..=n`.
     let mut width = vec![0i64; n + 1];
     for &l in &order {
@@ -144,7 +146,8 @@ pub(crate) fn layout(t: &Template) -> Layout {
         locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
     }
-    let mut seen: HashMap<(usize, usize), usize> = HashMap::with_capacity(t.edges.len());
+    let mut seen: FxHashMap<(usize, usize), usize> =
+        FxHashMap::with_capacity_and_hasher(t.edges.len(), Default::default());
     let edges = t
         .edges
         .iter()

@@ -14,42 +14,50 @@
 //! every usual case. Resolving takes time linear in the number of names.
 
 use std::borrow::Cow;
-use std::collections::{HashMap, HashSet};
 
+use rustc_hash::{FxHashMap, FxHashSet};
 use tbt_core::automata::Nta;
 
-/// The resolved names of one network for one target language.
+/// The resolved names of one network for one target language: borrowed from
+/// the network where they need no change (the usual case), so resolving
+/// allocates only for the names it changes.
 #[derive(Clone, Debug)]
-pub(crate) struct Names {
+pub(crate) struct Names<'a> {
     /// Per clock.
-    pub clocks: Vec<String>,
+    pub clocks: Vec<Cow<'a, str>>,
     /// Per variable.
-    pub vars: Vec<String>,
+    pub vars: Vec<Cow<'a, str>>,
     /// Per channel.
-    pub channels: Vec<String>,
+    pub channels: Vec<Cow<'a, str>>,
     /// Per template.
-    pub templates: Vec<String>,
+    pub templates: Vec<Cow<'a, str>>,
     /// Per process of the system line.
-    pub processes: Vec<String>,
+    pub processes: Vec<Cow<'a, str>>,
     /// Per template, per location.
-    pub locations: Vec<Vec<String>>,
+    pub locations: Vec<Vec<Cow<'a, str>>>,
     /// Every global name, for names a printer adds.
-    taken: Scope,
+    taken: Scope<'a>,
     reserved: fn(&str) -> bool,
     continues: fn(char) -> bool,
 }
 
 /// Names in use, and the next suffix to try per base name (so that finding
-/// the first free suffix takes constant time on average).
+/// the first free suffix takes constant time on average). Hashed with
+/// `rustc-hash`'s Fx hash: the names are the program's own, not an
+/// adversary's, and hashing them is most of the work of resolving.
 #[derive(Clone, Debug, Default)]
-struct Scope {
-    used: HashSet<String>,
-    next_suffix: HashMap<String, u64>,
+struct Scope<'a> {
+    used: FxHashSet<Cow<'a, str>>,
+    next_suffix: FxHashMap<String, u64>,
 }
 
-impl Scope {
-    fn with_capacity(n: usize) -> Scope {
-        Scope { used: HashSet::with_capacity(n), next_suffix: HashMap::new() }
+impl Scope<'_> {
+    fn with_capacity(n: usize) -> Self {
+        Scope { used: FxHashSet::with_capacity_and_hasher(n, Default::default()), next_suffix: FxHashMap::default() }
+    }
+
+    fn contains(&self, name: &str) -> bool {
+        self.used.contains(name)
     }
 }
 
@@ -64,12 +72,12 @@ pub(crate) struct Rules {
     pub locations_see_globals: bool,
 }
 
-impl Names {
+impl<'a> Names<'a> {
     /// Resolves the names of `nta` under `rules`.
-    pub fn new(nta: &Nta, rules: &Rules) -> Names {
+    pub fn new(nta: &'a Nta, rules: &Rules) -> Names<'a> {
         let globals = nta.clocks.len() + nta.vars.len() + nta.channels.len() + 2 * nta.templates.len();
         let mut taken = Scope::with_capacity(globals + 16);
-        let mut global = |name: &str| fresh(name, rules, &mut taken, None);
+        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), rules, &mut taken, None);
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
         let channels = nta.channels.iter().map(|c| global(&c.name)).collect();
@@ -81,7 +89,7 @@ impl Names {
             .map(|t| {
                 let mut local = Scope::with_capacity(t.locations.len());
                 let globals = rules.locations_see_globals.then_some(&taken);
-                t.locations.iter().map(|l| fresh(&l.name, rules, &mut local, globals)).collect()
+                t.locations.iter().map(|l| fresh(Cow::Borrowed(&l.name), rules, &mut local, globals)).collect()
             })
             .collect();
         Names {
@@ -101,7 +109,7 @@ impl Names {
     /// TChecker's events), distinct from every global name so far.
     pub fn add_global(&mut self, base: &str) -> String {
         let rules = Rules { reserved: self.reserved, continues: self.continues, locations_see_globals: false };
-        fresh(base, &rules, &mut self.taken, None)
+        fresh(Cow::Owned(base.to_owned()), &rules, &mut self.taken, None).into_owned()
     }
 }
 
@@ -137,26 +145,30 @@ fn sanitize(text: &str, continues: fn(char) -> bool) -> Cow<'_, str> {
 /// with the suffix `_2`, `_3`, … while `reserved` says it is taken.
 pub(crate) fn unreserved(name: &str, reserved: fn(&str) -> bool) -> String {
     fresh(
-        name,
+        Cow::Borrowed(name),
         &Rules { reserved, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false },
         &mut Scope::default(),
         None,
     )
+    .into_owned()
 }
 
 /// `base` made an identifier, then made distinct from `taken`, from `also`
-/// (if given) and from the reserved words; recorded in `taken`.
-fn fresh(base: &str, rules: &Rules, taken: &mut Scope, also: Option<&Scope>) -> String {
-    let ident = sanitize(base, rules.continues);
-    let free = |name: &str, taken: &Scope| {
-        !(rules.reserved)(name) && !taken.used.contains(name) && also.is_none_or(|a| !a.used.contains(name))
+/// (if given) and from the reserved words; recorded in `taken`. `base`
+/// itself when it needs no change.
+fn fresh<'a>(base: Cow<'a, str>, rules: &Rules, taken: &mut Scope<'a>, also: Option<&Scope<'_>>) -> Cow<'a, str> {
+    let sanitized = match sanitize(&base, rules.continues) {
+        Cow::Borrowed(_) => None,
+        Cow::Owned(changed) => Some(changed),
     };
-    // The usual case, a name that is free as it is, hashes it once.
-    if !(rules.reserved)(&ident) && also.is_none_or(|a| !a.used.contains(ident.as_ref())) {
-        let name = ident.as_ref().to_owned();
-        if taken.used.insert(name.clone()) {
-            return name;
-        }
+    let ident = sanitized.map_or(base, Cow::Owned);
+    let free = |name: &str, taken: &Scope<'_>| {
+        !(rules.reserved)(name) && !taken.contains(name) && also.is_none_or(|a| !a.contains(name))
+    };
+    // The usual case, a name that is free as it is, is hashed once and not
+    // copied.
+    if !(rules.reserved)(&ident) && also.is_none_or(|a| !a.contains(&ident)) && taken.used.insert(ident.clone()) {
+        return ident;
     }
     let ident = ident.into_owned();
     let mut suffix = taken.next_suffix.get(&ident).copied().unwrap_or(2);
@@ -164,9 +176,9 @@ fn fresh(base: &str, rules: &Rules, taken: &mut Scope, also: Option<&Scope>) -> 
         let name = format!("{ident}_{suffix}");
         suffix += 1;
         if free(&name, taken) {
-            taken.used.insert(name.clone());
+            taken.used.insert(Cow::Owned(name.clone()));
             taken.next_suffix.insert(ident, suffix);
-            return name;
+            return Cow::Owned(name);
         }
     }
 }
@@ -186,16 +198,16 @@ mod tests {
     #[test]
     fn fresh_names() {
         let mut taken = Scope::default();
-        assert_eq!(fresh("a", &rules(), &mut taken, None), "a");
-        assert_eq!(fresh("a", &rules(), &mut taken, None), "a_2");
-        assert_eq!(fresh("a_3", &rules(), &mut taken, None), "a_3");
-        assert_eq!(fresh("a", &rules(), &mut taken, None), "a_4");
-        assert_eq!(fresh("int", &rules(), &mut taken, None), "int_2");
-        assert_eq!(fresh("9 lives", &rules(), &mut taken, None), "_9_lives");
-        assert_eq!(fresh("", &rules(), &mut taken, None), "_");
+        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a");
+        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a_2");
+        assert_eq!(fresh(Cow::Borrowed("a_3"), &rules(), &mut taken, None), "a_3");
+        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a_4");
+        assert_eq!(fresh(Cow::Borrowed("int"), &rules(), &mut taken, None), "int_2");
+        assert_eq!(fresh(Cow::Borrowed("9 lives"), &rules(), &mut taken, None), "_9_lives");
+        assert_eq!(fresh(Cow::Borrowed(""), &rules(), &mut taken, None), "_");
         // A local scope that sees the globals.
         let mut local = Scope::default();
-        assert_eq!(fresh("a", &rules(), &mut local, Some(&taken)), "a_5");
-        assert_eq!(fresh("b", &rules(), &mut local, Some(&taken)), "b");
+        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut local, Some(&taken)), "a_5");
+        assert_eq!(fresh(Cow::Borrowed("b"), &rules(), &mut local, Some(&taken)), "b");
     }
 }

@@ -11,33 +11,44 @@
 //!
 //! XML text is escaped by [`escaped`] while it is appended (the five
 //! characters `<`, `>`, `&`, `'` and `"` as their predefined entities, as
-//! XML writers do); the UPPAAL printer writes an expression into a scratch
-//! buffer that it reuses, then appends it escaped.
+//! XML writers do). Expressions need no second pass: their names are
+//! identifiers and their numbers digits, so only the operators can hold
+//! those characters, and [`Syntax::UppaalXml`] writes the operators already
+//! escaped, straight into the document.
 
 use tbt_core::automata::{AssignOp, ClockConstraint, Constraint, IntTerm, Update};
 
 use crate::names::Names;
 
-/// The two expression syntaxes.
+/// The expression syntaxes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Syntax {
     /// UPPAAL: `x <= 30 && m == 1 && p && !q`, updates `x = 0, m += 1, p = true`.
     Uppaal,
+    /// UPPAAL inside XML text: as [`Syntax::Uppaal`], with the operators'
+    /// `<`, `>` and `&` written as entities (`x &lt;= 30 &amp;&amp; p`).
+    UppaalXml,
     /// TChecker: `x<=30&&m==1&&p==1&&q==0`, updates `x=0;m=m+1;p=1`.
     Tchecker,
 }
 
 impl Syntax {
+    /// `true` for UPPAAL's syntax, plain or in XML.
+    fn uppaal(self) -> bool {
+        self != Syntax::Tchecker
+    }
+
     fn and(self) -> &'static str {
         match self {
             Syntax::Uppaal => " && ",
+            Syntax::UppaalXml => " &amp;&amp; ",
             Syntax::Tchecker => "&&",
         }
     }
 
     fn then(self) -> &'static str {
         match self {
-            Syntax::Uppaal => ", ",
+            Syntax::Uppaal | Syntax::UppaalXml => ", ",
             Syntax::Tchecker => ";",
         }
     }
@@ -48,6 +59,17 @@ impl Syntax {
             Syntax::Uppaal => {
                 out.push(' ');
                 out.push_str(symbol);
+                out.push(' ');
+            }
+            Syntax::UppaalXml => {
+                out.push(' ');
+                out.push_str(match symbol {
+                    "<" => "&lt;",
+                    "<=" => "&lt;=",
+                    ">" => "&gt;",
+                    ">=" => "&gt;=",
+                    _ => symbol,
+                });
                 out.push(' ');
             }
             Syntax::Tchecker => out.push_str(symbol),
@@ -114,7 +136,7 @@ pub(crate) fn constraint(out: &mut String, c: &Constraint, names: &Names, syntax
             }
         }
         Constraint::Bool { var, value } => match syntax {
-            Syntax::Uppaal => {
+            Syntax::Uppaal | Syntax::UppaalXml => {
                 if !value {
                     out.push('!');
                 }
@@ -135,12 +157,12 @@ pub(crate) fn guard(out: &mut String, cs: &[Constraint], names: &Names, syntax: 
 
 /// Appends one update.
 pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax) {
-    match (*u, syntax) {
+    match (*u, syntax.uppaal()) {
         (Update::ResetClock(c), _) => {
             out.push_str(&names.clocks[c.index()]);
-            out.push_str(if syntax == Syntax::Uppaal { " = 0" } else { "=0" });
+            out.push_str(if syntax.uppaal() { " = 0" } else { "=0" });
         }
-        (Update::Int { var, op, value }, Syntax::Uppaal) => {
+        (Update::Int { var, op, value }, true) => {
             out.push_str(&names.vars[var.index()]);
             out.push_str(match op {
                 AssignOp::Set => " = ",
@@ -149,7 +171,7 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
             });
             int(out, value);
         }
-        (Update::Int { var, op, value }, Syntax::Tchecker) => {
+        (Update::Int { var, op, value }, false) => {
             let v = &names.vars[var.index()];
             out.push_str(v);
             out.push('=');
@@ -166,11 +188,11 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
             out.push(if adds { '+' } else { '-' });
             int(out, value.unsigned_abs());
         }
-        (Update::Bool { var, value }, Syntax::Uppaal) => {
+        (Update::Bool { var, value }, true) => {
             out.push_str(&names.vars[var.index()]);
             out.push_str(if value { " = true" } else { " = false" });
         }
-        (Update::Bool { var, value }, Syntax::Tchecker) => {
+        (Update::Bool { var, value }, false) => {
             out.push_str(&names.vars[var.index()]);
             out.push_str(if value { "=1" } else { "=0" });
         }

@@ -39,6 +39,9 @@
 //! All text is escaped as it is written; the output depends only on the
 //! network, byte for byte.
 
+use std::sync::LazyLock;
+
+use rustc_hash::FxHashSet;
 use tbt_core::automata::{ChannelKind, Edge, LocationKind, Nta, SyncDir, TemplateId, VarKind};
 
 use crate::ExportError;
@@ -222,7 +225,9 @@ const KEYWORDS: &[&str] = &[
 /// `true` for a word UPPAAL reserves (a keyword of its parser, UTAP): a name of the network
 /// that is one gets a suffix in the document.
 pub fn is_reserved(word: &str) -> bool {
-    KEYWORDS.binary_search(&word).is_ok()
+    // Asked once per name of a network: a hash set, not a search of the list.
+    static RESERVED: LazyLock<FxHashSet<&'static str>> = LazyLock::new(|| KEYWORDS.iter().copied().collect());
+    RESERVED.contains(word)
 }
 
 pub(crate) fn rules() -> Rules {
@@ -251,7 +256,7 @@ pub fn queries(nta: &Nta) -> Result<Vec<Query>, ExportError> {
 fn queries_with(nta: &Nta, names: &Names) -> Vec<Query> {
     let i = &nta.interface;
     let root = i.root.index();
-    let process = crate::process_index(nta, i.root).map_or("", |p| names.processes[p].as_str());
+    let process = crate::process_index(nta, i.root).map_or("", |p| &*names.processes[p]);
     let success = format!("{process}.{}", names.locations[root][i.success.index()]);
     let failure = format!("{process}.{}", names.locations[root][i.failure.index()]);
     vec![
@@ -311,21 +316,25 @@ struct Xml {
     depth: usize,
     /// The tag of the last start tag.
     tag: &'static str,
-    /// An expression, before it is escaped into `out`.
-    scratch: String,
 }
 
 impl Xml {
     fn new(nta: &Nta) -> Xml {
         let (locations, edges) = nta.size();
         let size = 2048 + 160 * locations + 240 * edges + 32 * (nta.clocks.len() + nta.vars.len());
-        Xml { out: String::with_capacity(size), depth: 0, tag: "", scratch: String::new() }
+        Xml { out: String::with_capacity(size), depth: 0, tag: "" }
     }
 
     fn line(&mut self) {
-        self.out.push('\n');
-        for _ in 0..self.depth {
-            self.out.push_str("  ");
+        // A newline and two spaces per level, from one constant (documents
+        // nest four levels deep; deeper lines repeat it).
+        const INDENT: &str = "\n                ";
+        let mut width = 1 + 2 * self.depth;
+        self.out.push_str(&INDENT[..width.min(INDENT.len())]);
+        while width > INDENT.len() {
+            let more = (width - INDENT.len()).min(INDENT.len() - 1);
+            self.out.push_str(&INDENT[1..=more]);
+            width -= more;
         }
     }
 
@@ -344,11 +353,13 @@ impl Xml {
         self.inner();
     }
 
+    /// ` name="value"` for a value that is an identifier (the printer's
+    /// attributes are kinds, coordinates and ids), which needs no escaping.
     fn attribute(&mut self, name: &str, value: &str) {
         self.out.push(' ');
         self.out.push_str(name);
         self.out.push_str("=\"");
-        text::escaped(&mut self.out, value);
+        self.out.push_str(value);
         self.out.push('"');
     }
 
@@ -402,11 +413,12 @@ impl Xml {
         self.end_text();
     }
 
-    /// Ends the start tag with `>`, the text left in the scratch buffer
-    /// (escaped) and the end tag.
-    fn scratch_text(&mut self) {
+    /// As [`Xml::text`] for an identifier, which needs no escaping (the
+    /// names of [`Names`] are letters, digits and `_`).
+    fn identifier(&mut self, name: &str) {
+        debug_assert!(name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_'));
         self.out.push('>');
-        text::escaped(&mut self.out, &self.scratch);
+        self.out.push_str(name);
         self.end_text();
     }
 
@@ -479,7 +491,7 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
     let layout = layout::layout(t);
     w.open("template");
     w.start("name");
-    w.text(&names.templates[template_index]);
+    w.identifier(&names.templates[template_index]);
     for (location_index, loc) in t.locations.iter().enumerate() {
         let p = layout.locations[location_index];
         w.start("location");
@@ -488,14 +500,14 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
         w.inner();
         w.start("name");
         w.at(Point { x: p.x - 20, y: p.y - 34 });
-        w.text(&names.locations[template_index][location_index]);
+        w.identifier(&names.locations[template_index][location_index]);
         if !loc.invariant.is_empty() {
-            w.scratch.clear();
-            text::clock_constraints(&mut w.scratch, &loc.invariant, names, Syntax::Uppaal);
             w.start("label");
             w.attribute("kind", "invariant");
             w.at(Point { x: p.x - 20, y: p.y + 17 });
-            w.scratch_text();
+            w.out.push('>');
+            text::clock_constraints(&mut w.out, &loc.invariant, names, Syntax::UppaalXml);
+            w.end_text();
         }
         match loc.kind {
             LocationKind::Normal => {}
@@ -524,12 +536,12 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
         w.empty();
         let mut at = edge_layout.label;
         for kind in Label::of(e) {
-            w.scratch.clear();
-            kind.write(&mut w.scratch, e, names);
             w.start("label");
             w.attribute("kind", kind.name());
             w.at(at);
-            w.scratch_text();
+            w.out.push('>');
+            kind.write(&mut w.out, e, names, Syntax::UppaalXml);
+            w.end_text();
             at.y += LINE;
         }
         for n in edge_layout.nails.iter() {
@@ -573,9 +585,9 @@ impl Label {
     }
 
     /// Appends the label's text for `e`, in UPPAAL's syntax.
-    pub(crate) fn write(self, out: &mut String, e: &Edge, names: &Names) {
+    pub(crate) fn write(self, out: &mut String, e: &Edge, names: &Names, syntax: Syntax) {
         match self {
-            Label::Guard => text::guard(out, &e.guard.0, names, Syntax::Uppaal),
+            Label::Guard => text::guard(out, &e.guard.0, names, syntax),
             Label::Synchronisation => {
                 if let Some(s) = e.sync {
                     out.push_str(&names.channels[s.channel.index()]);
@@ -585,7 +597,7 @@ impl Label {
                     });
                 }
             }
-            Label::Assignment => text::updates(out, &e.updates, names, Syntax::Uppaal),
+            Label::Assignment => text::updates(out, &e.updates, names, syntax),
         }
     }
 }
