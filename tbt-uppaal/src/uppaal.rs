@@ -326,20 +326,14 @@ impl Xml {
     }
 
     fn line(&mut self) {
-        // A newline and two spaces per level, from one constant (documents
-        // nest four levels deep; deeper lines repeat it).
-        const INDENT: &str = "\n                ";
-        let mut width = 1 + 2 * self.depth;
-        self.out.push_str(&INDENT[..width.min(INDENT.len())]);
-        while width > INDENT.len() {
-            let more = (width - INDENT.len()).min(INDENT.len() - 1);
-            self.out.push_str(&INDENT[1..=more]);
-            width -= more;
+        self.out.push('\n');
+        for _ in 0..self.depth {
+            self.out.push_str("  ");
         }
     }
 
-    /// `<tag` on a new line: attributes follow, then [`Xml::text`],
-    /// [`Xml::inner`] or [`Xml::empty`].
+    /// `<tag` on a new line, then [`Xml::text`], [`Xml::identifier`] or
+    /// [`Xml::inner`].
     fn start(&mut self, tag: &'static str) {
         self.tag = tag;
         self.line();
@@ -351,41 +345,6 @@ impl Xml {
     fn open(&mut self, tag: &'static str) {
         self.start(tag);
         self.inner();
-    }
-
-    /// ` name="value"` for a value that is an identifier (the printer's
-    /// attributes are kinds, coordinates and ids), which needs no escaping.
-    fn attribute(&mut self, name: &str, value: &str) {
-        self.out.push(' ');
-        self.out.push_str(name);
-        self.out.push_str("=\"");
-        self.out.push_str(value);
-        self.out.push('"');
-    }
-
-    fn int_attribute(&mut self, name: &str, value: i64) {
-        self.out.push(' ');
-        self.out.push_str(name);
-        self.out.push_str("=\"");
-        text::int(&mut self.out, value);
-        self.out.push('"');
-    }
-
-    /// ` x="…" y="…"`.
-    fn at(&mut self, p: Point) {
-        self.int_attribute("x", p.x);
-        self.int_attribute("y", p.y);
-    }
-
-    /// ` ref="id<t>_<l>"` (ids need no escaping).
-    fn id(&mut self, name: &str, template: usize, location: usize) {
-        self.out.push(' ');
-        self.out.push_str(name);
-        self.out.push_str("=\"id");
-        text::int(&mut self.out, template);
-        self.out.push('_');
-        text::int(&mut self.out, location);
-        self.out.push('"');
     }
 
     /// Ends the start tag of an element with children.
@@ -400,10 +359,6 @@ impl Xml {
         self.out.push_str("</");
         self.out.push_str(tag);
         self.out.push('>');
-    }
-
-    fn empty(&mut self) {
-        self.out.push_str("/>");
     }
 
     /// Ends the start tag with `>`, the escaped text and the end tag.
@@ -492,66 +447,81 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
     w.open("template");
     w.start("name");
     w.identifier(&names.templates[template_index]);
+    // The template's elements are most of the document (a network of n
+    // leaves has some 4n locations and 13n transitions) and sit at a fixed
+    // depth: `<nta>`, `<template>`, the element, its children. So each is
+    // written as a few literal pieces that carry their indentation, rather
+    // than tag by tag through `Xml`.
+    let out = &mut w.out;
+    let id = |out: &mut String, location: usize| {
+        out.push_str("id");
+        text::int(out, template_index);
+        out.push('_');
+        text::int(out, location);
+    };
     for (location_index, loc) in t.locations.iter().enumerate() {
         let p = layout.locations[location_index];
-        w.start("location");
-        w.id("id", template_index, location_index);
-        w.at(p);
-        w.inner();
-        w.start("name");
-        w.at(Point { x: p.x - 20, y: p.y - 34 });
-        w.identifier(&names.locations[template_index][location_index]);
+        out.push_str("\n    <location id=\"");
+        id(out, location_index);
+        out.push('"');
+        xy(out, p);
+        out.push_str(">\n      <name");
+        xy(out, Point { x: p.x - 20, y: p.y - 34 });
+        out.push('>');
+        out.push_str(&names.locations[template_index][location_index]);
+        out.push_str("</name>");
         if !loc.invariant.is_empty() {
-            w.start("label");
-            w.attribute("kind", "invariant");
-            w.at(Point { x: p.x - 20, y: p.y + 17 });
-            w.out.push('>');
-            text::clock_constraints(&mut w.out, &loc.invariant, names, Syntax::UppaalXml);
-            w.end_text();
+            out.push_str("\n      <label kind=\"invariant\"");
+            xy(out, Point { x: p.x - 20, y: p.y + 17 });
+            out.push('>');
+            text::clock_constraints(out, &loc.invariant, names, Syntax::UppaalXml);
+            out.push_str("</label>");
         }
-        match loc.kind {
-            LocationKind::Normal => {}
-            LocationKind::Urgent => {
-                w.start("urgent");
-                w.empty();
-            }
-            LocationKind::Committed => {
-                w.start("committed");
-                w.empty();
-            }
-        }
-        w.close("location");
+        out.push_str(match loc.kind {
+            LocationKind::Normal => "",
+            LocationKind::Urgent => "\n      <urgent/>",
+            LocationKind::Committed => "\n      <committed/>",
+        });
+        out.push_str("\n    </location>");
     }
-    w.start("init");
-    w.id("ref", template_index, t.initial.index());
-    w.empty();
+    out.push_str("\n    <init ref=\"");
+    id(out, t.initial.index());
+    out.push_str("\"/>");
     for (edge_index, e) in t.edges.iter().enumerate() {
         let edge_layout = &layout.edges[edge_index];
-        w.open("transition");
-        w.start("source");
-        w.id("ref", template_index, e.source.index());
-        w.empty();
-        w.start("target");
-        w.id("ref", template_index, e.target.index());
-        w.empty();
+        out.push_str("\n    <transition>\n      <source ref=\"");
+        id(out, e.source.index());
+        out.push_str("\"/>\n      <target ref=\"");
+        id(out, e.target.index());
+        out.push_str("\"/>");
         let mut at = edge_layout.label;
         for kind in Label::of(e) {
-            w.start("label");
-            w.attribute("kind", kind.name());
-            w.at(at);
-            w.out.push('>');
-            kind.write(&mut w.out, e, names, Syntax::UppaalXml);
-            w.end_text();
+            out.push_str("\n      <label kind=\"");
+            out.push_str(kind.name());
+            out.push('"');
+            xy(out, at);
+            out.push('>');
+            kind.write(out, e, names, Syntax::UppaalXml);
+            out.push_str("</label>");
             at.y += LINE;
         }
-        for n in edge_layout.nails.iter() {
-            w.start("nail");
-            w.at(*n);
-            w.empty();
+        for &n in edge_layout.nails.iter() {
+            out.push_str("\n      <nail");
+            xy(out, n);
+            out.push_str("/>");
         }
-        w.close("transition");
+        out.push_str("\n    </transition>");
     }
     w.close("template");
+}
+
+/// ` x="X" y="Y"`: the coordinates of an element.
+fn xy(out: &mut String, p: Point) {
+    out.push_str(" x=\"");
+    text::int(out, p.x);
+    out.push_str("\" y=\"");
+    text::int(out, p.y);
+    out.push('"');
 }
 
 /// The labels an edge can have, in the order the document type lists them.

@@ -115,8 +115,8 @@
 //! come), every hold atom as above, and the leaf's combination of its atoms is
 //! then `S` or `F`.
 
+use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
-use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::formula::{Formula, Interval};
@@ -469,7 +469,9 @@ fn leaf_constants(atoms: &[Atom]) -> Vec<f64> {
 /// propositions ([`Formula::props`]), never the shared automaton's.
 #[derive(Debug, Default)]
 pub(crate) struct Shapes {
-    machines: HashMap<String, Rc<LeafMachine>>,
+    machines: FxHashMap<Vec<u64>, Rc<LeafMachine>>,
+    /// The shape being looked up ([`shape`]), kept to reuse its memory.
+    key: Vec<u64>,
 }
 
 impl Shapes {
@@ -477,31 +479,59 @@ impl Shapes {
     /// and the propositions of `f` in the order its edges index them.
     pub(crate) fn machine<'f>(&mut self, f: &'f Formula) -> Result<(Rc<LeafMachine>, Vec<&'f str>), LeafError> {
         let props = f.props();
-        let key = format!("{:?}", renamed(f, &props));
-        if let Some(machine) = self.machines.get(&key) {
+        self.key.clear();
+        shape(f, &props, &mut self.key);
+        if let Some(machine) = self.machines.get(self.key.as_slice()) {
             return Ok((Rc::clone(machine), props));
         }
         // Built from `f` itself, so that an error names its own subformula.
         let machine = Rc::new(LeafMachine::new(f)?);
-        self.machines.insert(key, Rc::clone(&machine));
+        self.machines.insert(self.key.clone(), Rc::clone(&machine));
         Ok((machine, props))
     }
 }
 
-/// `f` with every proposition renamed to its index in `props`.
-fn renamed(f: &Formula, props: &[&str]) -> Formula {
-    let go = |g: &Formula| Box::new(renamed(g, props));
+/// Appends the shape of `f` to `out`: `f` in prefix order as words, one per
+/// operator (with its arity for `&&` and `||`), the bits of every interval
+/// bound, and for a proposition its index in `props`. Two formulas have the
+/// same shape exactly when they are equal up to renaming their propositions
+/// in order of first occurrence.
+fn shape(f: &Formula, props: &[&str], out: &mut Vec<u64>) {
+    let interval = |tag: u64, i: &crate::formula::Interval, out: &mut Vec<u64>| {
+        out.extend([tag, i.lo().to_bits(), i.hi().to_bits()]);
+    };
     match f {
-        Formula::True => Formula::True,
-        Formula::False => Formula::False,
-        Formula::Prop(p) => Formula::Prop(props.iter().position(|q| q == p).unwrap_or(usize::MAX).to_string()),
-        Formula::Not(g) => Formula::Not(go(g)),
-        Formula::And(gs) => Formula::And(gs.iter().map(|g| renamed(g, props)).collect()),
-        Formula::Or(gs) => Formula::Or(gs.iter().map(|g| renamed(g, props)).collect()),
-        Formula::Implies(a, b) => Formula::Implies(go(a), go(b)),
-        Formula::Eventually(i, g) => Formula::Eventually(*i, go(g)),
-        Formula::Always(i, g) => Formula::Always(*i, go(g)),
-        Formula::Until(i, a, b) => Formula::Until(*i, go(a), go(b)),
+        Formula::True => out.push(0),
+        Formula::False => out.push(1),
+        Formula::Prop(p) => out.extend([2, props.iter().position(|q| q == p).map_or(u64::MAX, |i| i as u64)]),
+        Formula::Not(g) => {
+            out.push(3);
+            shape(g, props, out);
+        }
+        Formula::And(gs) | Formula::Or(gs) => {
+            out.extend([if matches!(f, Formula::And(_)) { 4 } else { 5 }, gs.len() as u64]);
+            for g in gs {
+                shape(g, props, out);
+            }
+        }
+        Formula::Implies(a, b) => {
+            out.push(6);
+            shape(a, props, out);
+            shape(b, props, out);
+        }
+        Formula::Eventually(i, g) => {
+            interval(7, i, out);
+            shape(g, props, out);
+        }
+        Formula::Always(i, g) => {
+            interval(8, i, out);
+            shape(g, props, out);
+        }
+        Formula::Until(i, a, b) => {
+            interval(9, i, out);
+            shape(a, props, out);
+            shape(b, props, out);
+        }
     }
 }
 

@@ -24,6 +24,8 @@
 
 use std::fmt;
 
+use rustc_hash::FxHashSet;
+
 use crate::tree::NodeId;
 
 macro_rules! index_type {
@@ -506,15 +508,17 @@ impl Nta {
     /// that names are unique, and that clock constraints use no `!=`.
     pub fn validate(&self) -> Result<(), ValidationError> {
         use ValidationError as E;
-        let mut names: Vec<&str> = Vec::new();
-        names.extend(self.clocks.iter().map(|c| c.name.as_str()));
-        names.extend(self.vars.iter().map(|v| v.name.as_str()));
-        names.extend(self.channels.iter().map(|c| c.name.as_str()));
-        names.extend(self.templates.iter().map(|t| t.name.as_str()));
-        names.extend(self.system.iter().map(|p| p.name.as_str()));
-        names.sort_unstable();
-        if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
-            return Err(E::DuplicateName { name: w[0].to_string() });
+        let globals = self.clocks.len() + self.vars.len() + self.channels.len() + 2 * self.templates.len();
+        let mut names: FxHashSet<&str> = FxHashSet::with_capacity_and_hasher(globals, Default::default());
+        let declared = (self.clocks.iter().map(|c| c.name.as_str()))
+            .chain(self.vars.iter().map(|v| v.name.as_str()))
+            .chain(self.channels.iter().map(|c| c.name.as_str()))
+            .chain(self.templates.iter().map(|t| t.name.as_str()))
+            .chain(self.system.iter().map(|p| p.name.as_str()));
+        for name in declared {
+            if !names.insert(name) {
+                return Err(E::DuplicateName { name: name.to_string() });
+            }
         }
         let clock = |c: ClockConstraint, scope: &dyn Fn() -> String| -> Result<(), ValidationError> {
             match self.clocks.get(c.clock.index()) {
@@ -551,10 +555,9 @@ impl Nta {
             if t.initial.index() >= n {
                 return Err(E::MissingInitial { scope: scope() });
             }
-            let mut location_names: Vec<&str> = t.locations.iter().map(|l| l.name.as_str()).collect();
-            location_names.sort_unstable();
-            if let Some(w) = location_names.windows(2).find(|w| w[0] == w[1]) {
-                return Err(E::DuplicateLocation { scope: scope(), name: w[0].to_string() });
+            let mut location_names: FxHashSet<&str> = FxHashSet::with_capacity_and_hasher(n, Default::default());
+            if let Some(l) = t.locations.iter().find(|l| !location_names.insert(&l.name)) {
+                return Err(E::DuplicateLocation { scope: scope(), name: l.name.clone() });
             }
             for l in &t.locations {
                 for &c in &l.invariant {

@@ -7,7 +7,7 @@
 //! its names are spelled, is the business of its printer (the `tbt-uppaal`
 //! crate), which maps these names to safe ones.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// `text` as an identifier: letters, digits and `_`, not starting with a
 /// digit, never empty.
@@ -25,8 +25,8 @@ pub(crate) fn identifier(text: &str) -> String {
 /// suffix to try is kept per base name).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Names {
-    used: HashSet<String>,
-    next_suffix: HashMap<String, u64>,
+    used: FxHashSet<String>,
+    next_suffix: FxHashMap<String, u64>,
 }
 
 impl Names {

@@ -87,7 +87,7 @@
 //! words a model checker reserves is left to its printer (`tbt-uppaal`),
 //! which renames what its target cannot read.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::rc::Rc;
 
 mod continuation;
@@ -141,7 +141,7 @@ struct Builder<'a> {
     /// The variable of every proposition, in the order of [`Tree::props`].
     props: Vec<VarId>,
     /// The variable of every proposition, by name.
-    prop_vars: HashMap<&'a str, VarId>,
+    prop_vars: FxHashMap<&'a str, VarId>,
     /// The automaton of every leaf and the leaf's own propositions, in the
     /// order of the automaton's (by node index).
     leaves: Vec<Option<(Rc<LeafMachine>, Vec<&'a str>)>>,
@@ -388,7 +388,7 @@ impl<'a> Builder<'a> {
         let mut names = Names::default();
         let mut vars = Vec::new();
         let mut props = Vec::new();
-        let mut prop_vars = HashMap::new();
+        let mut prop_vars = FxHashMap::default();
         for p in tree.props() {
             vars.push(Var { name: names.fresh(p), kind: VarKind::Bool { init: false } });
             props.push(VarId(vars.len() as u32 - 1));

@@ -1,7 +1,7 @@
 //! One template under construction: its locations, its edges and their
 //! events, and how a continuation becomes edges.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use super::continuation::Continuation;
 use crate::automata::events::EdgeEvent;
@@ -35,7 +35,7 @@ pub(super) struct TemplateBuilder {
     pub closing: VarId,
     /// The committed location that sends a reply and moves on, per target
     /// and reply.
-    acknowledgements: HashMap<(LocationId, ChannelId), LocationId>,
+    acknowledgements: FxHashMap<(LocationId, ChannelId), LocationId>,
 }
 
 impl TemplateBuilder {
@@ -51,7 +51,7 @@ impl TemplateBuilder {
             trigger,
             closer: None,
             closing,
-            acknowledgements: HashMap::new(),
+            acknowledgements: FxHashMap::default(),
         }
     }
 
