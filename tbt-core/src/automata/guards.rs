@@ -1,7 +1,7 @@
 //! Small facts about guards that the builder uses while it splits edges:
 //! the negation of a constraint, and whether a conjunction can hold at all.
 
-use super::model::{ClockConstraint, CmpOp, Constraint, Guard};
+use super::model::{ClockConstraint, CmpOp, Constraint};
 
 /// The negation of a constraint we split on (clocks are non-negative, so
 /// `z == 0` negates to `z > 0`).
@@ -59,8 +59,7 @@ impl ClockBounds {
 
 /// `false` if the guard can never hold (contradictory clock bounds on one
 /// clock, or a Boolean required both ways).
-pub(crate) fn satisfiable(guard: &Guard) -> bool {
-    let cs = &guard.0;
+pub(crate) fn satisfiable(cs: &[Constraint]) -> bool {
     // Guards are a handful of conjuncts: every clock's bounds are gathered by
     // a scan at its first constraint, with no map (nothing is allocated).
     for (i, c) in cs.iter().enumerate() {
@@ -115,12 +114,12 @@ mod tests {
 
     #[test]
     fn contradictory_bounds_are_unsatisfiable() {
-        assert!(satisfiable(&Guard(vec![clock(CmpOp::Ge, 2), clock(CmpOp::Le, 2)])));
-        assert!(!satisfiable(&Guard(vec![clock(CmpOp::Gt, 2), clock(CmpOp::Le, 2)])));
-        assert!(!satisfiable(&Guard(vec![clock(CmpOp::Lt, 0)])));
+        assert!(satisfiable(&[clock(CmpOp::Ge, 2), clock(CmpOp::Le, 2)]));
+        assert!(!satisfiable(&[clock(CmpOp::Gt, 2), clock(CmpOp::Le, 2)]));
+        assert!(!satisfiable(&[clock(CmpOp::Lt, 0)]));
         let b = |value| Constraint::Bool { var: VarId(0), value };
-        assert!(!satisfiable(&Guard(vec![b(true), b(false)])));
-        assert!(satisfiable(&Guard(vec![b(true), clock(CmpOp::Eq, 0)])));
+        assert!(!satisfiable(&[b(true), b(false)]));
+        assert!(satisfiable(&[b(true), clock(CmpOp::Eq, 0)]));
     }
 
     #[test]

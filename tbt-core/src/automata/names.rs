@@ -7,6 +7,8 @@
 //! its names are spelled, is the business of its printer (the `tbt-uppaal`
 //! crate), which maps these names to safe ones.
 
+use std::hash::BuildHasher;
+
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// `text` as an identifier: letters, digits and `_`, not starting with a
@@ -23,42 +25,63 @@ pub(crate) fn identifier(text: &str) -> String {
 /// from every other of the scope. A name taken twice gets the first free
 /// suffix `_2`, `_3`, …; finding it takes constant time on average (the next
 /// suffix to try is kept per base name).
+///
+/// A name is recorded by its 64-bit hash, not copied: giving `n` names
+/// allocates only the `n` names themselves. Two names that are equal have
+/// equal hashes, so a name is never given twice; two different names with
+/// equal hashes (about one chance in 10^9 for a network of 10^5 names)
+/// only make the second one take a suffix it did not need.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Names {
-    used: FxHashSet<String>,
+    used: FxHashSet<u64>,
     next_suffix: FxHashMap<String, u64>,
+    /// The name being made, kept to reuse its memory.
+    scratch: String,
+}
+
+fn hash(name: &str) -> u64 {
+    rustc_hash::FxBuildHasher.hash_one(name)
 }
 
 impl Names {
     /// A scope in which `taken` are already used.
     pub(crate) fn with_taken<'a>(taken: impl IntoIterator<Item = &'a str>) -> Names {
-        Names { used: taken.into_iter().map(str::to_string).collect(), ..Names::default() }
+        Names { used: taken.into_iter().map(hash).collect(), ..Names::default() }
     }
 
-    fn free(&self, name: &str) -> bool {
-        !self.used.contains(name)
-    }
-
-    /// `base` made an identifier and distinct from the names of the scope;
-    /// recorded as used.
+    /// A new name based on `base`: `base` made an identifier ([`identifier`])
+    /// if it is free, else with the first free suffix `_2`, `_3`, ….
     pub(crate) fn fresh(&mut self, base: &str) -> String {
         let is_identifier = base.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
             && base.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
-        let base = if is_identifier { base.to_string() } else { identifier(base) };
-        // The usual case, a free name, is hashed once.
-        if self.used.insert(base.clone()) {
-            return base;
+        if !is_identifier {
+            return self.fresh(&identifier(base));
         }
-        let mut suffix = self.next_suffix.get(&base).copied().unwrap_or(2);
+        // The usual case, a free name, is hashed once and copied once.
+        if self.used.insert(hash(base)) {
+            return base.to_string();
+        }
+        let mut suffix = self.next_suffix.get(base).copied().unwrap_or(2);
         loop {
             let name = format!("{base}_{suffix}");
             suffix += 1;
-            if self.free(&name) {
-                self.used.insert(name.clone());
-                self.next_suffix.insert(base, suffix);
+            if self.used.insert(hash(&name)) {
+                self.next_suffix.insert(base.to_string(), suffix);
                 return name;
             }
         }
+    }
+
+    /// [`Names::fresh`] of `base` followed by `suffix`, without making the
+    /// joined base a `String` of its own.
+    pub(crate) fn fresh_joined(&mut self, base: &str, suffix: &str) -> String {
+        let mut joined = std::mem::take(&mut self.scratch);
+        joined.clear();
+        joined.push_str(base);
+        joined.push_str(suffix);
+        let name = self.fresh(&joined);
+        self.scratch = joined;
+        name
     }
 }
 

@@ -40,19 +40,22 @@ impl Builder<'_> {
         let states = machine.states.len();
         let timed = machine.timed;
         let holds = if states > 0 { machine.holds } else { 0 };
-        let entry = template.location(&format!("{base}_entry"), LocationKind::Committed, Some(id), LocationRole::Entry);
+        let entry = template.location_joined(&base, "_entry", LocationKind::Committed, Some(id), LocationRole::Entry);
         let waits = (0..states)
             .map(|j| {
-                let suffix = if states == 1 { String::new() } else { j.to_string() };
-                let wait = format!("{base}_wait{suffix}");
-                let wait = template.location(&wait, LocationKind::Normal, Some(id), LocationRole::Wait);
-                let step = format!("{base}_step{suffix}");
-                let step = template.location(&step, LocationKind::Committed, Some(id), LocationRole::Step);
+                let (wait, step) = if states == 1 {
+                    ("_wait".to_string(), "_step".to_string())
+                } else {
+                    (format!("_wait{j}"), format!("_step{j}"))
+                };
+                let wait = template.location_joined(&base, &wait, LocationKind::Normal, Some(id), LocationRole::Wait);
+                let step =
+                    template.location_joined(&base, &step, LocationKind::Committed, Some(id), LocationRole::Step);
                 (wait, step)
             })
             .collect();
-        let clock = if timed && states > 0 { Some(self.clock(&format!("x_{base}"))) } else { None };
-        let holds = (0..holds).map(|_| self.clock(&format!("y_{base}"))).collect();
+        let clock = if timed && states > 0 { Some(self.clock_joined("x_", &base)) } else { None };
+        let holds = (0..holds).map(|_| self.clock_joined("y_", &base)).collect();
         LeafLocations { entry, waits, clock, holds }
     }
 
@@ -69,16 +72,19 @@ impl Builder<'_> {
         let machine = Rc::clone(machine);
         let vars = props.iter().map(|p| self.prop_vars[p]).collect();
         let closing_now = closing_now(template);
-        let wiring = LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now };
+        let success = Rc::new(exits.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]));
+        let failure = Rc::new(exits.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]));
+        let wiring =
+            LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now, success, failure };
         for edge in &machine.entry {
             let next = wiring.target(edge.outcome, &edge.resets, true);
-            template.emit(leaf.entry, wiring.literals(&edge.cube), None, vec![], &next);
+            template.emit(leaf.entry, Guard(wiring.literals(&edge.cube).collect()), None, vec![], &next);
         }
         for (j, edges) in machine.states.iter().enumerate() {
             let (wait, step) = leaf.waits[j];
             template.wake(wait, step);
             // The end of the trace: decide with `open` false.
-            template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], &wiring.decided(machine.closed[j]));
+            template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], wiring.decided(machine.closed[j]));
             for edge in edges {
                 let clock = leaf.clock.expect("a leaf with states has a clock");
                 let mut constraints = Vec::with_capacity(1 + edge.clock.len() + edge.holds.len() + edge.cube.len());
@@ -89,7 +95,7 @@ impl Builder<'_> {
                 for &(hold, bound) in &edge.holds {
                     constraints.push(wiring.on(leaf.holds[hold], bound)?);
                 }
-                constraints.extend(wiring.literals(&edge.cube).0);
+                constraints.extend(wiring.literals(&edge.cube));
                 let guard = Guard(constraints);
                 template.emit(step, guard, None, vec![], &wiring.target(edge.outcome, &edge.resets, false));
             }
@@ -114,12 +120,17 @@ struct LeafWiring<'b, 'a> {
     /// automaton's propositions.
     vars: Vec<VarId>,
     closing_now: Constraint,
+    /// Where the leaf goes when it succeeds, with its decision recorded
+    /// (made once per leaf: most of its edges decide).
+    success: Rc<Continuation>,
+    /// Where the leaf goes when it fails.
+    failure: Rc<Continuation>,
 }
 
 impl LeafWiring<'_, '_> {
-    /// The guard of a cube of literals over the leaf's propositions.
-    fn literals(&self, cube: &[(usize, bool)]) -> Guard {
-        Guard(cube.iter().map(|&(i, value)| Constraint::Bool { var: self.vars[i], value }).collect())
+    /// The constraints of a cube of literals over the leaf's propositions.
+    fn literals<'c>(&'c self, cube: &'c [(usize, bool)]) -> impl Iterator<Item = Constraint> + 'c {
+        cube.iter().map(|&(i, value)| Constraint::Bool { var: self.vars[i], value })
     }
 
     /// The clock constraint `clock op bound`, the bound in ticks.
@@ -129,11 +140,11 @@ impl LeafWiring<'_, '_> {
         Ok(Constraint::Clock(ClockConstraint { clock, op: bound.op, bound: ticks }))
     }
 
-    /// The exit of a decision.
-    fn decided(&self, outcome: Outcome) -> Continuation {
+    /// Where the leaf goes when it decides `outcome`.
+    fn decided(&self, outcome: Outcome) -> &Rc<Continuation> {
         match outcome {
-            Outcome::Success => self.exits.success.tagged(&[EdgeEvent::Decide(self.id, Ternary::Success)]),
-            Outcome::Failure => self.exits.failure.tagged(&[EdgeEvent::Decide(self.id, Ternary::Failure)]),
+            Outcome::Success => &self.success,
+            Outcome::Failure => &self.failure,
             Outcome::Stay(_) => unreachable!("a closed leaf decides"),
         }
     }
@@ -141,15 +152,20 @@ impl LeafWiring<'_, '_> {
     /// Where an edge of the leaf automaton leads. At the entry, a leaf that
     /// keeps running waits for the next observation, or, when the trace has
     /// ended (a start during `finish()`), is closed at once.
-    fn target(&self, outcome: Outcome, resets: &[usize], at_entry: bool) -> Continuation {
-        let Outcome::Stay(j) = outcome else { return self.decided(outcome) };
+    fn target(&self, outcome: Outcome, resets: &[usize], at_entry: bool) -> Rc<Continuation> {
+        let Outcome::Stay(j) = outcome else { return Rc::clone(self.decided(outcome)) };
         let mut updates = match (at_entry, self.leaf.clock) {
             (true, Some(clock)) => vec![Update::ResetClock(clock)],
             _ => vec![],
         };
         // The hold clocks of the counted starts made here.
         updates.extend(resets.iter().map(|&h| Update::ResetClock(self.leaf.holds[h])));
-        let wait = self.exits.wait(self.leaf.waits[j].0, updates);
-        if at_entry { Continuation::split(self.closing_now, self.decided(self.machine.closed[j]), wait) } else { wait }
+        let wait = Rc::new(self.exits.wait(self.leaf.waits[j].0, updates));
+        if at_entry {
+            let closed = Rc::clone(self.decided(self.machine.closed[j]));
+            Rc::new(Continuation::Split { condition: self.closing_now, yes: closed, no: wait })
+        } else {
+            wait
+        }
     }
 }

@@ -148,7 +148,7 @@ struct Builder<'a> {
     /// What every node was allocated (by node index).
     allocations: Vec<Allocation>,
     /// The base of every node's names: its label, else `n<index>`.
-    node_names: Vec<String>,
+    node_names: Vec<Rc<str>>,
     /// The Boolean `finished`: set by the environment when the trace ends.
     finished: VarId,
     /// The broadcast channel on which the environment ends the trace.
@@ -157,7 +157,12 @@ struct Builder<'a> {
 
 impl Builder<'_> {
     fn clock(&mut self, base: &str) -> ClockId {
-        let name = self.names.fresh(base);
+        self.clock_joined(base, "")
+    }
+
+    /// A clock named `prefix` followed by `base`.
+    fn clock_joined(&mut self, prefix: &str, base: &str) -> ClockId {
+        let name = self.names.fresh_joined(prefix, base);
         self.clocks.push(Clock { name });
         ClockId(self.clocks.len() as u32 - 1)
     }
@@ -180,8 +185,8 @@ impl Builder<'_> {
     }
 
     /// The base of the names of `id`'s locations and declarations.
-    fn node_name(&self, id: NodeId) -> String {
-        self.node_names[id.index()].clone()
+    fn node_name(&self, id: NodeId) -> Rc<str> {
+        Rc::clone(&self.node_names[id.index()])
     }
 
     /// Pass 1: allocates the locations and declarations of `id`'s subtree in
@@ -273,7 +278,7 @@ impl Builder<'_> {
 
     /// A new template for node `node`, named after `base`.
     fn new_template(&mut self, base: &str, node: NodeId, trigger: ChannelId, closing: VarId) -> TemplateBuilder {
-        TemplateBuilder::new(self.names.fresh(&format!("T_{base}")), node, trigger, closing)
+        TemplateBuilder::new(self.names.fresh_joined("T_", base), node, trigger, closing)
     }
 
     /// Stores the built template `template` as `id`.
@@ -396,7 +401,13 @@ impl<'a> Builder<'a> {
         }
         // Node names: the label, else `n<index>`; unique among node names.
         let mut unique = Names::default();
-        let node_names = tree.iter().map(|(id, n)| unique.fresh(n.label().unwrap_or(&format!("n{}", id.0)))).collect();
+        let node_names = tree
+            .iter()
+            .map(|(id, n)| match n.label() {
+                Some(label) => unique.fresh(label).into(),
+                None => unique.fresh(&format!("n{}", id.0)).into(),
+            })
+            .collect();
         let mut builder = Builder {
             tree,
             scale,

@@ -36,6 +36,8 @@ pub(super) struct TemplateBuilder {
     /// The committed location that sends a reply and moves on, per target
     /// and reply.
     acknowledgements: FxHashMap<(LocationId, ChannelId), LocationId>,
+    /// The guard stack of [`TemplateBuilder::split`], kept to reuse its memory.
+    conditions: Vec<Constraint>,
 }
 
 impl TemplateBuilder {
@@ -52,12 +54,25 @@ impl TemplateBuilder {
             closer: None,
             closing,
             acknowledgements: FxHashMap::default(),
+            conditions: Vec::new(),
         }
     }
 
     /// A new location; its name is made unique in the template.
     pub fn location(&mut self, name: &str, kind: LocationKind, node: Option<NodeId>, role: LocationRole) -> LocationId {
-        let name = self.location_names.fresh(name);
+        self.location_joined(name, "", kind, node, role)
+    }
+
+    /// A location named `base` followed by `suffix`.
+    pub fn location_joined(
+        &mut self,
+        base: &str,
+        suffix: &str,
+        kind: LocationKind,
+        node: Option<NodeId>,
+        role: LocationRole,
+    ) -> LocationId {
+        let name = self.location_names.fresh_joined(base, suffix);
         self.locations.push(Location { name, kind, invariant: vec![], node, role });
         LocationId(self.locations.len() as u32 - 1)
     }
@@ -108,32 +123,70 @@ impl TemplateBuilder {
         next: &Continuation,
     ) {
         match next {
-            Continuation::Split { condition, yes, no } => {
-                self.emit(source, guard.clone().with(*condition), sync, updates.clone(), yes);
-                self.emit(source, guard.with(negate(*condition)), sync, updates, no);
-            }
-            Continuation::Go { location, updates: more, reply, events } => {
-                if !satisfiable(&guard) {
-                    return;
-                }
-                let mut all_updates = updates;
-                all_updates.extend_from_slice(more);
-                let events = events.clone();
-                match (reply, sync) {
-                    (None, _) => self.edge_with(source, *location, guard, sync, all_updates, events),
-                    (Some(reply), None) => {
-                        self.edge_with(source, *location, guard, Some(Sync::send(*reply)), all_updates, events)
-                    }
-                    (Some(reply), Some(_)) => {
-                        let acknowledge = self.acknowledgement(*location, *reply);
-                        self.edge_with(source, acknowledge, guard, sync, all_updates, events);
-                    }
-                }
+            // The usual case: one edge, whose guard and updates are the ones given.
+            Continuation::Go { .. } => self.go(source, guard.0, sync, updates, next),
+            Continuation::Split { .. } => {
+                let mut conditions = std::mem::take(&mut self.conditions);
+                conditions.clear();
+                conditions.extend_from_slice(&guard.0);
+                self.split(source, &mut conditions, sync, &updates, next);
+                self.conditions = conditions;
             }
         }
     }
 
-    /// A committed location that sends `reply!` and moves on to `location`.
+    /// The edges of `next` from `source`: `conditions` is the guard so far,
+    /// a stack to which each split pushes its condition (then its negation)
+    /// while its branch is emitted, so that only the edges made allocate.
+    fn split(
+        &mut self,
+        source: LocationId,
+        conditions: &mut Vec<Constraint>,
+        sync: Option<Sync>,
+        updates: &[Update],
+        next: &Continuation,
+    ) {
+        match next {
+            Continuation::Split { condition, yes, no } => {
+                conditions.push(*condition);
+                self.split(source, conditions, sync, updates, yes);
+                conditions.pop();
+                conditions.push(negate(*condition));
+                self.split(source, conditions, sync, updates, no);
+                conditions.pop();
+            }
+            Continuation::Go { .. } => self.go(source, conditions.clone(), sync, updates.to_vec(), next),
+        }
+    }
+
+    /// The edge to the location of `next`, a [`Continuation::Go`], unless
+    /// its guard can never hold.
+    fn go(
+        &mut self,
+        source: LocationId,
+        guard: Vec<Constraint>,
+        sync: Option<Sync>,
+        mut updates: Vec<Update>,
+        next: &Continuation,
+    ) {
+        let Continuation::Go { location, updates: more, reply, events } = next else {
+            unreachable!("a split is emitted by `split`")
+        };
+        if !satisfiable(&guard) {
+            return;
+        }
+        updates.extend_from_slice(more);
+        let (guard, events) = (Guard(guard), events.clone());
+        match (reply, sync) {
+            (None, _) => self.edge_with(source, *location, guard, sync, updates, events),
+            (Some(reply), None) => self.edge_with(source, *location, guard, Some(Sync::send(*reply)), updates, events),
+            (Some(reply), Some(_)) => {
+                let acknowledge = self.acknowledgement(*location, *reply);
+                self.edge_with(source, acknowledge, guard, sync, updates, events);
+            }
+        }
+    }
+
     fn acknowledgement(&mut self, location: LocationId, reply: ChannelId) -> LocationId {
         if let Some(&found) = self.acknowledgements.get(&(location, reply)) {
             return found;
