@@ -121,18 +121,22 @@ pub(crate) fn layout(t: &Template) -> Layout {
     let n = t.locations.len();
     // Order within a layer: breadth-first discovery order, which is the order
     // of the first edge reaching each location; ties (unreached) by index.
-    let mut order: Vec<usize> = (0..n).collect();
-    let mut first_seen = vec![usize::MAX; n];
+    let mut first_seen = vec![u32::MAX; n];
     if t.initial.index() < n {
         first_seen[t.initial.index()] = 0;
     }
     for (i, e) in t.edges.iter().enumerate() {
         let m = e.target.index();
-        if first_seen[m] == usize::MAX && depth[m] == depth[e.source.index()] + 1 {
-            first_seen[m] = i + 1;
+        if first_seen[m] == u32::MAX && depth[m] == depth[e.source.index()] + 1 {
+            first_seen[m] = i as u32 + 1;
         }
     }
-    order.sort_unstable_by_key(|&l| (depth[l], first_seen[l], l));
+    // Sorted by `(depth, first_seen, index)` packed into one integer (ids
+    // are `u32`), which sorts several times faster than a key function.
+    let mut keys: Vec<u128> =
+        (0..n).map(|l| (depth[l] as u128) << 64 | (first_seen[l] as u128) << 32 | l as u128).collect();
+    keys.sort_unstable();
+    let order: Vec<usize> = keys.iter().map(|&k| k as u32 as usize).collect();
     // Layers are numbered `0..=n`.
     let mut width = vec![0i64; n + 1];
     for &l in &order {
