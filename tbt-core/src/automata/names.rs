@@ -44,6 +44,11 @@ fn hash(name: &str) -> u64 {
 }
 
 impl Names {
+    /// An empty scope with room for `n` names.
+    pub(crate) fn with_capacity(n: usize) -> Names {
+        Names { used: FxHashSet::with_capacity_and_hasher(n, Default::default()), ..Names::default() }
+    }
+
     /// A scope in which `taken` are already used.
     pub(crate) fn with_taken<'a>(taken: impl IntoIterator<Item = &'a str>) -> Names {
         Names { used: taken.into_iter().map(hash).collect(), ..Names::default() }

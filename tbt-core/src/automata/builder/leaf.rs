@@ -6,6 +6,7 @@
 //! a normal `wait` location and a committed `step` location, woken by the
 //! template's trigger; the step location reads the valuation and the clocks.
 
+use std::borrow::Cow;
 use std::rc::Rc;
 
 use super::Builder;
@@ -43,10 +44,10 @@ impl Builder<'_> {
         let entry = template.location_joined(&base, "_entry", LocationKind::Committed, Some(id), LocationRole::Entry);
         let waits = (0..states)
             .map(|j| {
-                let (wait, step) = if states == 1 {
-                    ("_wait".to_string(), "_step".to_string())
+                let (wait, step): (Cow<str>, Cow<str>) = if states == 1 {
+                    ("_wait".into(), "_step".into())
                 } else {
-                    (format!("_wait{j}"), format!("_step{j}"))
+                    (format!("_wait{j}").into(), format!("_step{j}").into())
                 };
                 let wait = template.location_joined(&base, &wait, LocationKind::Normal, Some(id), LocationRole::Wait);
                 let step =

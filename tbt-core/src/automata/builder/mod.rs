@@ -390,7 +390,8 @@ impl<'a> Builder<'a> {
                 _ => None,
             });
         }
-        let mut names = Names::default();
+        // Every node may declare a clock or two; every prop is a variable.
+        let mut names = Names::with_capacity(2 * tree.len() + tree.props().len() + 8);
         let mut vars = Vec::new();
         let mut props = Vec::new();
         let mut prop_vars = FxHashMap::default();
@@ -400,7 +401,7 @@ impl<'a> Builder<'a> {
             prop_vars.insert(p.as_str(), VarId(vars.len() as u32 - 1));
         }
         // Node names: the label, else `n<index>`; unique among node names.
-        let mut unique = Names::default();
+        let mut unique = Names::with_capacity(tree.len());
         let node_names = tree
             .iter()
             .map(|(id, n)| match n.label() {
