@@ -110,6 +110,19 @@
 //! window. A property test checks every interval against the table
 //! recomputed from scratch on the prefix (`tests/robustness.rs`).
 //!
+//! **One window over one proposition.** `eventually[0,b] p` and
+//! `always[0,b] p`, the commonest leaves, take a lean path of their own
+//! (recognised from the compiled nodes, whatever the names): each
+//! observation closes the windows that end before it, joins the deque,
+//! then closes those that end exactly at it, with no walk over the nodes;
+//! the open intervals are read off the deque in one forward pass (its
+//! candidates are the suffix maxima, or minima, of the open positions, and
+//! every open position's aggregate so far is the suffix one). It keeps the
+//! general path's state, so `finish` and the rest are shared, and a
+//! property test checks that it hands out the same values, intervals and
+//! memory as the general path (`online.rs`). Decided values are handed out
+//! from the root's buffer without a copy and forgotten at the next call.
+//!
 //! **Memory.** Each node keeps its final values only from the first position
 //! its parent's open window still needs, and the time stamps from the first
 //! undecided position of any temporal node: at most a horizon's worth of

@@ -97,6 +97,28 @@ impl Buffer {
     }
 }
 
+/// The formula shapes that have a lean path of their own (see the module
+/// docs of [`crate::robustness`]); every other formula takes the general one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Shape {
+    /// Node by node, in post-order.
+    General,
+    /// `eventually[0,b] p` (`max`) or `always[0,b] p` over one proposition:
+    /// the nodes are `[Prop(0), Window]`.
+    Window { max: bool, b: f64 },
+}
+
+impl Shape {
+    fn of(compiled: &Compiled) -> Shape {
+        match compiled.ops.as_slice() {
+            [Op::Prop(0), Op::Window { max, iv, child: 0 }] if iv.lo() == 0.0 => {
+                Shape::Window { max: *max, b: iv.hi() }
+            }
+            _ => Shape::General,
+        }
+    }
+}
+
 /// Incremental state of a temporal node.
 #[derive(Clone, Debug)]
 enum State {
@@ -149,6 +171,7 @@ enum State {
 /// ```
 pub struct RobustnessMonitor<S: ?Sized> {
     compiled: Compiled,
+    shape: Shape,
     props: BoundProps<S>,
     states: Vec<State>,
     bufs: Vec<Buffer>,
@@ -156,7 +179,6 @@ pub struct RobustnessMonitor<S: ?Sized> {
     parent: Vec<Option<usize>>,
     times: Buffer,
     scratch: Vec<f64>,
-    out: Vec<f64>,
     len: usize,
     finished: bool,
 }
@@ -171,13 +193,13 @@ impl<S: ?Sized> Clone for RobustnessMonitor<S> {
     fn clone(&self) -> Self {
         RobustnessMonitor {
             compiled: self.compiled.clone(),
+            shape: self.shape,
             props: self.props.clone(),
             states: self.states.clone(),
             bufs: self.bufs.clone(),
             parent: self.parent.clone(),
             times: self.times.clone(),
             scratch: self.scratch.clone(),
-            out: self.out.clone(),
             len: self.len,
             finished: self.finished,
         }
@@ -221,13 +243,13 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             .collect();
         Ok(RobustnessMonitor {
             bufs: vec![Buffer::default(); compiled.ops.len()],
+            shape: Shape::of(&compiled),
             scratch: vec![0.0; compiled.names.len()],
             compiled,
             props,
             states,
             parent,
             times: Buffer::default(),
-            out: Vec::new(),
             len: 0,
             finished: false,
         })
@@ -242,10 +264,16 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     /// stamps are refused and change nothing.
     pub fn step(&mut self, t: f64, state: &S) -> Result<Points<'_>, ObservationError> {
         self.check(t)?;
-        let mut row = std::mem::take(&mut self.scratch);
-        self.props.eval_robustness(state, &mut row);
-        self.advance(t, &row);
-        self.scratch = row;
+        if let Shape::Window { max, b } = self.shape {
+            let mut value = [0.0];
+            self.props.eval_robustness(state, &mut value);
+            self.advance_window(t, value[0], max, b);
+        } else {
+            let mut row = std::mem::take(&mut self.scratch);
+            self.props.eval_robustness(state, &mut row);
+            self.advance(t, &row);
+            self.scratch = row;
+        }
         Ok(self.emit())
     }
 
@@ -256,7 +284,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             return Err(RobustnessError::Shape { expected: self.compiled.names.len(), got: robustness.len() });
         }
         self.check(t)?;
-        self.advance(t, robustness);
+        if let Shape::Window { max, b } = self.shape {
+            self.advance_window(t, robustness[0], max, b);
+        } else {
+            self.advance(t, robustness);
+        }
         Ok(self.emit())
     }
 
@@ -270,9 +302,9 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     /// Declares the trace complete: every remaining value is decided and
     /// handed out. Idempotent: a second call hands out nothing.
     pub fn finish(&mut self) -> Points<'_> {
+        self.forget_handed_out();
         if self.finished {
-            self.out.clear();
-            return Points { first: self.decided(), values: &self.out };
+            return self.emit();
         }
         self.finished = true;
         self.update();
@@ -308,7 +340,9 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     /// time stamp it keeps is this many positions back (bounded by the
     /// horizon).
     pub fn retained(&self) -> usize {
-        let oldest = self.bufs.iter().map(|b| b.base).chain([self.times.base]).min().unwrap_or(0);
+        // The root's values are handed out as soon as they are decided.
+        let root = self.compiled.root();
+        let oldest = self.bufs[..root].iter().map(|b| b.base).chain([self.times.base]).min().unwrap_or(0);
         self.len - oldest.min(self.len)
     }
 
@@ -324,7 +358,57 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         self.times.get(l)
     }
 
+    /// Forgets the root's values handed out by the last call (they stay
+    /// in its buffer until then, so that [`Points`] borrows them without a
+    /// copy).
+    #[inline]
+    fn forget_handed_out(&mut self) {
+        let root = self.compiled.root();
+        self.bufs[root].clear();
+    }
+
+    /// The observation of `t`, where `value` is the proposition's
+    /// robustness, for [`Shape::Window`]: the general path's
+    /// [`update`](Self::update) specialised to one window over a
+    /// proposition, keeping the same state (so that
+    /// [`finish`](RobustnessMonitor::finish) and everything else are shared).
+    ///
+    /// The undecided positions are those whose window `[t_i, t_i + b]` is
+    /// still open, and the deque holds the candidates of the first one's
+    /// window from it to the last observation. The new observation closes
+    /// the windows that end before `t` (their values are the aggregates
+    /// without it), then, once pushed, those that end exactly at `t`.
+    #[inline]
+    fn advance_window(&mut self, t: f64, value: f64, max: bool, b: f64) {
+        self.forget_handed_out();
+        let n = self.len;
+        self.times.push(t);
+        self.len = n + 1;
+        let empty = if max { f64::NEG_INFINITY } else { f64::INFINITY };
+        let [values, out] = self.bufs.as_mut_slice() else { unreachable!("two nodes") };
+        let State::Window { next, lo, hi, deque } = &mut self.states[1] else { unreachable!("a window") };
+        let times = &self.times;
+        while *next < n && diff_gt(t, times.get(*next), b) {
+            deque.pop_below(*next);
+            out.push(deque.get(empty));
+            *next += 1;
+        }
+        deque.push(n, value);
+        values.push(value);
+        while *next <= n && diff_ge(t, times.get(*next), b) {
+            deque.pop_below(*next);
+            out.push(deque.get(empty));
+            *next += 1;
+        }
+        deque.pop_below(*next);
+        *lo = *next;
+        *hi = n + 1;
+        values.trim(*next);
+        self.times.trim((*next).min(n));
+    }
+
     fn advance(&mut self, t: f64, robustness: &[f64]) {
+        self.forget_handed_out();
         self.times.push(t);
         self.len += 1;
         for (j, op) in self.compiled.ops.iter().enumerate() {
@@ -463,19 +547,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         self.times.trim(keep_times.min(self.len.saturating_sub(1)));
     }
 
-    /// Hands out the root's new values and forgets them.
-    fn emit(&mut self) -> Points<'_> {
-        let root = self.compiled.root();
-        let buf = &mut self.bufs[root];
-        self.out.clear();
-        match buf.live() {
-            // Usually one value per observation: no copy call for it.
-            [v] => self.out.push(*v),
-            values => self.out.extend_from_slice(values),
-        }
-        let first = buf.base;
-        buf.clear();
-        Points { first, values: &self.out }
+    /// Hands out the root's new values (forgotten at the next call).
+    #[inline]
+    fn emit(&self) -> Points<'_> {
+        let buf = &self.bufs[self.compiled.root()];
+        Points { first: buf.base, values: buf.live() }
     }
 
     /// The interval `[lo, hi]` of every position still open, after the last
@@ -539,6 +615,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         let n = self.len;
         let first = self.bufs[j].done();
         if first >= n {
+            return;
+        }
+        if let Shape::Window { max, .. } = self.shape {
+            // `j` is the root (the proposition is never open).
+            self.window_open_points(max, first, closed, out);
             return;
         }
         let count = n - first;
@@ -608,6 +689,28 @@ impl<S: ?Sized> RobustnessMonitor<S> {
                 out.copy_within(start.., base);
                 out.truncate(base + count);
             }
+        }
+    }
+
+    /// The open intervals of [`Shape::Window`] (positions `first ..`): every
+    /// undecided position's window is open, and its aggregate so far is the
+    /// suffix aggregate from it, which is the value of the first candidate
+    /// of the deque at or after it (the candidates are the suffix maxima,
+    /// or minima), so one forward pass over the deque gives them all.
+    fn window_open_points(&self, max: bool, first: usize, closed: bool, out: &mut Vec<Bounds>) {
+        let State::Window { deque, .. } = &self.states[1] else { unreachable!("a window") };
+        let candidates = deque.candidates();
+        let mut k = 0;
+        let mut value_at = |i: usize| {
+            while candidates[k].0 < i {
+                k += 1;
+            }
+            candidates[k].1
+        };
+        match (closed, max) {
+            (true, _) => out.extend((first..self.len).map(|i| Bounds::point(value_at(i)))),
+            (false, true) => out.extend((first..self.len).map(|i| Bounds { lo: value_at(i), hi: f64::INFINITY })),
+            (false, false) => out.extend((first..self.len).map(|i| Bounds { lo: f64::NEG_INFINITY, hi: value_at(i) })),
         }
     }
 
@@ -894,4 +997,82 @@ impl<S: ?Sized> RobustnessMonitor<S> {
 #[inline]
 fn complete(times: &Buffer, hi: usize, n: usize, ti: f64, iv: Interval, finished: bool) -> bool {
     if hi < n { diff_gt(times.get(hi), ti, iv.hi()) } else { finished || diff_ge(times.get(n - 1), ti, iv.hi()) }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::collection::vec;
+    use proptest::prelude::*;
+    use proptest::sample::select;
+
+    use super::*;
+
+    impl<S: ?Sized> RobustnessMonitor<S> {
+        /// A monitor that takes the general path whatever the formula's shape.
+        fn general(formula: &Formula, props: Props<S>) -> RobustnessMonitor<S> {
+            let mut m = RobustnessMonitor::new(formula, props).expect("every proposition");
+            m.shape = Shape::General;
+            m
+        }
+    }
+
+    fn props() -> Props<f64> {
+        Props::new().with_comparison("p", |x: &f64| *x, crate::props::Comparison::Ge, |_: &f64| 0.0)
+    }
+
+    /// One run of a monitor: after each observation, what it decided, the
+    /// open intervals, the values as if closed and what it holds; then what
+    /// `finish` decides (twice).
+    type Run = (Vec<(usize, Vec<f64>, usize, Vec<Bounds>, (usize, Vec<f64>), usize)>, Vec<(usize, Vec<f64>)>);
+
+    fn run(mut m: RobustnessMonitor<f64>, times: &[f64], values: &[f64]) -> Run {
+        let mut steps = Vec::new();
+        for (&t, v) in times.iter().zip(values) {
+            let d = m.step(t, v).expect("increasing");
+            let decided = (d.first, d.values.to_vec());
+            let open = m.open_bounds();
+            steps.push((decided.0, decided.1, open.first, open.bounds, m.closed_values(), m.retained()));
+        }
+        let last = m.finish();
+        let last = (last.first, last.values.to_vec());
+        let again = m.finish();
+        let again = (again.first, again.values.to_vec());
+        (steps, vec![last, again])
+    }
+
+    #[test]
+    fn the_window_shape_is_recognised() {
+        let p = || Formula::prop("p");
+        let lean = |f: &Formula| RobustnessMonitor::new(f, props()).expect("every proposition").shape != Shape::General;
+        assert!(lean(&Formula::eventually(0.0, 3.0, p()).unwrap()));
+        assert!(lean(&Formula::always(0.0, 0.5, p()).unwrap()));
+        assert!(!lean(&Formula::eventually(1.0, 3.0, p()).unwrap()));
+        assert!(!lean(&Formula::always(0.0, 3.0, Formula::Not(Box::new(p()))).unwrap()));
+        assert!(!lean(&p()));
+    }
+
+    proptest! {
+        /// The lean path of `eventually[0,b] p` / `always[0,b] p` hands out
+        /// the same values at the same calls, the same intervals and holds
+        /// as much as the general path, on time stamps whose differences
+        /// often hit `b` exactly (and sometimes miss it by a rounding).
+        #[test]
+        fn the_window_path_is_the_general_path(
+            max in any::<bool>(),
+            b in select(vec![0.3, 1.0, 2.0, 2.5, 7.0]),
+            gaps in vec(select(vec![0.1, 0.2, 0.5, 1.0, 1.5, 3.0]), 1..60),
+            values in vec(select(vec![-2.0, -1.0, 0.0, 0.5, 1.0, 3.0, f64::INFINITY, f64::NEG_INFINITY]), 60),
+        ) {
+            let f = if max {
+                Formula::eventually(0.0, b, Formula::prop("p")).unwrap()
+            } else {
+                Formula::always(0.0, b, Formula::prop("p")).unwrap()
+            };
+            let times: Vec<f64> = gaps.iter().scan(0.0, |t, g| { *t += g; Some(*t) }).collect();
+            let lean = RobustnessMonitor::new(&f, props()).unwrap();
+            prop_assert!(lean.shape != Shape::General);
+            let general = RobustnessMonitor::general(&f, props());
+            prop_assert_eq!(run(lean, &times, &values), run(general, &times, &values));
+        }
+    }
 }

@@ -55,6 +55,14 @@ impl MonoDeque {
         }
     }
 
+    /// The candidates, oldest first: positions increase and values
+    /// decrease (`max`) or increase, each candidate's value being the
+    /// aggregate of every position pushed from it on.
+    #[inline]
+    pub(crate) fn candidates(&self) -> &[(usize, f64)] {
+        &self.items[self.head..]
+    }
+
     /// The aggregate, or `empty` if the window is empty.
     #[inline]
     pub(crate) fn get(&self, empty: f64) -> f64 {
