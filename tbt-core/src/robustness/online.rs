@@ -375,7 +375,8 @@ impl<S: ?Sized> RobustnessMonitor<S> {
     ///
     /// The undecided positions are those whose window `[t_i, t_i + b]` is
     /// still open, and the deque holds the candidates of the first one's
-    /// window from it to the last observation. The new observation closes
+    /// window, from it to the last observation (after decided ones that
+    /// the next decision drops). The new observation closes
     /// the windows that end before `t` (their values are the aggregates
     /// without it), then, once pushed, those that end exactly at `t`.
     #[inline]
@@ -400,7 +401,6 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             out.push(deque.get(empty));
             *next += 1;
         }
-        deque.pop_below(*next);
         *lo = *next;
         *hi = n + 1;
         values.trim(*next);
@@ -655,6 +655,16 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             }
             Op::Window { max, iv, child } => {
                 let c = &self.bufs[*child];
+                if let State::Window { hi, deque, .. } = &self.states[j]
+                    && !closed
+                    && iv.lo() == 0.0
+                    && *hi == n
+                {
+                    // Every operand value is in the deque (so decided), and
+                    // every open position's window holds them all.
+                    deque_suffix(deque, *max, false, first, n, out);
+                    return;
+                }
                 if c.done() == n && first >= c.base && self.covers(*iv, first) {
                     // The operand is decided at every position (a
                     // proposition, say): read its values directly.
@@ -692,26 +702,11 @@ impl<S: ?Sized> RobustnessMonitor<S> {
         }
     }
 
-    /// The open intervals of [`Shape::Window`] (positions `first ..`): every
-    /// undecided position's window is open, and its aggregate so far is the
-    /// suffix aggregate from it, which is the value of the first candidate
-    /// of the deque at or after it (the candidates are the suffix maxima,
-    /// or minima), so one forward pass over the deque gives them all.
+    /// The open intervals of [`Shape::Window`] (positions `first ..`): see
+    /// [`deque_suffix`].
     fn window_open_points(&self, max: bool, first: usize, closed: bool, out: &mut Vec<Bounds>) {
         let State::Window { deque, .. } = &self.states[1] else { unreachable!("a window") };
-        let candidates = deque.candidates();
-        let mut k = 0;
-        let mut value_at = |i: usize| {
-            while candidates[k].0 < i {
-                k += 1;
-            }
-            candidates[k].1
-        };
-        match (closed, max) {
-            (true, _) => out.extend((first..self.len).map(|i| Bounds::point(value_at(i)))),
-            (false, true) => out.extend((first..self.len).map(|i| Bounds { lo: value_at(i), hi: f64::INFINITY })),
-            (false, false) => out.extend((first..self.len).map(|i| Bounds { lo: f64::NEG_INFINITY, hi: value_at(i) })),
-        }
+        deque_suffix(deque, max, closed, first, self.len, out);
     }
 
     /// `true` if the window `[t_i, t_i + b]` of every position from `first`
@@ -987,6 +982,32 @@ impl<S: ?Sized> RobustnessMonitor<S> {
             }
             out[i - first] = Bounds { lo: l, hi: h };
         }
+    }
+}
+
+/// Appends the intervals of the positions `first .. n` of a window node
+/// `[0, b]` whose deque holds every position from `first` on (and maybe
+/// decided ones before it, skipped): each position's aggregate so far is
+/// the suffix aggregate from it, the value of the first candidate at or
+/// after it (the candidates are the suffix maxima, or minima), so one
+/// forward pass over the deque gives them all; open windows (`!closed`)
+/// leave the other bound infinite.
+fn deque_suffix(deque: &MonoDeque, max: bool, closed: bool, first: usize, n: usize, out: &mut Vec<Bounds>) {
+    let fill = |out: &mut Vec<Bounds>, bounds: fn(f64) -> Bounds| {
+        out.reserve(n - first);
+        let mut i = first;
+        for &(p, v) in deque.candidates() {
+            let b = bounds(v);
+            while i <= p {
+                out.push(b);
+                i += 1;
+            }
+        }
+    };
+    match (closed, max) {
+        (true, _) => fill(out, Bounds::point),
+        (false, true) => fill(out, |v| Bounds { lo: v, hi: f64::INFINITY }),
+        (false, false) => fill(out, |v| Bounds { lo: f64::NEG_INFINITY, hi: v }),
     }
 }
 
