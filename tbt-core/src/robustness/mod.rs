@@ -114,10 +114,12 @@
 //! `always[0,b] p`, the commonest leaves, take a lean path of their own
 //! (recognised from the compiled nodes, whatever the names): each
 //! observation closes the windows that end before it, joins the deque,
-//! then closes those that end exactly at it, with no walk over the nodes;
-//! the open intervals are read off the deque in one forward pass (its
-//! candidates are the suffix maxima, or minima, of the open positions, and
-//! every open position's aggregate so far is the suffix one). It keeps the
+//! then closes those that end exactly at it, with no walk over the nodes.
+//! Its open intervals, like those of any `[0,b]` window whose operand is
+//! decided up to the last observation (a proposition, say), are read off
+//! the deque in one forward pass: its candidates are the suffix maxima (or
+//! minima) of the open positions, and every open position's aggregate so
+//! far is the suffix one. The lean path keeps the
 //! general path's state, so `finish` and the rest are shared, and a
 //! property test checks that it hands out the same values, intervals and
 //! memory as the general path (`online.rs`). Decided values are handed out
