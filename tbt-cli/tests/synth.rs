@@ -191,18 +191,19 @@ fn export_puts_the_world_in_the_model() {
     assert_eq!(code, 0, "{err}");
     // The unit 0.1 fits the duration 1.5 and the bounds.
     for line in [
+        "int:1:0:1:0:world_state",
         "location:env:init{initial: : invariant:t_env<=0}",
-        "location:env:s1{}",
-        "location:env:a1{committed:}",
-        "edge:env:init:a0:tau{provided:t_env==0 : do:at_end=0;home=1;t_env=0}",
-        "edge:env:s0:a1:tau{provided:t_env==15 : do:at_end=1;home=0;t_env=0}",
-        "edge:env:a1:s1:obs_send{}",
+        "location:env:ready1{}",
+        "location:env:arrived1{committed:}",
+        "edge:env:init:arrived0:tau{provided:t_env==0 : do:world_state=0;at_end=0;home=1;t_env=0}",
+        "edge:env:ready0:arrived1:tau{provided:world_state==0&&t_env==15 : do:world_state=1;at_end=1;home=0;t_env=0}",
+        "edge:env:arrived1:ready1:obs_send{}",
     ] {
         assert!(tck.lines().any(|l| l == line), "{line} in\n{tck}");
     }
     let (code, xml, err) = tbt(&["export", &spec, "--world", &world, "--format", "uppaal"]);
     assert_eq!(code, 0, "{err}");
-    assert!(xml.contains("<name>Env</name>") && xml.contains(">a1</name>"), "{xml}");
+    assert!(xml.contains("<name>Env</name>") && xml.contains(">arrived1</name>"), "{xml}");
     assert!(xml.contains("<formula>E&lt;&gt; errand.success</formula>"), "{xml}");
     let (code, _, err) = tbt(&["export", &spec, "--world", &world, "--format", "tchecker", "--time-unit", "1"]);
     assert_eq!(code, 2);

@@ -5,7 +5,9 @@
 //!
 //! The same for synthesis: the network with a world as its environment (the
 //! model of `tbt export --world`), where `E<> success` must hold exactly when
-//! `synthesize` finds a run.
+//! `synthesize` finds a run: on random small worlds, and on the case-study
+//! grid of Example 6.1 (a few thousand world states) from 100 % and 75 % and
+//! with a deadline too short.
 //!
 //! `tck-reach` comes from `$TBT_TCK_REACH` or the `PATH`; without it the test
 //! is skipped with a record (`tbt_testkit`), or fails under
@@ -161,11 +163,7 @@ fn synthesis_answers_equal_tck_reach_on_the_world_model() {
     let dir = std::env::temp_dir().join(format!("tbt-verify-tck-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut cases: Vec<(String, Tree, Listed)> = vec![];
-    // The random small worlds only: on the case-study grid, tck-reach (which
-    // keeps every clock in every zone, as the side-by-side in the README
-    // shows for long sequences) finds the failure at once but had not found
-    // the success after ten minutes; tests/synth.rs checks the grid against
-    // an exhaustive search instead.
+    // Random small worlds; the case-study grid has its own test below.
     for ((name, tree), world) in trees().into_iter().zip(small_worlds(24)) {
         // The valuations are of `p`, `q`; the tree's props are some of them.
         let valuations = world
@@ -196,4 +194,102 @@ fn synthesis_answers_equal_tck_reach_on_the_world_model() {
             assert_eq!(ours.answer == SynthAnswer::Yes, theirs, "{name}: goal {goal} on {tree}");
         }
     }
+}
+
+#[path = "common/grid.rs"]
+mod grid;
+
+/// The reachable part of a grid world as the JSON world of INTERCHANGE.md
+/// (signals `x`, `y`, `battery`; state 0 is the start), as a file given to
+/// `tbt synth` and `tbt export --world` would hold it.
+fn grid_json(world: &grid::Grid) -> String {
+    use tbt_verify::World;
+    let mut index = std::collections::HashMap::new();
+    let mut states = vec![world.initial()];
+    index.insert(states[0], 0usize);
+    let mut transitions = vec![];
+    let mut out = vec![];
+    let mut k = 0;
+    while k < states.len() {
+        out.clear();
+        world.successors(&states[k], &mut out);
+        for &(next, d) in &out {
+            let j = *index.entry(next).or_insert_with(|| {
+                states.push(next);
+                states.len() - 1
+            });
+            transitions.push(serde_json::json!([k, j, d]));
+        }
+        k += 1;
+    }
+    let states: Vec<_> = states.iter().map(|r| serde_json::json!([r.x, r.y, r.battery])).collect();
+    serde_json::json!({"signals": ["x", "y", "battery"], "initial": 0, "states": states, "transitions": transitions})
+        .to_string()
+}
+
+/// The case study of Example 6.1 (the grid of Fig. 6, the mission of
+/// `examples/specs/mobile_robot.tbt`) asked of `tck-reach` on the exported
+/// world model and of `synthesize` on the same JSON world with the spec's
+/// props bound to its signals, as `tbt export --world` and `tbt synth` do:
+/// from 100 % and 75 % with the spec's `T = 30`, and the falsification of
+/// the example with `T = 9` (from 75 % no run succeeds, a proof on both
+/// sides; from 100 % one does; the mission can fail).
+#[test]
+fn synthesis_answers_equal_tck_reach_on_the_case_study_grid() {
+    use tbt_verify::{Goal, JsonWorld, SynthAnswer, SynthOptions, synthesize};
+    let Some(prog) = tbt_testkit::external_tool(
+        "TBT_TCK_REACH",
+        "tck-reach",
+        "tbt-verify synthesis_answers_equal_tck_reach_on_the_case_study_grid",
+    ) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("tbt-verify-tck-grid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = format!("{}/../examples/specs/mobile_robot.tbt", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    // (T, battery, goal, the answer of the example)
+    let cases = [
+        (30, 100, Goal::Success, true),
+        (30, 100, Goal::Failure, true),
+        (30, 75, Goal::Success, true),
+        (30, 75, Goal::Failure, true),
+        (9, 75, Goal::Success, false),
+        (9, 100, Goal::Success, true),
+        (9, 75, Goal::Failure, true),
+    ];
+    for (budget, battery, goal, expected) in cases {
+        let spec =
+            tbt_core::syntax::parse_text(&text.replace("const T = 30;", &format!("const T = {budget};"))).unwrap();
+        let world = JsonWorld::parse(&grid_json(&grid::Grid::case_study(battery))).unwrap();
+        let rows = spec.bind(world.signals()).unwrap();
+        let tree = spec.tree();
+        let valuations = world.valuations(&rows, tree.props()).unwrap();
+        let mut nta = network_with(tree, Some(1.0), Environment::None).unwrap();
+        tbt_core::automata::add_world_environment(&mut nta, world.initial_state(), &valuations, world.transitions())
+            .unwrap();
+        let file = dir.join(format!("grid_t{budget}_{battery}.tck"));
+        std::fs::write(&file, tchecker::to_tck(&nta, "mission").unwrap()).unwrap();
+        let props = world.props(&rows, tree.props()).unwrap();
+        let ours = synthesize(tree, &props, &world, &SynthOptions { goal, ..SynthOptions::default() }).unwrap();
+        let label = if goal == Goal::Success { tchecker::SUCCESS_LABEL } else { tchecker::FAILURE_LABEL };
+        let start = std::time::Instant::now();
+        let text = tck_reach(&prog, &file, &["-a", "covreach", "-s", "bfs", "-l", label]);
+        let theirs = match field(&text, "REACHABLE") {
+            Some("true") => true,
+            Some("false") => false,
+            _ => panic!("no verdict from tck-reach:\n{text}"),
+        };
+        eprintln!(
+            "T = {budget}, {battery} %, {goal}: synthesize {} ({} states, {:.3} s); tck-reach {theirs} ({} states, {:.1} s)",
+            ours.answer,
+            ours.explored.states,
+            ours.explored.seconds,
+            field(&text, "STORED_STATES").unwrap_or("?"),
+            start.elapsed().as_secs_f64()
+        );
+        assert_eq!(ours.answer == SynthAnswer::Yes, expected, "T = {budget}, {battery} %, {goal}");
+        assert_eq!(theirs, expected, "tck-reach: T = {budget}, {battery} %, {goal}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

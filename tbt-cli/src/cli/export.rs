@@ -8,9 +8,10 @@
 //! With `--world WORLD.json` (a world of INTERCHANGE.md, and a `.tbt` spec
 //! whose props are evaluated on its states as `tbt synth` does) the
 //! environment is the world instead
-//! ([`tbt_core::automata::add_world_environment`]): a location per state, an
-//! edge per transition that waits exactly its duration on a clock, sets the
-//! props to the target's values and broadcasts the observation. `E<>
+//! ([`tbt_core::automata::add_world_environment`]): the world's state in a
+//! bounded integer variable, an edge per transition that waits exactly its
+//! duration on a clock, sets the state and the props to the target's values
+//! and broadcasts the observation. `E<>
 //! success` then asks what `tbt synth` answers. The time unit must make every
 //! bound and every duration a whole number of ticks; without `--time-unit`
 //! the first of 1, 0.1, 0.01, 0.001 that does is used. Errors go to

@@ -212,14 +212,27 @@ fn trace_environment(
 /// checker's `E<> success` asks whether some run of the world makes the root
 /// succeed, the question `tbt synth` answers.
 ///
-/// The template has a location `s{i}` per state and a committed location
-/// `a{i}` ("arrived in `i`"): from `init` at time 0, and from `s{from}` when
-/// its clock has run exactly `duration` (every duration must be a whole
-/// number of ticks of the time unit), an edge sets the propositions to the
-/// target's valuation and resets the clock; `a{to}` then broadcasts the
-/// observation and moves on to `s{to}`. The environment never ends the trace:
-/// what it reaches is decided on the observations (a world run that ends is a
-/// robot that stops, not the end of time).
+/// The world's state is a bounded integer variable (`world_state`, from 0 to
+/// the last state), and the states are shared out, in blocks of consecutive
+/// indices, among a few groups: group `g` has a location `ready{g}` (the
+/// robot in one of the group's states, time passing) and a committed
+/// `arrived{g}`. From `init` at time 0, and from `ready{g}` by the edge of a
+/// transition out of one of its states (guarded by `world_state == from` and
+/// by its clock having run exactly `duration`; every duration must be a whole
+/// number of ticks of the time unit), an edge sets `world_state` to the
+/// target, the propositions to its valuation, resets the clock and goes to
+/// the target's `arrived{h}`, which broadcasts the observation and moves on
+/// to `ready{h}`. The product is the same as with a location per state
+/// (`(ready{g}, world_state = i)` is "in state `i`"); the groups only keep a
+/// model checker fast. A location per state makes a static clock-bound
+/// analysis that closes a constraint graph over every (location, clock) pair
+/// (TChecker's local LU bounds, cubic in their number) run out of memory on
+/// a grid of a few thousand states; a single location makes every successor
+/// computation try every transition of the world. About `sqrt(states)`
+/// groups, at most [`WORLD_GROUP_BUDGET`] locations × clocks of groups,
+/// balance the two. The environment never ends the trace: what it reaches is
+/// decided on the observations (a world run that ends is a robot that stops,
+/// not the end of time).
 ///
 /// ```
 /// use tbt_core::automata::{add_world_environment, build};
@@ -227,7 +240,11 @@ fn trace_environment(
 /// let tree = Tree::new(Node::action(Formula::eventually(0.0, 3.0, Formula::prop("p")).unwrap())).unwrap();
 /// let mut nta = build(&tree, 1.0).unwrap();
 /// let env = add_world_environment(&mut nta, 0, &[vec![false], vec![true]], &[(0, 1, 2.0), (1, 0, 1.0)]).unwrap();
+/// // Two states in two groups: init, ready0, arrived0, ready1, arrived1;
+/// // the first observation, one per group, and one edge per transition.
 /// assert_eq!(nta.template(env).locations.len(), 5);
+/// assert_eq!(nta.template(env).edges.len(), 5);
+/// assert!(nta.vars.iter().any(|v| v.name == "world_state"));
 /// // A duration that is not a whole number of ticks is refused, named.
 /// let e = add_world_environment(&mut nta, 0, &[vec![false]], &[(0, 0, 0.5)]).unwrap_err();
 /// assert!(e.to_string().contains("transition 0"), "{e}");
@@ -265,6 +282,15 @@ pub fn add_world_environment(
     let mut names = Names::with_taken(all_names(nta));
     let clock = ClockId(nta.clocks.len() as u32);
     nta.clocks.push(Clock { name: names.fresh("t_env") });
+    let state = VarId(nta.vars.len() as u32);
+    let index = |i: usize| i64::try_from(i).unwrap_or(i64::MAX);
+    nta.vars.push(Var {
+        name: names.fresh("world_state"),
+        kind: VarKind::Int { min: 0, max: index(n - 1), init: index(initial) },
+    });
+    let groups = world_groups(n, nta.clocks.len());
+    let per_group = n.div_ceil(groups);
+    let group = |i: usize| i / per_group;
     let mut locations = vec![Location {
         name: "init".into(),
         kind: LocationKind::Normal,
@@ -272,52 +298,65 @@ pub fn add_world_environment(
         node: None,
         role: LocationRole::Other,
     }];
-    for i in 0..n {
-        locations.push(environment_location(format!("s{i}"), LocationKind::Normal));
+    for g in 0..groups {
+        locations.push(environment_location(format!("ready{g}"), LocationKind::Normal));
+        locations.push(environment_location(format!("arrived{g}"), LocationKind::Committed));
     }
-    for i in 0..n {
-        locations.push(environment_location(format!("a{i}"), LocationKind::Committed));
-    }
-    let state = |i: usize| LocationId(1 + i as u32);
-    let arrived = |i: usize| LocationId(1 + (n + i) as u32);
+    let init = LocationId(0);
+    let ready = |i: usize| LocationId(1 + 2 * group(i) as u32);
+    let arrived = |i: usize| LocationId(2 + 2 * group(i) as u32);
     let arrive = |to: usize| -> Vec<Update> {
-        let mut updates: Vec<Update> = nta
-            .interface
-            .props
-            .iter()
-            .enumerate()
-            .map(|(j, &p)| Update::Bool { var: p, value: valuations[to].get(j).copied().unwrap_or(false) })
-            .collect();
+        let mut updates = vec![Update::Int { var: state, op: AssignOp::Set, value: index(to) }];
+        updates.extend(
+            nta.interface
+                .props
+                .iter()
+                .enumerate()
+                .map(|(j, &p)| Update::Bool { var: p, value: valuations[to].get(j).copied().unwrap_or(false) }),
+        );
         updates.push(Update::ResetClock(clock));
         updates
     };
-    let at = |ticks: i64| Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: ticks })]);
+    let at = |ticks: i64| Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: ticks });
     let mut edges = vec![Edge {
-        source: LocationId(0),
+        source: init,
         target: arrived(initial),
-        guard: at(0),
+        guard: Guard(vec![at(0)]),
         sync: None,
         updates: arrive(initial),
     }];
-    for i in 0..n {
+    for g in 0..groups {
         edges.push(Edge {
-            source: arrived(i),
-            target: state(i),
+            source: LocationId(2 + 2 * g as u32),
+            target: LocationId(1 + 2 * g as u32),
             guard: Guard::always(),
             sync: Some(Sync::send(nta.interface.observe)),
             updates: vec![],
         });
     }
     for (&(from, to, _), &ticks) in transitions.iter().zip(&durations) {
+        let is_from = Constraint::Int { var: state, op: CmpOp::Eq, rhs: IntTerm::Const(index(from)) };
         edges.push(Edge {
-            source: state(from),
+            source: ready(from),
             target: arrived(to),
-            guard: at(ticks),
+            guard: Guard(vec![is_from, at(ticks)]),
             sync: None,
             updates: arrive(to),
         });
     }
-    Ok(push_environment(nta, &mut names, locations, LocationId(0), edges))
+    Ok(push_environment(nta, &mut names, locations, init, edges))
+}
+
+/// The most locations × clocks that the groups of a world environment take
+/// (two locations per group; see [`add_world_environment`]).
+pub const WORLD_GROUP_BUDGET: usize = 512;
+
+/// The number of groups for a world of `states` states in a network of
+/// `clocks` clocks: about the square root of `states`, within
+/// [`WORLD_GROUP_BUDGET`], at least one.
+fn world_groups(states: usize, clocks: usize) -> usize {
+    let root = (1..).find(|k: &usize| k * k >= states).unwrap_or(states);
+    root.min(WORLD_GROUP_BUDGET / (2 * clocks.max(1))).clamp(1, states.max(1))
 }
 
 /// Checks that a trace has one valuation per time stamp, and finite,

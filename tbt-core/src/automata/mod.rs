@@ -108,8 +108,8 @@ pub use model::{
 
 pub use builder::{build, build_with_events};
 pub use environment::{
-    add_free_environment, add_free_environment_with_finish, add_trace_environment, add_trace_environment_with_finish,
-    add_world_environment,
+    WORLD_GROUP_BUDGET, add_free_environment, add_free_environment_with_finish, add_trace_environment,
+    add_trace_environment_with_finish, add_world_environment,
 };
 pub use events::{EdgeEvent, EdgeEvents};
 pub use leaf::{MAX_LEAF_HOLDS, MAX_LEAF_PROPS, MAX_LEAF_STATES};
