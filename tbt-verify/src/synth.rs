@@ -352,13 +352,112 @@ fn seconds_of(t: i128) -> (f64, bool) {
     (x, ticks(x) == Some(t))
 }
 
-/// A product state: the world state, the network at rest (locations and
-/// variables), and the values of the clocks active there, in ticks.
+/// The network's part of a product state: the network at rest (locations
+/// and variables) and the values of the clocks active there, in ticks.
+/// Stored once in [`Networks`]; a product state holds its number.
+#[derive(Clone, PartialEq, Eq, Hash)]
+struct NetworkState {
+    discrete: Discrete,
+    clocks: Box<[i128]>,
+}
+
+/// A product state: the world state and the number of its network state.
+/// Many world states share a network state (every cell the robot can be in
+/// while the same leaf waits with the same clock value), so the network's
+/// locations, variables and clocks are kept once and a product state is
+/// the world state and four bytes.
 #[derive(Clone, PartialEq, Eq, Hash)]
 struct Key<S> {
     world: S,
-    discrete: Discrete,
-    clocks: Box<[i128]>,
+    network: u32,
+}
+
+type FastMap<K, V> = IndexMap<K, V, BuildHasherDefault<FastHasher>>;
+
+/// Every network state met, numbered, with the root's decision in it, and
+/// every observation computed: the network's run is deterministic, so the
+/// network state after an observation depends only on the state before, the
+/// valuation observed and the time elapsed; it is computed once and looked
+/// up after (the world supplies many transitions with the same valuation
+/// and duration from states with the same network state).
+#[derive(Default)]
+struct Networks {
+    states: FastMap<NetworkState, Ternary>,
+    valuations: FastMap<Box<[bool]>, ()>,
+    /// `(network state, valuation, elapsed ticks)` → the network state after.
+    observed: std::collections::HashMap<(u32, u32, i128), u32, BuildHasherDefault<FastHasher>>,
+}
+
+impl Networks {
+    /// The number of `state`, stored if new.
+    fn intern(&mut self, product: &Product, state: NetworkState) -> Result<u32, Error> {
+        let n = self.states.len();
+        let entry = self.states.entry(state);
+        let i = entry.index();
+        if i == n {
+            if i >= NO_PARENT as usize {
+                return Err(Error::Model("more than 2^32 network states".into()));
+            }
+            let root = product.root(&entry.key().discrete);
+            entry.or_insert(root);
+        }
+        Ok(i as u32)
+    }
+
+    /// The number of `valuation`, stored if new (no allocation when known).
+    fn valuation(&mut self, valuation: &[bool]) -> u32 {
+        match self.valuations.get_index_of(valuation) {
+            Some(i) => i as u32,
+            None => self.valuations.insert_full(valuation.into(), ()).0 as u32,
+        }
+    }
+
+    fn get(&self, i: u32) -> &NetworkState {
+        self.states.get_index(i as usize).expect("interned network states are stored").0
+    }
+
+    fn root(&self, i: u32) -> Ternary {
+        *self.states.get_index(i as usize).expect("interned network states are stored").1
+    }
+
+    /// The network state after an observation of `valuation` (numbered
+    /// `number`) when `dt` ticks have passed in `from`.
+    fn observe(
+        &mut self,
+        product: &Product,
+        from: u32,
+        valuation: &[bool],
+        number: u32,
+        dt: i128,
+    ) -> Result<u32, Error> {
+        if let Some(&next) = self.observed.get(&(from, number, dt)) {
+            return Ok(next);
+        }
+        let state = self.get(from);
+        let mut clocks = product.clocks(&state.discrete, &state.clocks);
+        product.elapse(&mut clocks, dt);
+        let d = product.observe(&state.discrete, valuation, &mut clocks)?;
+        let key = product.key(d, &clocks);
+        let next = self.intern(product, key)?;
+        self.observed.insert((from, number, dt), next);
+        Ok(next)
+    }
+
+    /// Bytes held by the network states and the observations.
+    fn bytes(&self) -> usize {
+        let states: usize = self
+            .states
+            .keys()
+            .map(|k| {
+                std::mem::size_of::<(NetworkState, Ternary, u64)>()
+                    + std::mem::size_of_val(&k.discrete[..])
+                    + std::mem::size_of_val(&k.clocks[..])
+            })
+            .sum();
+        let observed = self.observed.len() * std::mem::size_of::<((u32, u32, i128), u32, u64)>();
+        let valuations: usize = self.valuations.keys().map(|v| v.len() + 32).sum();
+        states + observed + valuations
+    }
 }
 
 /// How a product state was reached.
@@ -496,9 +595,9 @@ impl Product {
         clocks
     }
 
-    fn key<S>(&self, world: S, discrete: Discrete, clocks: &[i128]) -> Key<S> {
+    fn key(&self, discrete: Discrete, clocks: &[i128]) -> NetworkState {
         let active = self.net.active(&discrete).iter().map(|&c| clocks[c as usize]).collect();
-        Key { world, discrete, clocks: active }
+        NetworkState { discrete, clocks: active }
     }
 
     fn elapse(&self, clocks: &mut [i128], dt: i128) {
@@ -549,7 +648,8 @@ pub fn synthesize<W: World>(
             p(Progress { states, seconds: start.elapsed().as_secs_f64() });
         }
     };
-    let mut stored: IndexMap<Key<W::State>, Entry, BuildHasherDefault<FastHasher>> = IndexMap::default();
+    let mut stored: FastMap<Key<W::State>, Entry> = IndexMap::default();
+    let mut networks = Networks::default();
     let mut heap: BinaryHeap<Reverse<(i128, u32, u32)>> = BinaryHeap::new();
     let mut val = Vec::with_capacity(names.len());
     let mut successors = Vec::new();
@@ -558,10 +658,14 @@ pub fn synthesize<W: World>(
     valuation(props, names, &initial, &mut val);
     let mut clocks = vec![0i128; product.caps.len()];
     let d = product.observe(&product.net.initial_discrete(), &val, &mut clocks)?;
-    let decided = product.root(&d);
+    let first = networks.intern(&product, product.key(d, &clocks))?;
+    let decided = networks.root(first);
     let mut found = None;
     if decided == Ternary::Running || decided == goal {
-        stored.insert(product.key(initial, d, &clocks), Entry { time: 0, steps: 0, parent: NO_PARENT, done: false });
+        stored.insert(
+            Key { world: initial, network: first },
+            Entry { time: 0, steps: 0, parent: NO_PARENT, done: false },
+        );
         heap.push(Reverse((0, 0, 0)));
     }
     let mut expanded = 0usize;
@@ -571,11 +675,13 @@ pub fn synthesize<W: World>(
             continue;
         }
         entry.done = true;
-        if product.root(&key.discrete) == goal {
+        if networks.root(key.network) == goal {
             found = Some(i);
             break;
         }
-        let key = key.clone();
+        let network = key.network;
+        successors.clear();
+        world.successors(&key.world, &mut successors);
         expanded += 1;
         if expanded.is_multiple_of(256) {
             if let Some(limit) = options.time_limit
@@ -585,6 +691,7 @@ pub fn synthesize<W: World>(
                 return Err(limit_error(
                     format!("the time limit of {} s was reached", limit.as_secs_f64()),
                     &stored,
+                    &networks,
                     start,
                 ));
             }
@@ -592,9 +699,6 @@ pub fn synthesize<W: World>(
                 report(stored.len());
             }
         }
-        successors.clear();
-        world.successors(&key.world, &mut successors);
-        let full = product.clocks(&key.discrete, &key.clocks);
         for (next, duration) in successors.drain(..) {
             let dt = ticks(duration).filter(|&d| d > 0).ok_or_else(|| {
                 Error::Duration(format!(
@@ -606,16 +710,15 @@ pub fn synthesize<W: World>(
             let arrival = time
                 .checked_add(dt)
                 .ok_or_else(|| Error::Duration("the arrival time overflows (more than 2^46 time units)".into()))?;
-            let mut clocks = full.clone();
-            product.elapse(&mut clocks, dt);
             valuation(props, names, &next, &mut val);
-            let d = product.observe(&key.discrete, &val, &mut clocks)?;
-            let decided = product.root(&d);
+            let number = networks.valuation(&val);
+            let after = networks.observe(&product, network, &val, number, dt)?;
+            let decided = networks.root(after);
             if decided != Ternary::Running && decided != goal {
                 continue;
             }
             let cost = (arrival, steps + 1);
-            match stored.entry(product.key(next, d, &clocks)) {
+            match stored.entry(Key { world: next, network: after }) {
                 MapEntry::Occupied(mut o) => {
                     let e = o.get_mut();
                     if !e.done && cost < (e.time, e.steps) {
@@ -631,6 +734,7 @@ pub fn synthesize<W: World>(
                         return Err(limit_error(
                             format!("the limit of {n} product states was reached"),
                             &stored,
+                            &networks,
                             start,
                         ));
                     }
@@ -641,7 +745,7 @@ pub fn synthesize<W: World>(
         }
     }
     report(stored.len());
-    let explored = explored(&stored, start);
+    let explored = explored(&stored, &networks, start);
     let Some(goal_index) = found else {
         return Ok(Synthesis { goal: options.goal, answer: SynthAnswer::No, run: None, explored });
     };
@@ -667,25 +771,16 @@ pub fn synthesize<W: World>(
     Ok(Synthesis { goal: options.goal, answer: SynthAnswer::Yes, run: Some(run), explored })
 }
 
-fn explored<S>(stored: &IndexMap<Key<S>, Entry, BuildHasherDefault<FastHasher>>, start: Instant) -> Explored {
-    let bytes = stored
-        .iter()
-        .map(|(k, _)| {
-            std::mem::size_of::<Key<S>>()
-                + std::mem::size_of::<Entry>()
-                + std::mem::size_of_val(&k.discrete[..])
-                + std::mem::size_of_val(&k.clocks[..])
-        })
-        .sum();
+fn explored<S>(stored: &FastMap<Key<S>, Entry>, networks: &Networks, start: Instant) -> Explored {
+    // Each stored product state: its key, its entry and the hash and index
+    // of the table.
+    let per_state = std::mem::size_of::<(Key<S>, Entry, u64, usize)>();
+    let bytes = stored.len() * per_state + networks.bytes();
     Explored { states: stored.len(), seconds: start.elapsed().as_secs_f64(), bytes }
 }
 
-fn limit_error<S>(
-    reason: String,
-    stored: &IndexMap<Key<S>, Entry, BuildHasherDefault<FastHasher>>,
-    start: Instant,
-) -> Error {
-    let e = explored(stored, start);
+fn limit_error<S>(reason: String, stored: &FastMap<Key<S>, Entry>, networks: &Networks, start: Instant) -> Error {
+    let e = explored(stored, networks, start);
     Error::Limit { reason, states: e.states, seconds: e.seconds }
 }
 
