@@ -53,6 +53,22 @@
 //! a search that exhausts it without reaching the goal proves that no run
 //! does: that "no" is a proof, never a bounded search's failure.
 //!
+//! # How product states are stored
+//!
+//! The network's part of a product state (locations, variables, active
+//! clocks) takes few values compared with the world's: on a grid, every
+//! cell the robot can be in while the same leaf waits with the same clock
+//! value shares it. Network states are therefore numbered once, and a
+//! product state is the world state and that number (the world state and
+//! four bytes in the table, no allocation per state). And the network's run
+//! is deterministic: the network state after an observation depends only on
+//! the one before, the valuation observed and the time elapsed, so each such
+//! triple is computed once (the committed cascade, the clock updates) and
+//! looked up after; expanding a product state is then the world's
+//! successors, their valuations and two table look-ups each. A hand-written
+//! table rather than a crate: the tables are `indexmap`'s, the numbering is
+//! the index of an entry.
+//!
 //! The search is uniform-cost (Dijkstra) on the key (arrival time in ticks,
 //! steps, order of discovery): the first goal state taken from the queue is a
 //! solution of least duration, then fewest steps. States in which the root
