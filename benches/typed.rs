@@ -14,7 +14,7 @@ mod workload;
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group};
 use tbt::time::cmp_diff;
 use tbt::{Monitor, Ternary, Verdict};
 use workload::Xy;
@@ -356,4 +356,81 @@ criterion_group! {
     config = Criterion::default().sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
     targets = mission, pick_and_place, tree_workload
 }
-criterion_main!(benches);
+
+/// Runs `f` once; the frame that an instruction counter is told to count
+/// (`valgrind --tool=callgrind --toggle-collect='*measured*'`).
+#[inline(never)]
+fn measured<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// One run of one monitor over its trace, for counting instructions: `which`
+/// is `SPEC/MONITOR` as the criterion names (`mission/typed`,
+/// `tree_workload/monitor`, ...). Prints the number of observations.
+fn once(which: &str) {
+    let n = match which {
+        "mission/monitor" | "mission/typed" | "mission/hand_written" => {
+            let trace = mission_trace();
+            match which {
+                "mission/monitor" => {
+                    let mut m = Mission::monitor();
+                    black_box(measured(|| run!(&mut m, black_box(&trace))));
+                }
+                "mission/typed" => {
+                    let mut m = Mission::automaton_monitor();
+                    black_box(measured(|| run!(&mut m, black_box(&trace))));
+                }
+                _ => {
+                    let mut m = HandWritten::new();
+                    black_box(measured(|| {
+                        for (i, s) in black_box(&trace).iter().enumerate() {
+                            black_box(m.step(i as f64, s));
+                        }
+                        m.verdict
+                    }));
+                }
+            }
+            trace.len()
+        }
+        "pick_and_place/monitor" | "pick_and_place/typed" => {
+            let trace = arm_trace();
+            if which.ends_with("monitor") {
+                let mut m = PickAndPlace::monitor();
+                black_box(measured(|| run!(&mut m, black_box(&trace))));
+            } else {
+                let mut m = PickAndPlace::automaton_monitor();
+                black_box(measured(|| run!(&mut m, black_box(&trace))));
+            }
+            trace.len()
+        }
+        "tree_workload/monitor" | "tree_workload/typed" => {
+            let trace = workload::trace(workload::N);
+            if which.ends_with("monitor") {
+                let mut m = Workload::monitor();
+                black_box(measured(|| run!(&mut m, black_box(&trace))));
+            } else {
+                let mut m = Workload::automaton_monitor();
+                black_box(measured(|| run!(&mut m, black_box(&trace))));
+            }
+            trace.len()
+        }
+        _ => {
+            eprintln!(
+                "TBT_TYPED_ONCE: unknown run `{which}` (mission|pick_and_place|tree_workload / monitor|typed|hand_written)"
+            );
+            std::process::exit(2);
+        }
+    };
+    println!("{which}: {n} observations");
+}
+
+/// The criterion benches; with `TBT_TYPED_ONCE=SPEC/MONITOR` in the
+/// environment, one run of that monitor instead (see [`once`]).
+fn main() {
+    if let Ok(which) = std::env::var("TBT_TYPED_ONCE") {
+        once(&which);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -13,10 +13,23 @@
 //! * one method per automaton and channel (`receive_…`): the number of the
 //!   edge that receives on the channel in the current location, if its guard
 //!   holds, and one per automaton (`take_AUTOMATON`) that takes it;
-//! * `observe` / `close`, the environment's broadcasts; `cascade`, one
-//!   transition while an automaton is in a committed location (internal
-//!   edges of committed locations, binary and broadcast synchronisations, in
-//!   the order of the automata and their edges); `settle`, the cascade to rest.
+//! * `leave_AUTOMATON_LOCATION`, per location that a cascade may leave: the
+//!   transitions from there (internal edges of a committed location, binary
+//!   and broadcast synchronisations), tried in edge order; after an edge of
+//!   the automaton alone it goes on at once from the target, when that is
+//!   committed, so a hand-over is straight-line calls from edge to edge;
+//! * `observe` / `close`, the environment's broadcasts: with one receiving
+//!   automaton, one `match` on its location that takes the edge and goes on
+//!   with the cascade; with several, every receiver's edge is chosen before
+//!   any is taken; `cascade`, one transition while an automaton is in a
+//!   committed location (in the order of the automata, the first whose
+//!   current location has an enabled one); `settle`, the cascade to rest.
+//!
+//! Going on from the target at once takes the same edges as the simulator:
+//! the network is deterministic (the simulator refuses a network where two
+//! moves are enabled at once while an automaton is committed), so a move
+//! found enabled is the one the simulator takes, whichever automaton is
+//! asked first.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -290,6 +303,9 @@ impl Printer<'_> {
     /// receive does, the guards read before any edge is taken.
     fn broadcast(&self, name: &Ident, channel: usize, doc: &str) -> TokenStream {
         let receivers: Vec<&Automaton> = self.automata.iter().filter(|a| self.receives(a, channel)).collect();
+        if let [a] = receivers[..] {
+            return self.broadcast_to_one(name, channel, a, doc);
+        }
         let lets = receivers.iter().map(|a| {
             let f = self.receive_name(channel, a);
             let v = format_ident!("edge_{}", a.name);
@@ -309,9 +325,90 @@ impl Printer<'_> {
         }
     }
 
-    /// The transitions of `a` from its location `l` that a committed cascade
-    /// may take, in edge order.
-    fn cascade_arm(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+    /// Whether `channel` is the environment's and one automaton receives it:
+    /// its broadcast is then one `match` ([`Printer::broadcast_to_one`]).
+    fn fused(&self, channel: usize) -> bool {
+        let interface = &self.nta().interface;
+        (channel == interface.observe.index() || channel == interface.close.index())
+            && self.automata.iter().filter(|a| self.receives(a, channel)).count() == 1
+    }
+
+    /// The environment's broadcast on `channel` when one automaton, `a`,
+    /// receives it: the move is that automaton's edge alone, so its target
+    /// goes on with the cascade at once ([`Printer::go_on`]).
+    fn broadcast_to_one(&self, name: &Ident, channel: usize, a: &Automaton, doc: &str) -> TokenStream {
+        let template = &self.nta().templates[a.index];
+        let arms = template.edges.iter().enumerate().filter_map(|(i, e)| {
+            let s = e.sync?;
+            if s.channel.index() != channel || s.dir != SyncDir::Receive {
+                return None;
+            }
+            let source = self.location(a, e.source.index());
+            let guard = match &e.guard.0[..] {
+                [] => quote!(),
+                _ => {
+                    let g = self.guard(&e.guard);
+                    quote!(if #g)
+                }
+            };
+            let take = self.take_name(a, i);
+            let go_on = self.go_on(a, e.target.index());
+            Some(quote! {
+                #source #guard => {
+                    self.#take(now, k);
+                    #go_on
+                }
+            })
+        });
+        let field = &a.field;
+        quote! {
+            #[doc = #doc]
+            fn #name(&mut self, now: f64, k: usize) {
+                match self.#field {
+                    #(#arms)*
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    fn leave_name(&self, a: &Automaton, l: usize) -> Ident {
+        format_ident!("leave_{}_{}", a.name, self.nta().templates[a.index].locations[l].name)
+    }
+
+    /// Whether a cascade may move `a` on from its location `l`: `l` has a
+    /// leaving function ([`Printer::leave`]).
+    fn leaves(&self, a: &Automaton, l: usize) -> bool {
+        let committed = self.committed(a, l);
+        self.nta().templates[a.index].edges.iter().any(|e| {
+            e.source.index() == l
+                && match e.sync {
+                    None => committed,
+                    Some(s) => s.dir == SyncDir::Send,
+                }
+        })
+    }
+
+    /// What follows a move that took `a` to its location `target`: if the
+    /// target is committed, the cascade goes on from there at once (the
+    /// network is deterministic: a move enabled now is the only one).
+    fn go_on(&self, a: &Automaton, target: usize) -> TokenStream {
+        if self.committed(a, target) && self.leaves(a, target) {
+            let leave = self.leave_name(a, target);
+            quote!(self.#leave(now, k);)
+        } else {
+            quote!()
+        }
+    }
+
+    /// `leave_AUTOMATON_LOCATION`: the transitions of `a` from its location
+    /// `l` that a committed cascade may take, tried in edge order; takes the
+    /// first enabled one (and, after an edge of `a` alone, goes on from its
+    /// target). `false` if none is enabled.
+    fn leave(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+        if !self.leaves(a, l) {
+            return None;
+        }
         let template = &self.nta().templates[a.index];
         let committed = self.committed(a, l);
         let mut tries = Vec::new();
@@ -322,12 +419,16 @@ impl Printer<'_> {
             let guard = self.guard(&e.guard);
             let take = self.take_name(a, i);
             match e.sync {
-                None if committed => tries.push(quote! {
-                    if #guard {
-                        self.#take(now, k);
-                        return true;
-                    }
-                }),
+                None if committed => {
+                    let go_on = self.go_on(a, e.target.index());
+                    tries.push(quote! {
+                        if #guard {
+                            self.#take(now, k);
+                            #go_on
+                            return true;
+                        }
+                    })
+                }
                 None => {}
                 Some(s) if s.dir == SyncDir::Send => {
                     let channel = s.channel.index();
@@ -393,11 +494,37 @@ impl Printer<'_> {
                 Some(_) => {}
             }
         }
-        if tries.is_empty() {
+        let name = self.leave_name(a, l);
+        let location = &template.locations[l];
+        let doc = format!(
+            "Leaves `{}` of `{}`{}: the first enabled transition, in edge order; `false` if none is.",
+            location.name,
+            a.name,
+            if committed { " (committed)" } else { "" }
+        );
+        Some(quote! {
+            #[doc = #doc]
+            fn #name(&mut self, now: f64, k: usize) -> bool {
+                #(#tries)*
+                false
+            }
+        })
+    }
+
+    /// The arm of `cascade` for `a` in its location `l`.
+    fn cascade_arm(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+        if !self.leaves(a, l) {
             return None;
         }
         let location = self.location(a, l);
-        Some(quote!(#location => { #(#tries)* }))
+        let leave = self.leave_name(a, l);
+        Some(quote! {
+            #location => {
+                if self.#leave(now, k) {
+                    return true;
+                }
+            }
+        })
     }
 }
 
@@ -514,16 +641,17 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let finished = p.variable(nta.interface.finished.index());
 
     let takes = p.automata.iter().flat_map(|a| (0..nta.templates[a.index].edges.len()).map(move |e| p.take(a, e)));
-    let receives = p
-        .automata
-        .iter()
-        .flat_map(|a| (0..nta.channels.len()).filter(move |&c| p.receives(a, c)).map(move |c| p.receive(c, a)));
+    let receives = p.automata.iter().flat_map(|a| {
+        (0..nta.channels.len()).filter(move |&c| p.receives(a, c) && !p.fused(c)).map(move |c| p.receive(c, a))
+    });
     let committed_fns = p.automata.iter().map(|a| p.committed_fn(a));
     let dispatches = p.automata.iter().map(|a| p.dispatch(a));
     let committed_calls = p.automata.iter().map(|a| {
         let c = p.committed_name(a);
         quote!(self.#c())
     });
+    let leave_fns =
+        p.automata.iter().flat_map(|a| (0..nta.templates[a.index].locations.len()).filter_map(move |l| p.leave(a, l)));
     let cascade_matches = p.automata.iter().filter_map(|a| {
         let arms: Vec<TokenStream> =
             (0..nta.templates[a.index].locations.len()).filter_map(|l| p.cascade_arm(a, l)).collect();
@@ -706,6 +834,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
 
             #observe
             #close
+            #(#leave_fns)*
             #(#committed_fns)*
             #(#receives)*
             #(#dispatches)*
