@@ -227,6 +227,18 @@ impl Printer<'_> {
                 }
             }
         });
+        let interface = &self.nta().interface;
+        let decided = [(interface.success, quote!(Success)), (interface.failure, quote!(Failure))]
+            .into_iter()
+            .find(|(l, _)| a.index == interface.root.index() && edge.target == *l && self.verdict_on_edges());
+        let verdict = decided.map(|(_, value)| {
+            said.push("sets the root's verdict".to_string());
+            quote! {
+                if self.verdict.at.is_none() {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::#value, at: ::core::option::Option::Some(k) };
+                }
+            }
+        });
         let target = self.location(a, edge.target.index());
         let name = self.take_name(a, index);
         let field = &a.field;
@@ -245,6 +257,7 @@ impl Printer<'_> {
             fn #name(&mut self, now: f64, k: usize) {
                 #(#events)*
                 #(#updates)*
+                #verdict
                 self.#field = #target;
             }
         }
@@ -323,6 +336,32 @@ impl Printer<'_> {
                 #(#takes)*
             }
         }
+    }
+
+    /// Whether the network is one automaton whose only synchronisations are
+    /// the environment's broadcasts: every move of a cascade is then an edge
+    /// of that automaton alone, taken by the `leave_…` functions from edge to
+    /// edge, so the cascade is at rest when the broadcast returns.
+    fn straight(&self) -> bool {
+        let interface = &self.nta().interface;
+        self.automata.len() == 1
+            && self.automata.iter().all(|a| {
+                self.nta().templates[a.index].edges.iter().all(|e| {
+                    e.sync.is_none_or(|s| {
+                        s.dir == SyncDir::Receive && (s.channel == interface.observe || s.channel == interface.close)
+                    })
+                })
+            })
+    }
+
+    /// Whether the root's success and failure locations have no edge out:
+    /// the verdict is then decided by the edges into them.
+    fn verdict_on_edges(&self) -> bool {
+        let interface = &self.nta().interface;
+        self.nta().templates[interface.root.index()]
+            .edges
+            .iter()
+            .all(|e| e.source != interface.success && e.source != interface.failure)
     }
 
     /// Whether `channel` is the environment's and one automaton receives it:
@@ -682,6 +721,63 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let failure = p.location(root, nta.interface.failure.index());
     let nodes = net.tree.len();
 
+    let settle_loop = (!p.straight()).then(|| quote!(while self.committed() && self.cascade(now, k) {}));
+    let settle_verdict = (!p.verdict_on_edges()).then(|| {
+        quote! {
+            if self.verdict.at.is_none() {
+                if self.#root_field == #success {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Success, at: ::core::option::Option::Some(k) };
+                } else if self.#root_field == #failure {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Failure, at: ::core::option::Option::Some(k) };
+                }
+            }
+        }
+    });
+    let settle_doc = match (settle_loop.is_some(), settle_verdict.is_some()) {
+        (true, true) => "Runs the committed cascade to rest, then reads the root's verdict.",
+        (true, false) => {
+            "Runs the committed cascade to rest (the edges into the root's success and failure decide the verdict)."
+        }
+        (false, true) => "Reads the root's verdict (the broadcast has brought the cascade to rest).",
+        // The broadcast has brought the cascade to rest, and the edges into
+        // the root's success and failure decide the verdict: no `settle`.
+        (false, false) => "",
+    };
+    let cascade = settle_loop.is_some().then(|| {
+        quote! {
+            /// Whether some automaton is in a committed location.
+            fn committed(&self) -> bool {
+                #(#committed_calls)||*
+            }
+
+            /// Takes the one transition enabled while an automaton is committed;
+            /// `false` if there is none.
+            fn cascade(&mut self, now: f64, k: usize) -> bool {
+                #(#cascade_matches)*
+                false
+            }
+
+            #(#committed_fns)*
+        }
+    });
+    let (settle_step, settle_finish) = if settle_doc.is_empty() {
+        (quote!(), quote!())
+    } else {
+        (quote!(self.settle(t, k);), quote!(self.settle(t, n);))
+    };
+    let settle = (!settle_doc.is_empty()).then(|| {
+        quote! {
+            #[doc = #settle_doc]
+            #[inline]
+            fn settle(&mut self, now: f64, k: usize) {
+                #settle_loop
+                #settle_verdict
+            }
+
+            #cascade
+        }
+    });
+
     let doc = format!(
         "The typed network of timed automata of [`{name}`]: an online monitor whose whole state is this \
          `Copy` value ([`{ty}::STATE_SIZE`] bytes, whatever the trace's length), which never allocates \
@@ -750,7 +846,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 self.next += 1;
                 #(#valuation)*
                 self.observe(t, k);
-                self.settle(t, k);
+                #settle_step
                 ::core::result::Result::Ok(self.verdict)
             }
 
@@ -766,7 +862,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 let n = self.next - 1;
                 self.#finished = true;
                 self.close(t, n);
-                self.settle(t, n);
+                #settle_finish
                 self.verdict
             }
 
@@ -808,34 +904,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 self.last
             }
 
-            /// Runs the committed cascade to rest, then reads the root's verdict.
-            fn settle(&mut self, now: f64, k: usize) {
-                while self.committed() && self.cascade(now, k) {}
-                if self.verdict.at.is_none() {
-                    if self.#root_field == #success {
-                        self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Success, at: ::core::option::Option::Some(k) };
-                    } else if self.#root_field == #failure {
-                        self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Failure, at: ::core::option::Option::Some(k) };
-                    }
-                }
-            }
-
-            /// Whether some automaton is in a committed location.
-            fn committed(&self) -> bool {
-                #(#committed_calls)||*
-            }
-
-            /// Takes the one transition enabled while an automaton is committed;
-            /// `false` if there is none.
-            fn cascade(&mut self, now: f64, k: usize) -> bool {
-                #(#cascade_matches)*
-                false
-            }
+            #settle
 
             #observe
             #close
             #(#leave_fns)*
-            #(#committed_fns)*
             #(#receives)*
             #(#dispatches)*
             #(#takes)*
