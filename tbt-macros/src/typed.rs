@@ -543,6 +543,7 @@ impl Printer<'_> {
         );
         Some(quote! {
             #[doc = #doc]
+            #[inline]
             fn #name(&mut self, now: f64, k: usize) -> bool {
                 #(#tries)*
                 false
