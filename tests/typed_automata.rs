@@ -102,6 +102,21 @@ tbt::tbt! {
     }
 }
 
+tbt::tbt! {
+    /// A repeat whose child can succeed at once: its network has a cycle of
+    /// committed locations (the restart), which the generated cascade takes
+    /// in the loop of `settle`, not by nested calls.
+    pub spec Restarts for Robot {
+        prop a = |r| r.a;
+        prop b = |r| r.b;
+
+        again: repeat(100000) sequence {
+            condition a;
+            condition a || b;
+        }
+    }
+}
+
 /// Steps a spec's `Monitor` and its typed monitor side by side and compares
 /// them after every observation and after `finish()`.
 macro_rules! agree {
@@ -196,4 +211,21 @@ fn the_state_size_is_a_constant() {
     }
     assert_eq!(std::mem::size_of_val(&m), MissionAutomaton::STATE_SIZE);
     const { assert!(MissionAutomaton::STATE_SIZE < 1024) };
+}
+
+/// A repeat whose child succeeds at once, through the cycle of committed
+/// locations of its restart, answers as the `Monitor` does.
+#[test]
+fn instant_restarts_do_not_nest() {
+    let robot = |a, b| Robot { a, b, c: false, d: false, battery: 0.0 };
+    let mut monitor: Monitor<Robot> = Restarts::monitor();
+    let mut typed = Restarts::automaton_monitor();
+    for (i, (a, b)) in [(true, false), (true, true), (false, true)].into_iter().enumerate() {
+        let t = i as f64;
+        assert_eq!(monitor.step(t, &robot(a, b)), typed.step(t, &robot(a, b)), "step {i}");
+        assert_eq!(monitor.statuses(), typed.statuses().to_vec(), "statuses after step {i}");
+    }
+    assert_eq!(typed.verdict(), Verdict { value: tbt::Ternary::Success, at: Some(0) });
+    assert_eq!(monitor.finish(), typed.finish());
+    assert_eq!(monitor.statuses(), typed.statuses().to_vec());
 }

@@ -34,7 +34,8 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use tbt_core::__private::network::{
-    AssignOp, ChannelKind, CmpOp, Constraint, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Update, VarKind,
+    AssignOp, ChannelKind, CmpOp, Constraint, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Template, Update,
+    VarKind,
 };
 use tbt_core::__private::{SpecAst, TypedNetwork, variant_name};
 
@@ -56,6 +57,54 @@ struct Automaton {
 struct Printer<'a> {
     net: &'a TypedNetwork,
     automata: Vec<Automaton>,
+    /// `(automaton, edge)`: the internal edges between committed locations
+    /// that close a cycle of them (a `repeat` or `retry` whose child decides
+    /// at once); the cascade does not go on through them by a direct call,
+    /// so that the calls nest no deeper than the automaton has locations
+    /// (the loop of `settle` takes the next round).
+    cycle_edges: Vec<(usize, usize)>,
+}
+
+/// The edges of `template` that close a cycle of internal edges between
+/// committed locations: the back edges of a depth-first search over them.
+fn cycle_edges(template: &Template) -> Vec<usize> {
+    let committed = |l: usize| template.locations[l].kind == LocationKind::Committed;
+    let out = |l: usize| {
+        template
+            .edges
+            .iter()
+            .enumerate()
+            .filter(move |(_, e)| e.source.index() == l && e.sync.is_none() && committed(e.target.index()))
+            .map(|(i, e)| (i, e.target.index()))
+    };
+    // 0: not seen, 1: on the path, 2: done.
+    let mut state = vec![0u8; template.locations.len()];
+    let mut back = Vec::new();
+    for root in (0..template.locations.len()).filter(|&l| committed(l)) {
+        if state[root] != 0 {
+            continue;
+        }
+        state[root] = 1;
+        let mut path: Vec<(usize, Vec<(usize, usize)>)> = vec![(root, out(root).collect())];
+        while let Some((l, next)) = path.last_mut() {
+            let l = *l;
+            match next.pop() {
+                Some((edge, target)) => match state[target] {
+                    0 => {
+                        state[target] = 1;
+                        path.push((target, out(target).collect()));
+                    }
+                    1 => back.push(edge),
+                    _ => {}
+                },
+                None => {
+                    state[l] = 2;
+                    path.pop();
+                }
+            }
+        }
+    }
+    back
 }
 
 fn ident(s: &str) -> Ident {
@@ -345,6 +394,7 @@ impl Printer<'_> {
     fn straight(&self) -> bool {
         let interface = &self.nta().interface;
         self.automata.len() == 1
+            && self.cycle_edges.is_empty()
             && self.automata.iter().all(|a| {
                 self.nta().templates[a.index].edges.iter().all(|e| {
                     e.sync.is_none_or(|s| {
@@ -391,7 +441,7 @@ impl Printer<'_> {
                 }
             };
             let take = self.take_name(a, i);
-            let go_on = self.go_on(a, e.target.index());
+            let go_on = self.go_on(a, i);
             Some(quote! {
                 #source #guard => {
                     self.#take(now, k);
@@ -431,8 +481,9 @@ impl Printer<'_> {
     /// What follows a move that took `a` to its location `target`: if the
     /// target is committed, the cascade goes on from there at once (the
     /// network is deterministic: a move enabled now is the only one).
-    fn go_on(&self, a: &Automaton, target: usize) -> TokenStream {
-        if self.committed(a, target) && self.leaves(a, target) {
+    fn go_on(&self, a: &Automaton, edge: usize) -> TokenStream {
+        let target = self.nta().templates[a.index].edges[edge].target.index();
+        if self.committed(a, target) && self.leaves(a, target) && !self.cycle_edges.contains(&(a.index, edge)) {
             let leave = self.leave_name(a, target);
             quote!(self.#leave(now, k);)
         } else {
@@ -459,7 +510,7 @@ impl Printer<'_> {
             let take = self.take_name(a, i);
             match e.sync {
                 None if committed => {
-                    let go_on = self.go_on(a, e.target.index());
+                    let go_on = self.go_on(a, i);
                     tries.push(quote! {
                         if #guard {
                             self.#take(now, k);
@@ -607,7 +658,9 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             }
         })
         .collect();
-    let printer = Printer { net, automata };
+    let cycle_edges =
+        automata.iter().flat_map(|a| cycle_edges(&nta.templates[a.index]).into_iter().map(|e| (a.index, e))).collect();
+    let printer = Printer { net, automata, cycle_edges };
     let p = &printer;
 
     let enums = p.automata.iter().map(|a| {
