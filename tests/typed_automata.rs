@@ -181,6 +181,11 @@ proptest! {
     fn nested_parallels_agree_with_the_monitor(trace in traces()) {
         agree!(Parallels, trace);
     }
+
+    #[test]
+    fn instant_restarts_agree_with_the_monitor(trace in traces()) {
+        agree!(Restarts, trace);
+    }
 }
 
 /// The mission, step by step: `a` at 1 (the charge is enough there), `b` at 2.

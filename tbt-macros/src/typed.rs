@@ -392,9 +392,16 @@ impl Printer<'_> {
     /// of that automaton alone, taken by the `leave_…` functions from edge to
     /// edge, so the cascade is at rest when the broadcast returns.
     fn straight(&self) -> bool {
+        self.alone() && self.cycle_edges.is_empty()
+    }
+
+    /// Whether the network is one automaton whose only synchronisations are
+    /// the environment's broadcasts (with cycles of committed locations or
+    /// not): the cascade needs another round only after an edge that closes
+    /// a cycle, which says so in the field `again`.
+    fn alone(&self) -> bool {
         let interface = &self.nta().interface;
         self.automata.len() == 1
-            && self.cycle_edges.is_empty()
             && self.automata.iter().all(|a| {
                 self.nta().templates[a.index].edges.iter().all(|e| {
                     e.sync.is_none_or(|s| {
@@ -510,7 +517,10 @@ impl Printer<'_> {
             let take = self.take_name(a, i);
             match e.sync {
                 None if committed => {
-                    let go_on = self.go_on(a, i);
+                    let mut go_on = self.go_on(a, i);
+                    if self.alone() && self.cycle_edges.contains(&(a.index, i)) {
+                        go_on = quote!(self.again = true;);
+                    }
                     tries.push(quote! {
                         if #guard {
                             self.#take(now, k);
@@ -775,7 +785,30 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let failure = p.location(root, nta.interface.failure.index());
     let nodes = net.tree.len();
 
-    let settle_loop = (!p.straight()).then(|| quote!(while self.committed() && self.cascade(now, k) {}));
+    let settle_loop = if p.straight() {
+        None
+    } else if p.alone() {
+        Some(quote! {
+            while self.again {
+                self.again = false;
+                self.cascade(now, k);
+            }
+        })
+    } else {
+        Some(quote!(while self.committed() && self.cascade(now, k) {}))
+    };
+    let (again_field, again_init) = if p.alone() && !p.straight() {
+        (
+            quote! {
+                /// The cascade went through an edge that closes a cycle of
+                /// committed locations: `settle` takes another round.
+                again: bool,
+            },
+            quote!(again: false,),
+        )
+    } else {
+        (quote!(), quote!())
+    };
     let settle_verdict = (!p.verdict_on_edges()).then(|| {
         quote! {
             if self.verdict.at.is_none() {
@@ -859,6 +892,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             verdict: ::tbt::Verdict,
             /// `finish()` was called.
             finished: bool,
+            #again_field
         }
 
         impl ::core::default::Default for #ty {
@@ -884,6 +918,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                     next: 0,
                     verdict: ::tbt::Verdict::RUNNING,
                     finished: false,
+                    #again_init
                 }
             }
 
