@@ -13,15 +13,29 @@
 //! * one method per automaton and channel (`receive_…`): the number of the
 //!   edge that receives on the channel in the current location, if its guard
 //!   holds, and one per automaton (`take_AUTOMATON`) that takes it;
-//! * `observe` / `close`, the environment's broadcasts; `cascade`, one
-//!   transition while an automaton is in a committed location (internal
-//!   edges of committed locations, binary and broadcast synchronisations, in
-//!   the order of the automata and their edges); `settle`, the cascade to rest.
+//! * `leave_AUTOMATON_LOCATION`, per location that a cascade may leave: the
+//!   transitions from there (internal edges of a committed location, binary
+//!   and broadcast synchronisations), tried in edge order; after an edge of
+//!   the automaton alone it goes on at once from the target, when that is
+//!   committed, so a hand-over is straight-line calls from edge to edge;
+//! * `observe` / `close`, the environment's broadcasts: with one receiving
+//!   automaton, one `match` on its location that takes the edge and goes on
+//!   with the cascade; with several, every receiver's edge is chosen before
+//!   any is taken; `cascade`, one transition while an automaton is in a
+//!   committed location (in the order of the automata, the first whose
+//!   current location has an enabled one); `settle`, the cascade to rest.
+//!
+//! Going on from the target at once takes the same edges as the simulator:
+//! the network is deterministic (the simulator refuses a network where two
+//! moves are enabled at once while an automaton is committed), so a move
+//! found enabled is the one the simulator takes, whichever automaton is
+//! asked first.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use tbt_core::__private::network::{
-    AssignOp, ChannelKind, CmpOp, Constraint, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Update, VarKind,
+    AssignOp, ChannelKind, CmpOp, Constraint, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Template, Update,
+    VarKind,
 };
 use tbt_core::__private::{SpecAst, TypedNetwork, variant_name};
 
@@ -43,6 +57,54 @@ struct Automaton {
 struct Printer<'a> {
     net: &'a TypedNetwork,
     automata: Vec<Automaton>,
+    /// `(automaton, edge)`: the internal edges between committed locations
+    /// that close a cycle of them (a `repeat` or `retry` whose child decides
+    /// at once); the cascade does not go on through them by a direct call,
+    /// so that the calls nest no deeper than the automaton has locations
+    /// (the loop of `settle` takes the next round).
+    cycle_edges: Vec<(usize, usize)>,
+}
+
+/// The edges of `template` that close a cycle of internal edges between
+/// committed locations: the back edges of a depth-first search over them.
+fn cycle_edges(template: &Template) -> Vec<usize> {
+    let committed = |l: usize| template.locations[l].kind == LocationKind::Committed;
+    let out = |l: usize| {
+        template
+            .edges
+            .iter()
+            .enumerate()
+            .filter(move |(_, e)| e.source.index() == l && e.sync.is_none() && committed(e.target.index()))
+            .map(|(i, e)| (i, e.target.index()))
+    };
+    // 0: not seen, 1: on the path, 2: done.
+    let mut state = vec![0u8; template.locations.len()];
+    let mut back = Vec::new();
+    for root in (0..template.locations.len()).filter(|&l| committed(l)) {
+        if state[root] != 0 {
+            continue;
+        }
+        state[root] = 1;
+        let mut path: Vec<(usize, Vec<(usize, usize)>)> = vec![(root, out(root).collect())];
+        while let Some((l, next)) = path.last_mut() {
+            let l = *l;
+            match next.pop() {
+                Some((edge, target)) => match state[target] {
+                    0 => {
+                        state[target] = 1;
+                        path.push((target, out(target).collect()));
+                    }
+                    1 => back.push(edge),
+                    _ => {}
+                },
+                None => {
+                    state[l] = 2;
+                    path.pop();
+                }
+            }
+        }
+    }
+    back
 }
 
 fn ident(s: &str) -> Ident {
@@ -214,6 +276,18 @@ impl Printer<'_> {
                 }
             }
         });
+        let interface = &self.nta().interface;
+        let decided = [(interface.success, quote!(Success)), (interface.failure, quote!(Failure))]
+            .into_iter()
+            .find(|(l, _)| a.index == interface.root.index() && edge.target == *l && self.verdict_on_edges());
+        let verdict = decided.map(|(_, value)| {
+            said.push("sets the root's verdict".to_string());
+            quote! {
+                if self.verdict.at.is_none() {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::#value, at: ::core::option::Option::Some(k) };
+                }
+            }
+        });
         let target = self.location(a, edge.target.index());
         let name = self.take_name(a, index);
         let field = &a.field;
@@ -232,6 +306,7 @@ impl Printer<'_> {
             fn #name(&mut self, now: f64, k: usize) {
                 #(#events)*
                 #(#updates)*
+                #verdict
                 self.#field = #target;
             }
         }
@@ -290,6 +365,9 @@ impl Printer<'_> {
     /// receive does, the guards read before any edge is taken.
     fn broadcast(&self, name: &Ident, channel: usize, doc: &str) -> TokenStream {
         let receivers: Vec<&Automaton> = self.automata.iter().filter(|a| self.receives(a, channel)).collect();
+        if let [a] = receivers[..] {
+            return self.broadcast_to_one(name, channel, a, doc);
+        }
         let lets = receivers.iter().map(|a| {
             let f = self.receive_name(channel, a);
             let v = format_ident!("edge_{}", a.name);
@@ -309,9 +387,125 @@ impl Printer<'_> {
         }
     }
 
-    /// The transitions of `a` from its location `l` that a committed cascade
-    /// may take, in edge order.
-    fn cascade_arm(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+    /// Whether the network is one automaton whose only synchronisations are
+    /// the environment's broadcasts: every move of a cascade is then an edge
+    /// of that automaton alone, taken by the `leave_…` functions from edge to
+    /// edge, so the cascade is at rest when the broadcast returns.
+    fn straight(&self) -> bool {
+        self.alone() && self.cycle_edges.is_empty()
+    }
+
+    /// Whether the network is one automaton whose only synchronisations are
+    /// the environment's broadcasts (with cycles of committed locations or
+    /// not): the cascade needs another round only after an edge that closes
+    /// a cycle, which says so in the field `again`.
+    fn alone(&self) -> bool {
+        let interface = &self.nta().interface;
+        self.automata.len() == 1
+            && self.automata.iter().all(|a| {
+                self.nta().templates[a.index].edges.iter().all(|e| {
+                    e.sync.is_none_or(|s| {
+                        s.dir == SyncDir::Receive && (s.channel == interface.observe || s.channel == interface.close)
+                    })
+                })
+            })
+    }
+
+    /// Whether the root's success and failure locations have no edge out:
+    /// the verdict is then decided by the edges into them.
+    fn verdict_on_edges(&self) -> bool {
+        let interface = &self.nta().interface;
+        self.nta().templates[interface.root.index()]
+            .edges
+            .iter()
+            .all(|e| e.source != interface.success && e.source != interface.failure)
+    }
+
+    /// Whether `channel` is the environment's and one automaton receives it:
+    /// its broadcast is then one `match` ([`Printer::broadcast_to_one`]).
+    fn fused(&self, channel: usize) -> bool {
+        let interface = &self.nta().interface;
+        (channel == interface.observe.index() || channel == interface.close.index())
+            && self.automata.iter().filter(|a| self.receives(a, channel)).count() == 1
+    }
+
+    /// The environment's broadcast on `channel` when one automaton, `a`,
+    /// receives it: the move is that automaton's edge alone, so its target
+    /// goes on with the cascade at once ([`Printer::go_on`]).
+    fn broadcast_to_one(&self, name: &Ident, channel: usize, a: &Automaton, doc: &str) -> TokenStream {
+        let template = &self.nta().templates[a.index];
+        let arms = template.edges.iter().enumerate().filter_map(|(i, e)| {
+            let s = e.sync?;
+            if s.channel.index() != channel || s.dir != SyncDir::Receive {
+                return None;
+            }
+            let source = self.location(a, e.source.index());
+            let guard = match &e.guard.0[..] {
+                [] => quote!(),
+                _ => {
+                    let g = self.guard(&e.guard);
+                    quote!(if #g)
+                }
+            };
+            let take = self.take_name(a, i);
+            let go_on = self.go_on(a, i);
+            Some(quote! {
+                #source #guard => {
+                    self.#take(now, k);
+                    #go_on
+                }
+            })
+        });
+        let field = &a.field;
+        quote! {
+            #[doc = #doc]
+            fn #name(&mut self, now: f64, k: usize) {
+                match self.#field {
+                    #(#arms)*
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    fn leave_name(&self, a: &Automaton, l: usize) -> Ident {
+        format_ident!("leave_{}_{}", a.name, self.nta().templates[a.index].locations[l].name)
+    }
+
+    /// Whether a cascade may move `a` on from its location `l`: `l` has a
+    /// leaving function ([`Printer::leave`]).
+    fn leaves(&self, a: &Automaton, l: usize) -> bool {
+        let committed = self.committed(a, l);
+        self.nta().templates[a.index].edges.iter().any(|e| {
+            e.source.index() == l
+                && match e.sync {
+                    None => committed,
+                    Some(s) => s.dir == SyncDir::Send,
+                }
+        })
+    }
+
+    /// What follows a move that took `a` to its location `target`: if the
+    /// target is committed, the cascade goes on from there at once (the
+    /// network is deterministic: a move enabled now is the only one).
+    fn go_on(&self, a: &Automaton, edge: usize) -> TokenStream {
+        let target = self.nta().templates[a.index].edges[edge].target.index();
+        if self.committed(a, target) && self.leaves(a, target) && !self.cycle_edges.contains(&(a.index, edge)) {
+            let leave = self.leave_name(a, target);
+            quote!(self.#leave(now, k);)
+        } else {
+            quote!()
+        }
+    }
+
+    /// `leave_AUTOMATON_LOCATION`: the transitions of `a` from its location
+    /// `l` that a committed cascade may take, tried in edge order; takes the
+    /// first enabled one (and, after an edge of `a` alone, goes on from its
+    /// target). `false` if none is enabled.
+    fn leave(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+        if !self.leaves(a, l) {
+            return None;
+        }
         let template = &self.nta().templates[a.index];
         let committed = self.committed(a, l);
         let mut tries = Vec::new();
@@ -322,12 +516,19 @@ impl Printer<'_> {
             let guard = self.guard(&e.guard);
             let take = self.take_name(a, i);
             match e.sync {
-                None if committed => tries.push(quote! {
-                    if #guard {
-                        self.#take(now, k);
-                        return true;
+                None if committed => {
+                    let mut go_on = self.go_on(a, i);
+                    if self.alone() && self.cycle_edges.contains(&(a.index, i)) {
+                        go_on = quote!(self.again = true;);
                     }
-                }),
+                    tries.push(quote! {
+                        if #guard {
+                            self.#take(now, k);
+                            #go_on
+                            return true;
+                        }
+                    })
+                }
                 None => {}
                 Some(s) if s.dir == SyncDir::Send => {
                     let channel = s.channel.index();
@@ -393,11 +594,38 @@ impl Printer<'_> {
                 Some(_) => {}
             }
         }
-        if tries.is_empty() {
+        let name = self.leave_name(a, l);
+        let location = &template.locations[l];
+        let doc = format!(
+            "Leaves `{}` of `{}`{}: the first enabled transition, in edge order; `false` if none is.",
+            location.name,
+            a.name,
+            if committed { " (committed)" } else { "" }
+        );
+        Some(quote! {
+            #[doc = #doc]
+            #[inline]
+            fn #name(&mut self, now: f64, k: usize) -> bool {
+                #(#tries)*
+                false
+            }
+        })
+    }
+
+    /// The arm of `cascade` for `a` in its location `l`.
+    fn cascade_arm(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
+        if !self.leaves(a, l) {
             return None;
         }
         let location = self.location(a, l);
-        Some(quote!(#location => { #(#tries)* }))
+        let leave = self.leave_name(a, l);
+        Some(quote! {
+            #location => {
+                if self.#leave(now, k) {
+                    return true;
+                }
+            }
+        })
     }
 }
 
@@ -440,7 +668,9 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             }
         })
         .collect();
-    let printer = Printer { net, automata };
+    let cycle_edges =
+        automata.iter().flat_map(|a| cycle_edges(&nta.templates[a.index]).into_iter().map(|e| (a.index, e))).collect();
+    let printer = Printer { net, automata, cycle_edges };
     let p = &printer;
 
     let enums = p.automata.iter().map(|a| {
@@ -514,16 +744,17 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let finished = p.variable(nta.interface.finished.index());
 
     let takes = p.automata.iter().flat_map(|a| (0..nta.templates[a.index].edges.len()).map(move |e| p.take(a, e)));
-    let receives = p
-        .automata
-        .iter()
-        .flat_map(|a| (0..nta.channels.len()).filter(move |&c| p.receives(a, c)).map(move |c| p.receive(c, a)));
+    let receives = p.automata.iter().flat_map(|a| {
+        (0..nta.channels.len()).filter(move |&c| p.receives(a, c) && !p.fused(c)).map(move |c| p.receive(c, a))
+    });
     let committed_fns = p.automata.iter().map(|a| p.committed_fn(a));
     let dispatches = p.automata.iter().map(|a| p.dispatch(a));
     let committed_calls = p.automata.iter().map(|a| {
         let c = p.committed_name(a);
         quote!(self.#c())
     });
+    let leave_fns =
+        p.automata.iter().flat_map(|a| (0..nta.templates[a.index].locations.len()).filter_map(move |l| p.leave(a, l)));
     let cascade_matches = p.automata.iter().filter_map(|a| {
         let arms: Vec<TokenStream> =
             (0..nta.templates[a.index].locations.len()).filter_map(|l| p.cascade_arm(a, l)).collect();
@@ -554,6 +785,86 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let failure = p.location(root, nta.interface.failure.index());
     let nodes = net.tree.len();
 
+    let settle_loop = if p.straight() {
+        None
+    } else if p.alone() {
+        Some(quote! {
+            while self.again {
+                self.again = false;
+                self.cascade(now, k);
+            }
+        })
+    } else {
+        Some(quote!(while self.committed() && self.cascade(now, k) {}))
+    };
+    let (again_field, again_init) = if p.alone() && !p.straight() {
+        (
+            quote! {
+                /// The cascade went through an edge that closes a cycle of
+                /// committed locations: `settle` takes another round.
+                again: bool,
+            },
+            quote!(again: false,),
+        )
+    } else {
+        (quote!(), quote!())
+    };
+    let settle_verdict = (!p.verdict_on_edges()).then(|| {
+        quote! {
+            if self.verdict.at.is_none() {
+                if self.#root_field == #success {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Success, at: ::core::option::Option::Some(k) };
+                } else if self.#root_field == #failure {
+                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Failure, at: ::core::option::Option::Some(k) };
+                }
+            }
+        }
+    });
+    let settle_doc = match (settle_loop.is_some(), settle_verdict.is_some()) {
+        (true, true) => "Runs the committed cascade to rest, then reads the root's verdict.",
+        (true, false) => {
+            "Runs the committed cascade to rest (the edges into the root's success and failure decide the verdict)."
+        }
+        (false, true) => "Reads the root's verdict (the broadcast has brought the cascade to rest).",
+        // The broadcast has brought the cascade to rest, and the edges into
+        // the root's success and failure decide the verdict: no `settle`.
+        (false, false) => "",
+    };
+    let cascade = settle_loop.is_some().then(|| {
+        quote! {
+            /// Whether some automaton is in a committed location.
+            fn committed(&self) -> bool {
+                #(#committed_calls)||*
+            }
+
+            /// Takes the one transition enabled while an automaton is committed;
+            /// `false` if there is none.
+            fn cascade(&mut self, now: f64, k: usize) -> bool {
+                #(#cascade_matches)*
+                false
+            }
+
+            #(#committed_fns)*
+        }
+    });
+    let (settle_step, settle_finish) = if settle_doc.is_empty() {
+        (quote!(), quote!())
+    } else {
+        (quote!(self.settle(t, k);), quote!(self.settle(t, n);))
+    };
+    let settle = (!settle_doc.is_empty()).then(|| {
+        quote! {
+            #[doc = #settle_doc]
+            #[inline]
+            fn settle(&mut self, now: f64, k: usize) {
+                #settle_loop
+                #settle_verdict
+            }
+
+            #cascade
+        }
+    });
+
     let doc = format!(
         "The typed network of timed automata of [`{name}`]: an online monitor whose whole state is this \
          `Copy` value ([`{ty}::STATE_SIZE`] bytes, whatever the trace's length), which never allocates \
@@ -581,6 +892,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             verdict: ::tbt::Verdict,
             /// `finish()` was called.
             finished: bool,
+            #again_field
         }
 
         impl ::core::default::Default for #ty {
@@ -606,6 +918,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                     next: 0,
                     verdict: ::tbt::Verdict::RUNNING,
                     finished: false,
+                    #again_init
                 }
             }
 
@@ -622,7 +935,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 self.next += 1;
                 #(#valuation)*
                 self.observe(t, k);
-                self.settle(t, k);
+                #settle_step
                 ::core::result::Result::Ok(self.verdict)
             }
 
@@ -638,7 +951,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 let n = self.next - 1;
                 self.#finished = true;
                 self.close(t, n);
-                self.settle(t, n);
+                #settle_finish
                 self.verdict
             }
 
@@ -680,33 +993,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 self.last
             }
 
-            /// Runs the committed cascade to rest, then reads the root's verdict.
-            fn settle(&mut self, now: f64, k: usize) {
-                while self.committed() && self.cascade(now, k) {}
-                if self.verdict.at.is_none() {
-                    if self.#root_field == #success {
-                        self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Success, at: ::core::option::Option::Some(k) };
-                    } else if self.#root_field == #failure {
-                        self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Failure, at: ::core::option::Option::Some(k) };
-                    }
-                }
-            }
-
-            /// Whether some automaton is in a committed location.
-            fn committed(&self) -> bool {
-                #(#committed_calls)||*
-            }
-
-            /// Takes the one transition enabled while an automaton is committed;
-            /// `false` if there is none.
-            fn cascade(&mut self, now: f64, k: usize) -> bool {
-                #(#cascade_matches)*
-                false
-            }
+            #settle
 
             #observe
             #close
-            #(#committed_fns)*
+            #(#leave_fns)*
             #(#receives)*
             #(#dispatches)*
             #(#takes)*
