@@ -47,7 +47,7 @@ impl Builder<'_> {
     /// The clock of Timeout `id` with bound `bound`.
     pub(super) fn allocate_timeout(&mut self, id: NodeId, bound: f64) -> Result<TimeoutClock, AutomataError> {
         let bound = self.ticks(bound, || format!("{id}: timeout bound"))?;
-        let clock = self.clock(&format!("to_{}", self.node_name(id)));
+        let clock = self.clock("to_", &self.node_name(id));
         Ok(TimeoutClock { clock, bound })
     }
 
@@ -57,7 +57,7 @@ impl Builder<'_> {
             .map_err(|_| AutomataError::TooLarge(Limit::Count { node: id, count: attempts }))?;
         let base = self.node_name(id);
         let count = self.var(&format!("r_{base}"), VarKind::Int { min: 0, max: last, init: 0 });
-        Ok(AttemptCounter { count, clock: self.clock(&format!("z_{base}")), last })
+        Ok(AttemptCounter { count, clock: self.clock("z_", &base), last })
     }
 
     /// A Timeout: the child's success counts within the bound, and an

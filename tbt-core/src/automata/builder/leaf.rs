@@ -55,8 +55,8 @@ impl Builder<'_> {
                 (wait, step)
             })
             .collect();
-        let clock = if timed && states > 0 { Some(self.clock_joined("x_", &base)) } else { None };
-        let holds = (0..holds).map(|_| self.clock_joined("y_", &base)).collect();
+        let clock = if timed && states > 0 { Some(self.clock("x_", &base)) } else { None };
+        let holds = (0..holds).map(|_| self.clock("y_", &base)).collect();
         LeafLocations { entry, waits, clock, holds }
     }
 

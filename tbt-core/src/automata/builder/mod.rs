@@ -156,12 +156,8 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
-    fn clock(&mut self, base: &str) -> ClockId {
-        self.clock_joined(base, "")
-    }
-
-    /// A clock named `prefix` followed by `base`.
-    fn clock_joined(&mut self, prefix: &str, base: &str) -> ClockId {
+    /// A clock named `prefix` followed by `base` (a node's name).
+    fn clock(&mut self, prefix: &str, base: &str) -> ClockId {
         let name = self.names.fresh_joined(prefix, base);
         self.clocks.push(Clock { name });
         ClockId(self.clocks.len() as u32 - 1)
