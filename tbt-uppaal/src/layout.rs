@@ -11,8 +11,6 @@
 
 use std::collections::VecDeque;
 
-use rustc_hash::FxHashMap;
-
 use tbt_core::automata::Template;
 
 /// Horizontal distance between neighbours in a layer.
@@ -131,16 +129,34 @@ pub(crate) fn layout(t: &Template) -> Layout {
             first_seen[m] = i as u32 + 1;
         }
     }
-    // Sorted by `(depth, first_seen, index)` packed into one integer (ids
-    // are `u32`), which sorts several times faster than a key function.
-    let mut keys: Vec<u128> =
-        (0..n).map(|l| (depth[l] as u128) << 64 | (first_seen[l] as u128) << 32 | l as u128).collect();
-    keys.sort_unstable();
-    let order: Vec<usize> = keys.iter().map(|&k| k as u32 as usize).collect();
+    // Sorted by `(depth, first_seen, index)` in two counting passes, linear
+    // in the size of the template: the reached locations by `first_seen`
+    // (distinct for each: it is the edge that reached it, or 0 for the
+    // initial location), the others after them by index; then stably by
+    // depth.
+    let mut by_seen = vec![u32::MAX; t.edges.len() + 1];
+    let mut unreached = Vec::new();
+    for (l, &seen) in first_seen.iter().enumerate() {
+        match by_seen.get_mut(seen as usize) {
+            Some(slot) => *slot = l as u32,
+            None => unreached.push(l as u32),
+        }
+    }
+    let seen_order = by_seen.into_iter().filter(|&l| l != u32::MAX).chain(unreached);
     // Layers are numbered `0..=n`.
     let mut width = vec![0i64; n + 1];
-    for &l in &order {
-        width[depth[l]] += 1;
+    for &d in &depth {
+        width[d] += 1;
+    }
+    let mut layer_start = vec![0usize; n + 2];
+    for d in 0..=n {
+        layer_start[d + 1] = layer_start[d] + width[d] as usize;
+    }
+    let mut order = vec![0usize; n];
+    for l in seen_order {
+        let slot = &mut layer_start[depth[l as usize]];
+        order[*slot] = l as usize;
+        *slot += 1;
     }
     let mut locations = vec![Point { x: 0, y: 0 }; n];
     let mut pos_in_layer = vec![0i64; n + 1];
@@ -150,22 +166,57 @@ pub(crate) fn layout(t: &Template) -> Layout {
         locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
     }
-    let mut seen: FxHashMap<(usize, usize), usize> =
-        FxHashMap::with_capacity_and_hasher(t.edges.len(), Default::default());
+    let parallel = parallel_ranks(t);
     let edges = t
         .edges
         .iter()
-        .map(|e| {
+        .zip(parallel)
+        .map(|(e, k)| {
             let (s, g) = (e.source.index(), e.target.index());
-            let k = {
-                let c = seen.entry((s.min(g), s.max(g))).or_default();
-                *c += 1;
-                *c - 1
-            };
-            edge_layout(locations[s], locations[g], s == g, depth[g] > depth[s], k)
+            edge_layout(locations[s], locations[g], s == g, depth[g] > depth[s], k as usize)
         })
         .collect();
     Layout { locations, edges }
+}
+
+/// For every edge, the number of edges before it (in edge order) between
+/// the same two locations, either way round. Linear in the size of the
+/// template: the edges grouped by their smaller end (a counting sort, which
+/// keeps edge order), and within a group a count per other end.
+fn parallel_ranks(t: &Template) -> Vec<u32> {
+    let n = t.locations.len();
+    let ends = |e: &tbt_core::automata::Edge| {
+        let (s, g) = (e.source.index(), e.target.index());
+        (s.min(g), s.max(g))
+    };
+    let mut start = vec![0usize; n + 1];
+    for e in &t.edges {
+        start[ends(e).0 + 1] += 1;
+    }
+    for l in 0..n {
+        start[l + 1] += start[l];
+    }
+    let mut grouped = vec![0u32; t.edges.len()];
+    let mut next = start.clone();
+    for (i, e) in t.edges.iter().enumerate() {
+        let slot = &mut next[ends(e).0];
+        grouped[*slot] = i as u32;
+        *slot += 1;
+    }
+    let mut rank = vec![0u32; t.edges.len()];
+    let mut count = vec![0u32; n];
+    for l in 0..n {
+        let group = &grouped[start[l]..start[l + 1]];
+        for &i in group {
+            let other = ends(&t.edges[i as usize]).1;
+            rank[i as usize] = count[other];
+            count[other] += 1;
+        }
+        for &i in group {
+            count[ends(&t.edges[i as usize]).1] = 0;
+        }
+    }
+    rank
 }
 
 /// The layout of the `k`-th edge between two locations at `a` and `b`.
@@ -258,5 +309,55 @@ mod tests {
         assert_ne!(nails[0], nails[1]);
         assert_ne!(nails[1], nails[2]);
         assert_ne!(nails[0], nails[2]);
+    }
+
+    /// The layout's definition, written out: locations sorted by
+    /// `(depth, first_seen, index)`, parallel edges counted in a map.
+    fn by_definition(t: &Template) -> (Vec<usize>, Vec<usize>) {
+        let depth = layers(t);
+        let n = t.locations.len();
+        let mut first_seen = vec![u32::MAX; n];
+        first_seen[t.initial.index()] = 0;
+        for (i, e) in t.edges.iter().enumerate() {
+            let m = e.target.index();
+            if first_seen[m] == u32::MAX && depth[m] == depth[e.source.index()] + 1 {
+                first_seen[m] = i as u32 + 1;
+            }
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&l| (depth[l], first_seen[l], l));
+        let mut seen = std::collections::HashMap::new();
+        let ranks = t
+            .edges
+            .iter()
+            .map(|e| {
+                let (s, g) = (e.source.index(), e.target.index());
+                let c = seen.entry((s.min(g), s.max(g))).or_insert(0);
+                *c += 1;
+                *c - 1
+            })
+            .collect();
+        (order, ranks)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn layout_agrees_with_its_definition(
+            n in 1usize..12,
+            raw in proptest::collection::vec((0u32..12, 0u32..12), 0..40),
+        ) {
+            let edges: Vec<(u32, u32)> = raw.iter().map(|&(s, g)| (s % n as u32, g % n as u32)).collect();
+            let t = template(n, &edges);
+            let (order, ranks) = by_definition(&t);
+            let l = layout(&t);
+            // Within a layer, locations are placed left to right in order.
+            let depth = layers(&t);
+            for pair in order.windows(2) {
+                if depth[pair[0]] == depth[pair[1]] {
+                    proptest::prop_assert!(l.locations[pair[0]].x < l.locations[pair[1]].x);
+                }
+            }
+            proptest::prop_assert_eq!(parallel_ranks(&t), ranks.iter().map(|&k| k as u32).collect::<Vec<_>>());
+        }
     }
 }

@@ -47,6 +47,7 @@
 pub mod dot;
 mod layout;
 pub mod names;
+mod output;
 pub mod summary;
 pub mod tchecker;
 mod text;

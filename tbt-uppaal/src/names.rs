@@ -35,16 +35,17 @@ pub(crate) struct Names<'a> {
     pub processes: Vec<Cow<'a, str>>,
     /// Per template, per location.
     pub locations: Vec<Vec<Cow<'a, str>>>,
-    /// Every global name, for names a printer adds.
+    /// Every global name (and every reserved word), for names a printer adds.
     taken: Scope<'a>,
-    reserved: fn(&str) -> bool,
     continues: fn(char) -> bool,
 }
 
 /// Names in use, and the next suffix to try per base name (so that finding
-/// the first free suffix takes constant time on average). Hashed with
-/// `rustc-hash`'s Fx hash: the names are the program's own, not an
-/// adversary's, and hashing them is most of the work of resolving.
+/// the first free suffix takes constant time on average). Every scope holds
+/// the target's reserved words from the start, so that one lookup tells
+/// whether a name is free. Hashed with `rustc-hash`'s Fx hash: the names are
+/// the program's own, not an adversary's, and hashing them is most of the
+/// work of resolving.
 #[derive(Clone, Debug, Default)]
 struct Scope<'a> {
     used: FxHashSet<Cow<'a, str>>,
@@ -52,8 +53,11 @@ struct Scope<'a> {
 }
 
 impl Scope<'_> {
-    fn with_capacity(n: usize) -> Self {
-        Scope { used: FxHashSet::with_capacity_and_hasher(n, Default::default()), next_suffix: FxHashMap::default() }
+    /// A scope that holds only `reserved`, with room for `n` more names.
+    fn reserved(reserved: &'static [&'static str], n: usize) -> Self {
+        let mut used = FxHashSet::with_capacity_and_hasher(reserved.len() + n, Default::default());
+        used.extend(reserved.iter().map(|&w| Cow::Borrowed(w)));
+        Scope { used, next_suffix: FxHashMap::default() }
     }
 
     fn contains(&self, name: &str) -> bool {
@@ -63,8 +67,8 @@ impl Scope<'_> {
 
 /// How a target language scopes and spells names.
 pub(crate) struct Rules {
-    /// `true` for reserved words.
-    pub reserved: fn(&str) -> bool,
+    /// The reserved words.
+    pub reserved: &'static [&'static str],
     /// `true` if `c` may continue an identifier (the first character must
     /// be an ASCII letter or `_`).
     pub continues: fn(char) -> bool,
@@ -73,43 +77,49 @@ pub(crate) struct Rules {
 }
 
 impl<'a> Names<'a> {
-    /// Resolves the names of `nta` under `rules`.
+    /// Resolves the names of `nta` under `rules`; `nta` is checked
+    /// ([`crate::check`]), so its location names are distinct per template.
     pub fn new(nta: &'a Nta, rules: &Rules) -> Names<'a> {
         let globals = nta.clocks.len() + nta.vars.len() + nta.channels.len() + 2 * nta.templates.len();
-        let mut taken = Scope::with_capacity(globals + 16);
-        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), rules, &mut taken, None);
+        let mut taken = Scope::reserved(rules.reserved, globals);
+        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), rules.continues, &mut taken, None);
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
         let channels = nta.channels.iter().map(|c| global(&c.name)).collect();
         let templates = nta.templates.iter().map(|t| global(&t.name)).collect();
         let processes = nta.system.iter().map(|p| global(&p.name)).collect();
+        let reserved_only = (!rules.locations_see_globals).then(|| Scope::reserved(rules.reserved, 0));
+        let seen_by_locations = reserved_only.as_ref().unwrap_or(&taken);
         let locations = nta
             .templates
             .iter()
             .map(|t| {
-                let mut local = Scope::with_capacity(t.locations.len());
+                // The usual case: every location name is an identifier that
+                // no name it sees takes. The names of a template are
+                // distinct (the network is checked), so then each is its own
+                // resolution, found with one lookup per name.
+                let usual = t.locations.iter().all(|l| {
+                    matches!(sanitize(&l.name, rules.continues), Cow::Borrowed(_))
+                        && !seen_by_locations.contains(&l.name)
+                });
+                if usual {
+                    return t.locations.iter().map(|l| Cow::Borrowed(l.name.as_str())).collect();
+                }
+                let mut local = Scope::reserved(rules.reserved, t.locations.len());
                 let globals = rules.locations_see_globals.then_some(&taken);
-                t.locations.iter().map(|l| fresh(Cow::Borrowed(&l.name), rules, &mut local, globals)).collect()
+                t.locations
+                    .iter()
+                    .map(|l| fresh(Cow::Borrowed(&l.name), rules.continues, &mut local, globals))
+                    .collect()
             })
             .collect();
-        Names {
-            clocks,
-            vars,
-            channels,
-            templates,
-            processes,
-            locations,
-            taken,
-            reserved: rules.reserved,
-            continues: rules.continues,
-        }
+        Names { clocks, vars, channels, templates, processes, locations, taken, continues: rules.continues }
     }
 
     /// A new global name based on `base` (for names a printer adds, such as
     /// TChecker's events), distinct from every global name so far.
     pub fn add_global(&mut self, base: &str) -> String {
-        let rules = Rules { reserved: self.reserved, continues: self.continues, locations_see_globals: false };
-        fresh(Cow::Owned(base.to_owned()), &rules, &mut self.taken, None).into_owned()
+        fresh(Cow::Owned(base.to_owned()), self.continues, &mut self.taken, None).into_owned()
     }
 }
 
@@ -142,32 +152,30 @@ fn sanitize(text: &str, continues: fn(char) -> bool) -> Cow<'_, str> {
 }
 
 /// `name` as a target-safe identifier on its own (no scope): sanitized, and
-/// with the suffix `_2`, `_3`, … while `reserved` says it is taken.
-pub(crate) fn unreserved(name: &str, reserved: fn(&str) -> bool) -> String {
-    fresh(
-        Cow::Borrowed(name),
-        &Rules { reserved, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false },
-        &mut Scope::default(),
-        None,
-    )
-    .into_owned()
+/// with the suffix `_2`, `_3`, … while it is one of `reserved`.
+pub(crate) fn unreserved(name: &str, reserved: &'static [&'static str]) -> String {
+    fresh(Cow::Borrowed(name), |c| c.is_ascii_alphanumeric() || c == '_', &mut Scope::reserved(reserved, 1), None)
+        .into_owned()
 }
 
-/// `base` made an identifier, then made distinct from `taken`, from `also`
-/// (if given) and from the reserved words; recorded in `taken`. `base`
-/// itself when it needs no change.
-fn fresh<'a>(base: Cow<'a, str>, rules: &Rules, taken: &mut Scope<'a>, also: Option<&Scope<'_>>) -> Cow<'a, str> {
-    let sanitized = match sanitize(&base, rules.continues) {
+/// `base` made an identifier, then made distinct from `taken` and from
+/// `also` (if given), both of which hold the reserved words; recorded in
+/// `taken`. `base` itself when it needs no change.
+fn fresh<'a>(
+    base: Cow<'a, str>,
+    continues: fn(char) -> bool,
+    taken: &mut Scope<'a>,
+    also: Option<&Scope<'_>>,
+) -> Cow<'a, str> {
+    let sanitized = match sanitize(&base, continues) {
         Cow::Borrowed(_) => None,
         Cow::Owned(changed) => Some(changed),
     };
     let ident = sanitized.map_or(base, Cow::Owned);
-    let free = |name: &str, taken: &Scope<'_>| {
-        !(rules.reserved)(name) && !taken.contains(name) && also.is_none_or(|a| !a.contains(name))
-    };
+    let free = |name: &str, taken: &Scope<'_>| !taken.contains(name) && also.is_none_or(|a| !a.contains(name));
     // The usual case, a name that is free as it is, is hashed once and not
     // copied.
-    if !(rules.reserved)(&ident) && also.is_none_or(|a| !a.contains(&ident)) && taken.used.insert(ident.clone()) {
+    if also.is_none_or(|a| !a.contains(&ident)) && taken.used.insert(ident.clone()) {
         return ident;
     }
     let ident = ident.into_owned();
@@ -187,27 +195,25 @@ fn fresh<'a>(base: Cow<'a, str>, rules: &Rules, taken: &mut Scope<'a>, also: Opt
 mod tests {
     use super::*;
 
-    fn rules() -> Rules {
-        Rules {
-            reserved: |w| w == "int",
-            continues: |c| c.is_ascii_alphanumeric() || c == '_',
-            locations_see_globals: true,
-        }
+    const RESERVED: &[&str] = &["int"];
+
+    fn continues(c: char) -> bool {
+        c.is_ascii_alphanumeric() || c == '_'
     }
 
     #[test]
     fn fresh_names() {
-        let mut taken = Scope::default();
-        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a");
-        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a_2");
-        assert_eq!(fresh(Cow::Borrowed("a_3"), &rules(), &mut taken, None), "a_3");
-        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut taken, None), "a_4");
-        assert_eq!(fresh(Cow::Borrowed("int"), &rules(), &mut taken, None), "int_2");
-        assert_eq!(fresh(Cow::Borrowed("9 lives"), &rules(), &mut taken, None), "_9_lives");
-        assert_eq!(fresh(Cow::Borrowed(""), &rules(), &mut taken, None), "_");
+        let mut taken = Scope::reserved(RESERVED, 0);
+        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a");
+        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a_2");
+        assert_eq!(fresh(Cow::Borrowed("a_3"), continues, &mut taken, None), "a_3");
+        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a_4");
+        assert_eq!(fresh(Cow::Borrowed("int"), continues, &mut taken, None), "int_2");
+        assert_eq!(fresh(Cow::Borrowed("9 lives"), continues, &mut taken, None), "_9_lives");
+        assert_eq!(fresh(Cow::Borrowed(""), continues, &mut taken, None), "_");
         // A local scope that sees the globals.
-        let mut local = Scope::default();
-        assert_eq!(fresh(Cow::Borrowed("a"), &rules(), &mut local, Some(&taken)), "a_5");
-        assert_eq!(fresh(Cow::Borrowed("b"), &rules(), &mut local, Some(&taken)), "b");
+        let mut local = Scope::reserved(RESERVED, 0);
+        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut local, Some(&taken)), "a_5");
+        assert_eq!(fresh(Cow::Borrowed("b"), continues, &mut local, Some(&taken)), "b");
     }
 }

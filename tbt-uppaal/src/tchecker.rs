@@ -51,11 +51,13 @@
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
+use std::io;
 
 use tbt_core::automata::{AssignOp, ChannelKind, Edge, LocationKind, Nta, SyncDir, Update, VarId, VarKind};
 
 use crate::ExportError;
 use crate::names::{Names, Rules};
+use crate::output::{self, Spill};
 use crate::text::{self, Syntax};
 
 const FORMAT: &str = "TChecker";
@@ -106,7 +108,7 @@ pub fn is_reserved(word: &str) -> bool {
 /// assert_eq!(system_name("system"), "system_2");
 /// ```
 pub fn system_name(name: &str) -> String {
-    crate::names::unreserved(name, is_reserved)
+    crate::names::unreserved(name, RESERVED)
 }
 
 /// The label of the root's success location.
@@ -115,7 +117,7 @@ pub const SUCCESS_LABEL: &str = "success";
 pub const FAILURE_LABEL: &str = "failure";
 
 fn rules() -> Rules {
-    Rules { reserved: is_reserved, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false }
+    Rules { reserved: RESERVED, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false }
 }
 
 /// Who sends and who receives on a channel, by process index.
@@ -143,6 +145,38 @@ fn can_fire(kind: ChannelKind, dir: SyncDir, p: usize, parts: &Partners) -> bool
 /// channel or updates whose order TChecker would change (see the module
 /// documentation).
 pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
+    let mut out = String::new();
+    print(nta, name, &mut out, &mut Spill::none(FORMAT), estimated_size(nta))?;
+    Ok(out)
+}
+
+/// Writes the document of [`to_tck`] to `sink`, a chunk of 64 KiB at a time
+/// (nothing is written if the network cannot be exported), so that
+/// exporting a spec of any size needs memory for the network and one chunk
+/// only.
+///
+/// ```
+/// use tbt_core::{Formula, Node, Tree};
+/// let reach = Formula::eventually(0.0, 30.0, Formula::prop("at_a")).unwrap();
+/// let tree = Tree::new(Node::action(reach).label("reach_a")).unwrap();
+/// let nta = tbt_uppaal::network(&tree, Some(1.0)).unwrap();
+/// let mut file = Vec::new();
+/// tbt_uppaal::tchecker::write_tck(&nta, "reach", &mut file).unwrap();
+/// assert_eq!(file, tbt_uppaal::tchecker::to_tck(&nta, "reach").unwrap().into_bytes());
+/// ```
+///
+/// # Errors
+/// As [`to_tck`], and [`ExportError::Write`] if `sink` fails.
+pub fn write_tck(nta: &Nta, name: &str, mut sink: impl io::Write) -> Result<(), ExportError> {
+    let mut out = String::new();
+    let mut spill = Spill::to(&mut sink, FORMAT);
+    print(nta, name, &mut out, &mut spill, output::STREAM_CAPACITY)?;
+    spill.finish(&mut out)
+}
+
+/// Checks the network and prints its document into `out` (reserved with
+/// `capacity` once the checks pass), handing it to `spill` as it grows.
+fn print(nta: &Nta, name: &str, out: &mut String, spill: &mut Spill, capacity: usize) -> Result<(), ExportError> {
     crate::check(nta)?;
     if crate::names::identifier(name) != name || is_reserved(name) {
         return Err(ExportError::Name {
@@ -187,7 +221,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         }
     }
 
-    let mut out = String::with_capacity(estimated_size(nta));
+    out.reserve(capacity);
     let _ = writeln!(out, "# A network of timed automata built from a Temporal Behavior Tree.");
     let _ = writeln!(out, "# Clock constants are ticks: one tick is {} time unit(s) of the spec.", nta.time_unit);
     let _ = writeln!(out, "# The root's verdict: `tck-reach -a reach -l {SUCCESS_LABEL}` (or `-l {FAILURE_LABEL}`).");
@@ -216,7 +250,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
         };
         out.push_str("int:1:");
         for bound in [lo, hi, init] {
-            text::int(&mut out, bound);
+            text::int(out, bound);
             out.push(':');
         }
         out.push_str(&names.vars[i]);
@@ -237,7 +271,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
             out.push(':');
             out.push_str(&location_names[location_index]);
             out.push('{');
-            let mut attributes = Attributes::new(&mut out);
+            let mut attributes = Attributes::new(out);
             if location_index == t.initial.index() {
                 attributes.next().push_str("initial:");
             }
@@ -262,6 +296,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 out.push_str(FAILURE_LABEL);
             }
             out.push_str("}\n");
+            spill.check(out)?;
         }
         for e in &t.edges {
             let (event, fires) = match e.sync {
@@ -287,7 +322,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
             out.push(':');
             out.push_str(event);
             out.push('{');
-            let mut attributes = Attributes::new(&mut out);
+            let mut attributes = Attributes::new(out);
             if !e.guard.is_true() {
                 let out = attributes.next();
                 out.push_str("provided:");
@@ -299,6 +334,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
                 text::updates(out, &e.updates, &names, Syntax::Tchecker);
             }
             out.push_str("}\n");
+            spill.check(out)?;
         }
     }
     let mut first_sync = true;
@@ -322,12 +358,12 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
             match c.kind {
                 ChannelKind::Binary => {
                     for r in others {
-                        sync(&mut out);
+                        sync(out);
                         let _ = writeln!(out, ":{}@{receive}", names.processes[r]);
                     }
                 }
                 ChannelKind::Broadcast => {
-                    sync(&mut out);
+                    sync(out);
                     for r in others {
                         let _ = write!(out, ":{}@{receive}?", names.processes[r]);
                     }
@@ -336,7 +372,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// A guess of the document's size, so that its buffer grows rarely: some

@@ -39,6 +39,7 @@
 //! All text is escaped as it is written; the output depends only on the
 //! network, byte for byte.
 
+use std::io;
 use std::sync::LazyLock;
 
 use rustc_hash::FxHashSet;
@@ -47,6 +48,7 @@ use tbt_core::automata::{ChannelKind, Edge, LocationKind, Nta, SyncDir, Template
 use crate::ExportError;
 use crate::layout::{self, LINE, Point};
 use crate::names::{Names, Rules};
+use crate::output::{self, Spill};
 use crate::text::{self, Syntax};
 
 /// The document type declaration (without `<!DOCTYPE` and `>`).
@@ -231,7 +233,7 @@ pub fn is_reserved(word: &str) -> bool {
 }
 
 pub(crate) fn rules() -> Rules {
-    Rules { reserved: is_reserved, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: true }
+    Rules { reserved: KEYWORDS, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: true }
 }
 
 /// A query of the document.
@@ -273,8 +275,50 @@ fn queries_with(nta: &Nta, names: &Names) -> Vec<Query> {
 /// [`ExportError::Invalid`] if the network is inconsistent.
 pub fn to_xml(nta: &Nta) -> Result<String, ExportError> {
     crate::check(nta)?;
+    let mut w = Xml::new(estimated_size(nta));
+    print(&mut w, nta, &mut Spill::none(FORMAT))?;
+    Ok(w.out)
+}
+
+/// Writes the document of [`to_xml`] to `sink`, a chunk of 64 KiB at a time
+/// (nothing is written if the network is inconsistent), so that exporting a
+/// spec of any size needs memory for the network and one chunk only.
+///
+/// ```
+/// use tbt_core::{Formula, Node, Tree};
+/// let reach = Formula::eventually(0.0, 30.0, Formula::prop("at_a")).unwrap();
+/// let tree = Tree::new(Node::action(reach).label("reach_a")).unwrap();
+/// let nta = tbt_uppaal::network(&tree, Some(1.0)).unwrap();
+/// let mut file = Vec::new();
+/// tbt_uppaal::uppaal::write_xml(&nta, &mut file).unwrap();
+/// assert_eq!(file, tbt_uppaal::uppaal::to_xml(&nta).unwrap().into_bytes());
+/// ```
+///
+/// # Errors
+/// [`ExportError::Invalid`] if the network is inconsistent,
+/// [`ExportError::Write`] if `sink` fails.
+pub fn write_xml(nta: &Nta, mut sink: impl io::Write) -> Result<(), ExportError> {
+    crate::check(nta)?;
+    let mut w = Xml::new(output::STREAM_CAPACITY);
+    let mut spill = Spill::to(&mut sink, FORMAT);
+    print(&mut w, nta, &mut spill)?;
+    spill.finish(&mut w.out)
+}
+
+/// The name of the format in errors.
+const FORMAT: &str = "UPPAAL";
+
+/// A guess of the document's size, so that its buffer grows rarely: some
+/// 160 bytes per location and 240 per transition (coordinates, labels).
+fn estimated_size(nta: &Nta) -> usize {
+    let (locations, edges) = nta.size();
+    2048 + 160 * locations + 240 * edges + 32 * (nta.clocks.len() + nta.vars.len())
+}
+
+/// Prints the document of a checked network into `w`, handing it to `spill`
+/// as it grows.
+fn print(w: &mut Xml, nta: &Nta, spill: &mut Spill) -> Result<(), ExportError> {
     let names = Names::new(nta, &rules());
-    let mut w = Xml::new(nta);
     w.out.push_str(r#"<?xml version="1.0" encoding="utf-8"?>"#);
     w.out.push_str("\n<!DOCTYPE ");
     w.out.push_str(DOCTYPE);
@@ -282,8 +326,9 @@ pub fn to_xml(nta: &Nta) -> Result<String, ExportError> {
     w.open("nta");
     w.start("declaration");
     w.text(&declarations(nta, &names));
+    spill.check(&mut w.out)?;
     for t in 0..nta.templates.len() {
-        write_template(&mut w, nta, &names, TemplateId(t as u32));
+        write_template(w, nta, &names, TemplateId(t as u32), spill)?;
     }
     w.start("system");
     w.text(&system(nta, &names));
@@ -299,7 +344,7 @@ pub fn to_xml(nta: &Nta) -> Result<String, ExportError> {
     w.close("queries");
     w.close("nta");
     w.out.push('\n');
-    Ok(w.out)
+    Ok(())
 }
 
 /// The document being written: elements indented by two spaces per level,
@@ -319,10 +364,8 @@ struct Xml {
 }
 
 impl Xml {
-    fn new(nta: &Nta) -> Xml {
-        let (locations, edges) = nta.size();
-        let size = 2048 + 160 * locations + 240 * edges + 32 * (nta.clocks.len() + nta.vars.len());
-        Xml { out: String::with_capacity(size), depth: 0, tag: "" }
+    fn new(capacity: usize) -> Xml {
+        Xml { out: String::with_capacity(capacity), depth: 0, tag: "" }
     }
 
     fn line(&mut self) {
@@ -440,7 +483,13 @@ fn system(nta: &Nta, names: &Names) -> String {
     s
 }
 
-fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId) {
+fn write_template(
+    w: &mut Xml,
+    nta: &Nta,
+    names: &Names,
+    template_id: TemplateId,
+    spill: &mut Spill,
+) -> Result<(), ExportError> {
     let template_index = template_id.index();
     let t = nta.template(template_id);
     let layout = layout::layout(t);
@@ -483,6 +532,7 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
             LocationKind::Committed => "\n      <committed/>",
         });
         out.push_str("\n    </location>");
+        spill.check(out)?;
     }
     out.push_str("\n    <init ref=\"");
     id(out, t.initial.index());
@@ -511,8 +561,10 @@ fn write_template(w: &mut Xml, nta: &Nta, names: &Names, template_id: TemplateId
             out.push_str("/>");
         }
         out.push_str("\n    </transition>");
+        spill.check(out)?;
     }
     w.close("template");
+    Ok(())
 }
 
 /// ` x="X" y="Y"`: the coordinates of an element.
