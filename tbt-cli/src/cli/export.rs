@@ -28,7 +28,7 @@ use tbt_core::Tree;
 use super::error::Error;
 
 /// Arguments of `tbt export`.
-#[derive(clap::Args)]
+#[derive(Clone, clap::Args)]
 pub struct Args {
     /// The `.tbt` spec to export.
     #[arg(value_name = "SPEC.tbt", required_unless_present = "json", conflicts_with = "json")]
@@ -80,18 +80,20 @@ enum Format {
 
 /// Runs `tbt export`.
 pub fn run(args: Args) -> ExitCode {
-    match export(&args).and_then(|text| write_output(args.output.as_deref(), &text)) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => e.report(),
-    }
+    Error::exit(export(&args))
 }
 
-/// The exported text, or the error (with the file it concerns).
-fn export(args: &Args) -> Result<String, Error> {
+/// Exports the spec to the output (or says why not, with the file it
+/// concerns). UPPAAL and TChecker documents are streamed to the output as
+/// they are printed; the output file is created when the first chunk is
+/// written, after every check of the network passed, so a failed export
+/// leaves an existing file as it was.
+fn export(args: &Args) -> Result<(), Error> {
     let (tree, name, source) = read_tree(args)?;
     let context = |e: tbt_uppaal::ExportError| Error::Export { path: source.clone(), source: e };
     if args.format == Format::DotTree {
-        return Ok(tbt_uppaal::dot::tree_to_dot(&tree));
+        let dot = tbt_uppaal::dot::tree_to_dot(&tree);
+        return write_output(args.output.as_deref(), |out| out.write_all(dot.as_bytes()).map_err(Into::into));
     }
     let nta = match &args.world {
         Some(world) => world_network(args, &tree, world, &source)?,
@@ -103,11 +105,108 @@ fn export(args: &Args) -> Result<String, Error> {
             tbt_uppaal::network_with(&tree, args.time_unit, env).map_err(context)?
         }
     };
-    match args.format {
-        Format::Uppaal => tbt_uppaal::uppaal::to_xml(&nta).map_err(context),
-        Format::Tchecker => tbt_uppaal::tchecker::to_tck(&nta, &name).map_err(context),
-        Format::Dot => tbt_uppaal::dot::to_dot(&tree, &nta).map_err(context),
-        Format::DotTree => unreachable!("handled above"),
+    let print = |out: &mut dyn Write| -> Result<(), Failure> {
+        match args.format {
+            Format::Uppaal => tbt_uppaal::uppaal::write_xml(&nta, out)?,
+            Format::Tchecker => tbt_uppaal::tchecker::write_tck(&nta, &name, out)?,
+            Format::Dot => out.write_all(tbt_uppaal::dot::to_dot(&tree, &nta)?.as_bytes())?,
+            Format::DotTree => unreachable!("handled above"),
+        }
+        Ok(())
+    };
+    match write_output(args.output.as_deref(), print) {
+        Err(Error::Export { source, .. }) => Err(context(source)),
+        other => other,
+    }
+}
+
+/// Why printing to the output stopped.
+enum Failure {
+    /// The network cannot be exported.
+    Export(tbt_uppaal::ExportError),
+    /// The output refused a write.
+    Io(io::Error),
+}
+
+impl From<tbt_uppaal::ExportError> for Failure {
+    fn from(e: tbt_uppaal::ExportError) -> Self {
+        Failure::Export(e)
+    }
+}
+
+impl From<io::Error> for Failure {
+    fn from(e: io::Error) -> Self {
+        Failure::Io(e)
+    }
+}
+
+/// Runs `print` on the output (the file, else standard output), then
+/// flushes it. An error of the output is reported as the output's, with its
+/// cause, even when it reaches `print` as an [`tbt_uppaal::ExportError`].
+fn write_output(output: Option<&Path>, print: impl FnOnce(&mut dyn Write) -> Result<(), Failure>) -> Result<(), Error> {
+    let what = output.map_or_else(|| "the output".to_string(), |p| p.display().to_string());
+    let mut sink = Sink { target: Target::Unopened(output), error: None };
+    let printed = print(&mut sink).and_then(|()| sink.flush().map_err(Failure::Io));
+    match (printed, sink.error) {
+        (Ok(()), _) => Ok(()),
+        (Err(_), Some(source)) | (Err(Failure::Io(source)), None) => Err(Error::Write { what, source }),
+        (Err(Failure::Export(source)), None) => Err(Error::Export { path: PathBuf::new(), source }),
+    }
+}
+
+/// The output of `tbt export`: a file created at the first write, or
+/// standard output; it keeps the first error it met, with its cause.
+struct Sink<'p> {
+    target: Target<'p>,
+    error: Option<io::Error>,
+}
+
+enum Target<'p> {
+    Unopened(Option<&'p Path>),
+    File(fs::File),
+    Stdout(io::StdoutLock<'static>),
+}
+
+impl Sink<'_> {
+    fn writer(&mut self) -> io::Result<&mut dyn Write> {
+        if let Target::Unopened(output) = self.target {
+            self.target = match output {
+                Some(path) => Target::File(fs::File::create(path)?),
+                None => Target::Stdout(io::stdout().lock()),
+            };
+        }
+        Ok(match &mut self.target {
+            Target::File(f) => f,
+            Target::Stdout(s) => s,
+            Target::Unopened(_) => unreachable!("opened above"),
+        })
+    }
+
+    /// Keeps `e` (the first error only) and passes it on.
+    fn keep<T>(&mut self, r: io::Result<T>) -> io::Result<T> {
+        r.inspect_err(|e| {
+            if self.error.is_none() {
+                self.error = Some(io::Error::new(e.kind(), e.to_string()));
+            }
+        })
+    }
+}
+
+impl Write for Sink<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.writer().and_then(|w| w.write(buf));
+        self.keep(r)
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        let r = self.writer().and_then(|w| w.write_all(buf));
+        self.keep(r)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        // An export that wrote nothing still makes its (empty) file.
+        let r = self.writer().and_then(|w| w.flush());
+        self.keep(r)
     }
 }
 
@@ -168,16 +267,6 @@ fn file_stem(path: &Path) -> &str {
     path.file_stem().and_then(|s| s.to_str()).unwrap_or("tbt")
 }
 
-fn write_output(output: Option<&Path>, text: &str) -> Result<(), Error> {
-    match output {
-        Some(path) => fs::write(path, text).map_err(|source| Error::Write { what: path.display().to_string(), source }),
-        None => {
-            let mut out = io::stdout().lock();
-            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(Error::output)
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,22 +291,33 @@ mod tests {
         p
     }
 
+    /// What `tbt export` writes for `args`, read back from its output file.
+    fn exported(args: &Args) -> Result<String, Error> {
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let out = temp(&format!("out-{n}"), "");
+        fs::remove_file(&out).unwrap();
+        let args = Args { output: Some(out.clone()), ..args.clone() };
+        export(&args)?;
+        Ok(fs::read_to_string(&out).unwrap())
+    }
+
     const SPEC: &str = "spec Reach { prop at_a = x > 1; reach_a: eventually[0, 2.5] at_a; }";
 
     #[test]
     fn exports_a_spec_in_every_format() {
         let p = temp("reach.tbt", SPEC);
-        let xml = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap();
+        let xml = exported(&args(Some(&p), None, Format::Uppaal, None)).unwrap();
         assert!(xml.contains("<formula>E&lt;&gt; reach_a.success</formula>"), "{xml}");
         // 2.5 is 25 ticks of the default unit 0.1.
         assert!(xml.contains("x_reach_a &lt;= 25") || xml.contains("x_reach_a &lt; 25"), "{xml}");
-        let tck = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap();
+        let tck = exported(&args(Some(&p), None, Format::Tchecker, None)).unwrap();
         assert!(tck.contains("system:Reach\n"), "{tck}");
         let mut finish = args(Some(&p), None, Format::Tchecker, None);
         finish.environment = Env::Finish;
-        let tck = export(&finish).unwrap();
+        let tck = exported(&finish).unwrap();
         assert!(tck.lines().any(|l| l.starts_with("sync:env@close_send:")), "{tck}");
-        let dot = export(&args(Some(&p), None, Format::Dot, Some(0.5))).unwrap();
+        let dot = exported(&args(Some(&p), None, Format::Dot, Some(0.5))).unwrap();
         assert!(dot.starts_with("digraph tbt {") && dot.matches("digraph").count() == 1, "{dot}");
         assert!(dot.contains("\"cluster_tree\"") && dot.contains("\"cluster_network\""), "{dot}");
     }
@@ -225,7 +325,7 @@ mod tests {
     #[test]
     fn a_bound_off_the_time_unit_is_an_error_naming_it() {
         let p = temp("reach2.tbt", SPEC);
-        let e = export(&args(Some(&p), None, Format::Uppaal, Some(1.0))).unwrap_err().to_string();
+        let e = exported(&args(Some(&p), None, Format::Uppaal, Some(1.0))).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}: ", p.display())), "{e}");
         assert!(e.contains("2.5") && e.contains("time unit 1"), "{e}");
     }
@@ -233,20 +333,40 @@ mod tests {
     #[test]
     fn parse_errors_name_the_file_and_position() {
         let p = temp("bad.tbt", "spec S { prop p = x; eventually[5, 1] p; }");
-        let e = export(&args(Some(&p), None, Format::Uppaal, None)).unwrap_err().to_string();
+        let e = exported(&args(Some(&p), None, Format::Uppaal, None)).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}:1:", p.display())) && e.contains(": interval is reversed"), "{e}");
         let missing = Path::new("/nonexistent/spec.tbt");
         assert!(
-            export(&args(Some(missing), None, Format::Uppaal, None)).unwrap_err().to_string().contains("cannot read")
+            exported(&args(Some(missing), None, Format::Uppaal, None)).unwrap_err().to_string().contains("cannot read")
         );
+    }
+
+    #[test]
+    fn a_failed_export_leaves_the_output_file_as_it_was() {
+        let p = temp("fg2.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0.5, 1] p; }");
+        let out = temp("kept.xml", "an earlier export");
+        let args = Args { output: Some(out.clone()), ..args(Some(&p), None, Format::Uppaal, None) };
+        let e = export(&args).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}: ", p.display())) && e.contains("always[0.5, 1] p"), "{e}");
+        assert_eq!(fs::read_to_string(&out).unwrap(), "an earlier export");
+    }
+
+    #[test]
+    fn an_output_that_cannot_be_written_is_named_with_its_cause() {
+        let p = temp("reach3.tbt", SPEC);
+        let dir = temp("a-file", "");
+        let out = dir.join("x.xml");
+        let args = Args { output: Some(out.clone()), ..args(Some(&p), None, Format::Uppaal, None) };
+        let e = export(&args).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("cannot write {}: ", out.display())), "{e}");
     }
 
     #[test]
     fn trees_outside_the_fragment_still_draw() {
         let p = temp("fg.tbt", "spec S { prop p = x; hold: eventually[0, 5] always[0.5, 1] p; }");
-        let e = export(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err().to_string();
+        let e = exported(&args(Some(&p), None, Format::Tchecker, None)).unwrap_err().to_string();
         assert!(e.contains("eventually[0, 5] always[0.5, 1] p"), "{e}");
-        let dot = export(&args(Some(&p), None, Format::DotTree, None)).unwrap();
+        let dot = exported(&args(Some(&p), None, Format::DotTree, None)).unwrap();
         assert!(dot.contains("eventually[0, 5] always[0.5, 1] p"), "{dot}");
     }
 
@@ -257,11 +377,11 @@ mod tests {
             r#"{"seq": [{"action": {"ev": {"a": 0, "b": 3, "f": {"p": "a"}}}, "label": "first"},
                         {"cond": {"p": "b"}, "label": "second"}], "label": "both"}"#,
         );
-        let tck = export(&args(None, Some(&p), Format::Tchecker, Some(1.0))).unwrap();
+        let tck = exported(&args(None, Some(&p), Format::Tchecker, Some(1.0))).unwrap();
         assert!(tck.contains("system:two_step\n"), "{tck}");
         assert!(tck.contains("location:both:success{labels:success}"), "{tck}");
         let bad = temp("bad.json", r#"{"seq": []}"#);
-        let e = export(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err().to_string();
+        let e = exported(&args(None, Some(&bad), Format::Tchecker, None)).unwrap_err().to_string();
         assert!(e.starts_with(&format!("{}: ", bad.display())), "{e}");
     }
 }
