@@ -1,11 +1,14 @@
 //! Export time: a sequence of `n` leaves (`eventually[0, 30] p_i`, one
 //! proposition each) turned into automata with a free environment, then
-//! printed as UPPAAL XML and as TChecker, at `n = 10^3, 10^4, 10^5`. Every
+//! printed as UPPAAL XML (into one `String`, and streamed in chunks to a
+//! writer, here `io::sink()`, as `tbt export` streams it to its file) and as
+//! TChecker, at `n = 10^3, 10^4, 10^5`. Every
 //! step is linear (or `n log n`) in `n`: the time per leaf stays flat.
 //!
 //! `cargo bench -p tbt-uppaal --bench export`
 
 use std::hint::black_box;
+use std::io;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
@@ -33,6 +36,12 @@ fn export(c: &mut Criterion) {
             b.iter(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
                 tbt_uppaal::uppaal::to_xml(&nta).expect("a document")
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("tree_to_xml_stream", n), &tree, |b, tree| {
+            b.iter(|| {
+                let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
+                tbt_uppaal::uppaal::write_xml(&nta, io::sink()).expect("a document")
             })
         });
         group.bench_with_input(BenchmarkId::new("tree_to_tchecker", n), &tree, |b, tree| {

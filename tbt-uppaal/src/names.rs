@@ -37,7 +37,6 @@ pub(crate) struct Names<'a> {
     pub locations: Vec<Vec<Cow<'a, str>>>,
     /// Every global name (and every reserved word), for names a printer adds.
     taken: Scope<'a>,
-    continues: fn(char) -> bool,
 }
 
 /// Names in use, and the next suffix to try per base name (so that finding
@@ -69,9 +68,6 @@ impl Scope<'_> {
 pub(crate) struct Rules {
     /// The reserved words.
     pub reserved: &'static [&'static str],
-    /// `true` if `c` may continue an identifier (the first character must
-    /// be an ASCII letter or `_`).
-    pub continues: fn(char) -> bool,
     /// `true` if location names must differ from global names.
     pub locations_see_globals: bool,
 }
@@ -82,7 +78,7 @@ impl<'a> Names<'a> {
     pub fn new(nta: &'a Nta, rules: &Rules) -> Names<'a> {
         let globals = nta.clocks.len() + nta.vars.len() + nta.channels.len() + 2 * nta.templates.len();
         let mut taken = Scope::reserved(rules.reserved, globals);
-        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), rules.continues, &mut taken, None);
+        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), &mut taken, None);
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
         let channels = nta.channels.iter().map(|c| global(&c.name)).collect();
@@ -98,28 +94,22 @@ impl<'a> Names<'a> {
                 // no name it sees takes. The names of a template are
                 // distinct (the network is checked), so then each is its own
                 // resolution, found with one lookup per name.
-                let usual = t.locations.iter().all(|l| {
-                    matches!(sanitize(&l.name, rules.continues), Cow::Borrowed(_))
-                        && !seen_by_locations.contains(&l.name)
-                });
+                let usual = t.locations.iter().all(|l| is_identifier(&l.name) && !seen_by_locations.contains(&l.name));
                 if usual {
                     return t.locations.iter().map(|l| Cow::Borrowed(l.name.as_str())).collect();
                 }
                 let mut local = Scope::reserved(rules.reserved, t.locations.len());
                 let globals = rules.locations_see_globals.then_some(&taken);
-                t.locations
-                    .iter()
-                    .map(|l| fresh(Cow::Borrowed(&l.name), rules.continues, &mut local, globals))
-                    .collect()
+                t.locations.iter().map(|l| fresh(Cow::Borrowed(&l.name), &mut local, globals)).collect()
             })
             .collect();
-        Names { clocks, vars, channels, templates, processes, locations, taken, continues: rules.continues }
+        Names { clocks, vars, channels, templates, processes, locations, taken }
     }
 
     /// A new global name based on `base` (for names a printer adds, such as
     /// TChecker's events), distinct from every global name so far.
     pub fn add_global(&mut self, base: &str) -> String {
-        fresh(Cow::Owned(base.to_owned()), self.continues, &mut self.taken, None).into_owned()
+        fresh(Cow::Owned(base.to_owned()), &mut self.taken, None).into_owned()
     }
 }
 
@@ -133,19 +123,25 @@ impl<'a> Names<'a> {
 /// assert_eq!(tbt_uppaal::names::identifier(""), "_");
 /// ```
 pub fn identifier(text: &str) -> String {
-    sanitize(text, |c| c.is_ascii_alphanumeric() || c == '_').into_owned()
+    sanitize(text).into_owned()
+}
+
+/// `true` if `text` is an identifier: an ASCII letter or `_`, then ASCII
+/// letters, digits and `_`.
+fn is_identifier(text: &str) -> bool {
+    text.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        && text.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_')
 }
 
 /// `text` with the characters that may not continue an identifier replaced
 /// by `_`, and a `_` in front unless it starts with an ASCII letter or `_`;
 /// borrowed when it needs no change (the usual case).
-fn sanitize(text: &str, continues: fn(char) -> bool) -> Cow<'_, str> {
-    let starts = text.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_');
-    if starts && text.chars().all(continues) {
+fn sanitize(text: &str) -> Cow<'_, str> {
+    if is_identifier(text) {
         return Cow::Borrowed(text);
     }
-    let mut ident: String = text.chars().map(|c| if continues(c) { c } else { '_' }).collect();
-    if !starts {
+    let mut ident: String = text.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if !text.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
         ident.insert(0, '_');
     }
     Cow::Owned(ident)
@@ -154,20 +150,14 @@ fn sanitize(text: &str, continues: fn(char) -> bool) -> Cow<'_, str> {
 /// `name` as a target-safe identifier on its own (no scope): sanitized, and
 /// with the suffix `_2`, `_3`, … while it is one of `reserved`.
 pub(crate) fn unreserved(name: &str, reserved: &'static [&'static str]) -> String {
-    fresh(Cow::Borrowed(name), |c| c.is_ascii_alphanumeric() || c == '_', &mut Scope::reserved(reserved, 1), None)
-        .into_owned()
+    fresh(Cow::Borrowed(name), &mut Scope::reserved(reserved, 1), None).into_owned()
 }
 
 /// `base` made an identifier, then made distinct from `taken` and from
 /// `also` (if given), both of which hold the reserved words; recorded in
 /// `taken`. `base` itself when it needs no change.
-fn fresh<'a>(
-    base: Cow<'a, str>,
-    continues: fn(char) -> bool,
-    taken: &mut Scope<'a>,
-    also: Option<&Scope<'_>>,
-) -> Cow<'a, str> {
-    let sanitized = match sanitize(&base, continues) {
+fn fresh<'a>(base: Cow<'a, str>, taken: &mut Scope<'a>, also: Option<&Scope<'_>>) -> Cow<'a, str> {
+    let sanitized = match sanitize(&base) {
         Cow::Borrowed(_) => None,
         Cow::Owned(changed) => Some(changed),
     };
@@ -197,23 +187,19 @@ mod tests {
 
     const RESERVED: &[&str] = &["int"];
 
-    fn continues(c: char) -> bool {
-        c.is_ascii_alphanumeric() || c == '_'
-    }
-
     #[test]
     fn fresh_names() {
         let mut taken = Scope::reserved(RESERVED, 0);
-        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a");
-        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a_2");
-        assert_eq!(fresh(Cow::Borrowed("a_3"), continues, &mut taken, None), "a_3");
-        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut taken, None), "a_4");
-        assert_eq!(fresh(Cow::Borrowed("int"), continues, &mut taken, None), "int_2");
-        assert_eq!(fresh(Cow::Borrowed("9 lives"), continues, &mut taken, None), "_9_lives");
-        assert_eq!(fresh(Cow::Borrowed(""), continues, &mut taken, None), "_");
+        assert_eq!(fresh(Cow::Borrowed("a"), &mut taken, None), "a");
+        assert_eq!(fresh(Cow::Borrowed("a"), &mut taken, None), "a_2");
+        assert_eq!(fresh(Cow::Borrowed("a_3"), &mut taken, None), "a_3");
+        assert_eq!(fresh(Cow::Borrowed("a"), &mut taken, None), "a_4");
+        assert_eq!(fresh(Cow::Borrowed("int"), &mut taken, None), "int_2");
+        assert_eq!(fresh(Cow::Borrowed("9 lives"), &mut taken, None), "_9_lives");
+        assert_eq!(fresh(Cow::Borrowed(""), &mut taken, None), "_");
         // A local scope that sees the globals.
         let mut local = Scope::reserved(RESERVED, 0);
-        assert_eq!(fresh(Cow::Borrowed("a"), continues, &mut local, Some(&taken)), "a_5");
-        assert_eq!(fresh(Cow::Borrowed("b"), continues, &mut local, Some(&taken)), "b");
+        assert_eq!(fresh(Cow::Borrowed("a"), &mut local, Some(&taken)), "a_5");
+        assert_eq!(fresh(Cow::Borrowed("b"), &mut local, Some(&taken)), "b");
     }
 }

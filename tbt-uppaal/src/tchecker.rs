@@ -117,7 +117,7 @@ pub const SUCCESS_LABEL: &str = "success";
 pub const FAILURE_LABEL: &str = "failure";
 
 fn rules() -> Rules {
-    Rules { reserved: RESERVED, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: false }
+    Rules { reserved: RESERVED, locations_see_globals: false }
 }
 
 /// Who sends and who receives on a channel, by process index.

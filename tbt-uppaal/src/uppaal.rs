@@ -233,7 +233,7 @@ pub fn is_reserved(word: &str) -> bool {
 }
 
 pub(crate) fn rules() -> Rules {
-    Rules { reserved: KEYWORDS, continues: |c| c.is_ascii_alphanumeric() || c == '_', locations_see_globals: true }
+    Rules { reserved: KEYWORDS, locations_see_globals: true }
 }
 
 /// A query of the document.
@@ -501,13 +501,21 @@ fn write_template(
     // depth: `<nta>`, `<template>`, the element, its children. So each is
     // written as a few literal pieces that carry their indentation, rather
     // than tag by tag through `Xml`.
+    //
+    // The ids `id<template>_<location>` are written once, into one string:
+    // each is used by its location and by every transition from or to it.
+    let mut ids = String::with_capacity(12 * t.locations.len());
+    let mut id_ends = Vec::with_capacity(t.locations.len() + 1);
+    id_ends.push(0);
+    for location in 0..t.locations.len() {
+        ids.push_str("id");
+        text::int(&mut ids, template_index);
+        ids.push('_');
+        text::int(&mut ids, location);
+        id_ends.push(ids.len());
+    }
+    let id = |out: &mut String, location: usize| out.push_str(&ids[id_ends[location]..id_ends[location + 1]]);
     let out = &mut w.out;
-    let id = |out: &mut String, location: usize| {
-        out.push_str("id");
-        text::int(out, template_index);
-        out.push('_');
-        text::int(out, location);
-    };
     for (location_index, loc) in t.locations.iter().enumerate() {
         let p = layout.locations[location_index];
         out.push_str("\n    <location id=\"");
