@@ -420,19 +420,18 @@ impl Parser {
             false
         };
         let sign = if negative { -1.0 } else { 1.0 };
-        if input.peek(syn::LitInt) {
-            let l: syn::LitInt = input.parse()?;
-            let value = parse_digits(l.base10_digits(), l.span())?;
-            return Ok(Bound { span, end: l.span(), value: BoundValue::Number { value: sign * value, integer: true } });
-        }
-        if input.peek(syn::LitFloat) {
-            let l: syn::LitFloat = input.parse()?;
-            let value = parse_digits(l.base10_digits(), l.span())?;
-            return Ok(Bound {
-                span,
-                end: l.span(),
-                value: BoundValue::Number { value: sign * value, integer: false },
-            });
+        // A literal is read once (`peek(syn::LitInt)` would read it too); a
+        // literal that is not a number is reported below.
+        if let Some((literal, _)) = input.cursor().literal() {
+            let number = match syn::Lit::new(literal) {
+                syn::Lit::Int(l) => Some((parse_digits(l.base10_digits(), l.span())?, true, l.span())),
+                syn::Lit::Float(l) => Some((parse_digits(l.base10_digits(), l.span())?, false, l.span())),
+                _ => None,
+            };
+            if let Some((value, integer, end)) = number {
+                input.step(|cursor| Ok(((), cursor.literal().expect("a literal").1)))?;
+                return Ok(Bound { span, end, value: BoundValue::Number { value: sign * value, integer } });
+            }
         }
         if !negative && (input.peek(syn::Ident) || input.peek(Token![::])) {
             let path = input.call(syn::Path::parse_mod_style)?;
