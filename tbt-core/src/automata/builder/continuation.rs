@@ -87,7 +87,8 @@ impl Exits {
         Exits {
             success: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
             failure: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
-            ..self.clone()
+            expiries: self.expiries.clone(),
+            running: self.running,
         }
     }
 
@@ -96,7 +97,8 @@ impl Exits {
         Exits {
             success: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
             failure: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
-            ..self.clone()
+            expiries: self.expiries.clone(),
+            running: self.running,
         }
     }
 }
