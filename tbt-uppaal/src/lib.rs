@@ -16,7 +16,11 @@
 //! `text` module: expressions, integers with `itoa`, XML escaping), with no
 //! `String` per expression, attribute or line: an export of a large spec is
 //! tens of megabytes, and its time is then proportional to the bytes
-//! written.
+//! written. The UPPAAL and TChecker printers either keep the whole document
+//! ([`uppaal::to_xml`], [`tchecker::to_tck`]) or hand their buffer to an
+//! `io::Write` a chunk of 64 KiB at a time ([`uppaal::write_xml`],
+//! [`tchecker::write_tck`], what `tbt export` does): memory for one chunk,
+//! whatever the size of the document.
 //!
 //! [`network`] builds the network that the command line exports: the tree's
 //! automata and a free environment that may make any observation at any
