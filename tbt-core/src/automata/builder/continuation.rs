@@ -13,24 +13,28 @@ use crate::tree::NodeId;
 #[derive(Clone, Debug)]
 pub(super) enum Continuation {
     /// To a location.
-    Go {
-        /// The target location.
-        location: LocationId,
-        /// Updates applied on the way (after the edge's own).
-        updates: Vec<Update>,
-        /// The reply owed to a parallel parent on arrival.
-        reply: Option<ChannelId>,
-        /// What the edge means for the tree.
-        events: Vec<EdgeEvent>,
-    },
+    Go(Arrival),
     /// To `yes` if `condition` holds, else to `no`.
     Split { condition: Constraint, yes: Rc<Continuation>, no: Rc<Continuation> },
+}
+
+/// Where a [`Continuation::Go`] arrives, and what happens on the way.
+#[derive(Clone, Debug)]
+pub(super) struct Arrival {
+    /// The target location.
+    pub location: LocationId,
+    /// Updates applied on the way (after the edge's own).
+    pub updates: Vec<Update>,
+    /// The reply owed to a parallel parent on arrival.
+    pub reply: Option<ChannelId>,
+    /// What the edge means for the tree.
+    pub events: Vec<EdgeEvent>,
 }
 
 impl Continuation {
     /// To `location`, with `updates` on the way.
     pub(super) fn go(location: LocationId, updates: Vec<Update>) -> Continuation {
-        Continuation::Go { location, updates, reply: None, events: vec![] }
+        Continuation::Go(Arrival { location, updates, reply: None, events: vec![] })
     }
 
     /// To `yes` if `condition` holds, else to `no`.
@@ -41,12 +45,12 @@ impl Continuation {
     /// The same continuation, with `events` happening first on every branch.
     pub(super) fn tagged(&self, events: &[EdgeEvent]) -> Continuation {
         match self {
-            Continuation::Go { location, updates, reply, events: more } => Continuation::Go {
+            Continuation::Go(Arrival { location, updates, reply, events: more }) => Continuation::Go(Arrival {
                 location: *location,
                 updates: updates.clone(),
                 reply: *reply,
                 events: events.iter().chain(more).copied().collect(),
-            },
+            }),
             Continuation::Split { condition, yes, no } => Continuation::Split {
                 condition: *condition,
                 yes: Rc::new(yes.tagged(events)),
@@ -75,7 +79,7 @@ impl Exits {
     /// Where a node that keeps running goes to wait in `location`: there,
     /// unless an enclosing timeout has expired.
     pub(super) fn wait(&self, location: LocationId, updates: Vec<Update>) -> Continuation {
-        let mut next = Continuation::Go { location, updates, reply: self.running, events: vec![] };
+        let mut next = Continuation::Go(Arrival { location, updates, reply: self.running, events: vec![] });
         for (condition, expired) in &self.expiries {
             next = Continuation::Split { condition: *condition, yes: Rc::new(expired.clone()), no: Rc::new(next) };
         }

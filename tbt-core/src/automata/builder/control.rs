@@ -32,8 +32,7 @@ impl Builder<'_> {
             // The child's exits are `own` with one of them replaced (built
             // field by field: cloning `own` whole would copy the replaced
             // continuation only to drop it).
-            let (success, failure) =
-                if sequence { (next, own.failure.clone()) } else { (own.success.clone(), next) };
+            let (success, failure) = if sequence { (next, own.failure.clone()) } else { (own.success.clone(), next) };
             let child_exits = Exits { success, failure, expiries: own.expiries.clone(), running: own.running };
             self.wire(template, child, &child_exits)?;
         }

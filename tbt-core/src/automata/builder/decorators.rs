@@ -9,7 +9,7 @@
 //! same), or it was the last.
 
 use super::Builder;
-use super::continuation::{Continuation, Exits};
+use super::continuation::{Arrival, Continuation, Exits};
 use super::template::TemplateBuilder;
 use crate::automata::guards::negate;
 use crate::automata::model::*;
@@ -95,7 +95,7 @@ impl Builder<'_> {
             0..0,
             [Update::Int { var: attempts.count, op: AssignOp::Add, value: 1 }, Update::ResetClock(attempts.clock)],
         );
-        let again = Continuation::Go { location, updates, reply: None, events };
+        let again = Continuation::Go(Arrival { location, updates, reply: None, events });
         let give_up = if retry { own.failure.clone() } else { own.success.clone() };
         let was_last = Constraint::Int { var: attempts.count, op: CmpOp::Ge, rhs: IntTerm::Const(attempts.last) };
         let started_here = Constraint::Clock(ClockConstraint { clock: attempts.clock, op: CmpOp::Eq, bound: 0 });

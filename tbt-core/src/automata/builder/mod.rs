@@ -104,7 +104,7 @@ use super::names::Names;
 use super::units::ClockScale;
 use super::{AutomataError, Limit};
 use crate::tree::{NodeId, NodeKind, Tree};
-use continuation::{Continuation, Exits};
+use continuation::{Arrival, Continuation, Exits};
 use decorators::{AttemptCounter, TimeoutClock};
 use leaf::LeafLocations;
 use parallel::ParallelLocations;
@@ -239,7 +239,7 @@ impl Builder<'_> {
     /// [`Builder::start`] as a continuation.
     fn start_continuation(&self, id: NodeId) -> Continuation {
         let (location, updates, events) = self.start(id);
-        Continuation::Go { location, updates, reply: None, events }
+        Continuation::Go(Arrival { location, updates, reply: None, events })
     }
 
     /// Pass 2: the edges of `id`'s subtree, with exits `exits`.

@@ -10,7 +10,7 @@
 //! with `closing_P` set closes the children (SEMANTICS.md 4.2).
 
 use super::Builder;
-use super::continuation::{Continuation, Exits};
+use super::continuation::{Arrival, Continuation, Exits};
 use super::template::TemplateBuilder;
 use crate::automata::AutomataError;
 use crate::automata::model::*;
@@ -233,18 +233,18 @@ impl Builder<'_> {
         let done = template.location("done", LocationKind::Normal, None, LocationRole::Done);
         let done_ack = template.location("done_ack", LocationKind::Committed, None, LocationRole::Step);
         let exits = Exits {
-            success: Continuation::Go {
+            success: Continuation::Go(Arrival {
                 location: done,
                 updates: vec![],
                 reply: Some(channels.success),
                 events: vec![],
-            },
-            failure: Continuation::Go {
+            }),
+            failure: Continuation::Go(Arrival {
                 location: done,
                 updates: vec![],
                 reply: Some(channels.failure),
                 events: vec![],
-            },
+            }),
             expiries: vec![],
             running: Some(channels.running),
         };

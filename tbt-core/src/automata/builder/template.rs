@@ -3,7 +3,7 @@
 
 use rustc_hash::FxHashMap;
 
-use super::continuation::Continuation;
+use super::continuation::{Arrival, Continuation};
 use crate::automata::events::EdgeEvent;
 use crate::automata::guards::{negate, satisfiable};
 use crate::automata::model::*;
@@ -124,7 +124,7 @@ impl TemplateBuilder {
     ) {
         match next {
             // The usual case: one edge, whose guard and updates are the ones given.
-            Continuation::Go { .. } => self.go(source, guard.0, sync, updates, next),
+            Continuation::Go(arrival) => self.go(source, guard.0, sync, updates, arrival),
             Continuation::Split { .. } => {
                 let mut conditions = std::mem::take(&mut self.conditions);
                 conditions.clear();
@@ -155,23 +155,21 @@ impl TemplateBuilder {
                 self.split(source, conditions, sync, updates, no);
                 conditions.pop();
             }
-            Continuation::Go { .. } => self.go(source, conditions.clone(), sync, updates.to_vec(), next),
+            Continuation::Go(arrival) => self.go(source, conditions.clone(), sync, updates.to_vec(), arrival),
         }
     }
 
-    /// The edge to the location of `next`, a [`Continuation::Go`], unless
-    /// its guard can never hold.
+    /// The edge to the location of `arrival`, unless its guard can never
+    /// hold.
     fn go(
         &mut self,
         source: LocationId,
         guard: Vec<Constraint>,
         sync: Option<Sync>,
         mut updates: Vec<Update>,
-        next: &Continuation,
+        arrival: &Arrival,
     ) {
-        let Continuation::Go { location, updates: more, reply, events } = next else {
-            unreachable!("a split is emitted by `split`")
-        };
+        let Arrival { location, updates: more, reply, events } = arrival;
         if !satisfiable(&guard) {
             return;
         }
