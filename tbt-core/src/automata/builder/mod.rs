@@ -153,6 +153,10 @@ struct Builder<'a> {
     finished: VarId,
     /// The broadcast channel on which the environment ends the trace.
     close: ChannelId,
+    /// `false` when the caller only wants the network ([`build`]): the
+    /// events of the edges are then not recorded (they are an allocation
+    /// per edge).
+    records_events: bool,
 }
 
 impl Builder<'_> {
@@ -274,7 +278,7 @@ impl Builder<'_> {
 
     /// A new template for node `node`, named after `base`.
     fn new_template(&mut self, base: &str, node: NodeId, trigger: ChannelId, closing: VarId) -> TemplateBuilder {
-        TemplateBuilder::new(self.names.fresh_joined("T_", base), node, trigger, closing)
+        TemplateBuilder::new(self.names.fresh_joined("T_", base), node, trigger, closing, self.records_events)
     }
 
     /// Stores the built template `template` as `id`.
@@ -294,17 +298,20 @@ impl Builder<'_> {
 /// [`add_trace_environment`]: crate::automata::add_trace_environment
 /// [`add_free_environment`]: crate::automata::add_free_environment
 pub fn build(tree: &Tree, time_unit: f64) -> Result<Nta, AutomataError> {
-    build_with_events(tree, time_unit).map(|(nta, _)| nta)
+    check_unit(time_unit)?;
+    build_scaled(tree, ClockScale::Ticks(time_unit), false).map(|(nta, _)| nta)
+}
+
+fn check_unit(time_unit: f64) -> Result<(), AutomataError> {
+    if time_unit > 0.0 && time_unit.is_finite() { Ok(()) } else { Err(AutomataError::BadUnit(time_unit)) }
 }
 
 /// [`build`], and the events of every edge: which nodes an edge starts and
 /// decides (for the statuses a simulation reports, and for checks that ask
 /// about single nodes).
 pub fn build_with_events(tree: &Tree, time_unit: f64) -> Result<(Nta, EdgeEvents), AutomataError> {
-    if !(time_unit > 0.0 && time_unit.is_finite()) {
-        return Err(AutomataError::BadUnit(time_unit));
-    }
-    build_scaled(tree, ClockScale::Ticks(time_unit))
+    check_unit(time_unit)?;
+    build_scaled(tree, ClockScale::Ticks(time_unit), true)
 }
 
 /// The network of `tree` whose clock constants are ranks among the tree's
@@ -316,13 +323,15 @@ pub(crate) fn build_ranked(tree: &Tree) -> Result<(Nta, EdgeEvents, Vec<f64>), A
     let scale = ClockScale::ranks(tree);
     let ClockScale::Ranks(constants) = &scale else { unreachable!("ranks") };
     let constants = constants.clone();
-    let (nta, events) = build_scaled(tree, scale)?;
+    let (nta, events) = build_scaled(tree, scale, true)?;
     Ok((nta, events, constants))
 }
 
-fn build_scaled(tree: &Tree, scale: ClockScale) -> Result<(Nta, EdgeEvents), AutomataError> {
+/// The network of `tree` and, if `records_events`, the events of its edges
+/// (else no events).
+fn build_scaled(tree: &Tree, scale: ClockScale, records_events: bool) -> Result<(Nta, EdgeEvents), AutomataError> {
     let time_unit = scale.unit();
-    let mut builder = Builder::new(tree, scale)?;
+    let mut builder = Builder::new(tree, scale, records_events)?;
     let observe = builder.channel("obs", ChannelKind::Broadcast);
     builder.close = builder.channel("close", ChannelKind::Broadcast);
     let (success, failure) = builder.root_template(observe)?;
@@ -371,7 +380,7 @@ fn leaf_limit(node: NodeId, leaf: String, limit: LeafLimit) -> Limit {
 impl<'a> Builder<'a> {
     /// A builder with the leaves of `tree` compiled, the proposition
     /// variables and `finished` declared, and the nodes named.
-    fn new(tree: &'a Tree, scale: ClockScale) -> Result<Builder<'a>, AutomataError> {
+    fn new(tree: &'a Tree, scale: ClockScale, records_events: bool) -> Result<Builder<'a>, AutomataError> {
         let mut leaves = Vec::with_capacity(tree.len());
         let mut shapes = Shapes::default();
         for (id, n) in tree.iter() {
@@ -420,6 +429,7 @@ impl<'a> Builder<'a> {
             node_names,
             finished: VarId(0),
             close: ChannelId(0),
+            records_events,
         };
         builder.finished = builder.var("finished", VarKind::Bool { init: false });
         Ok(builder)

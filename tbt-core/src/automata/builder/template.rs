@@ -21,8 +21,9 @@ pub(super) struct TemplateBuilder {
     location_names: Names,
     /// The edges so far.
     pub edges: Vec<Edge>,
-    /// The events of every edge.
+    /// The events of every edge (none if the builder does not record them).
     pub events: Vec<Vec<EdgeEvent>>,
+    records_events: bool,
     /// The channel that wakes a waiting location: `obs` in the root template,
     /// the `tick` of the child in a child template of a Parallel.
     pub trigger: ChannelId,
@@ -42,7 +43,13 @@ pub(super) struct TemplateBuilder {
 
 impl TemplateBuilder {
     /// An empty template named `name` that runs `node`.
-    pub fn new(name: String, node: NodeId, trigger: ChannelId, closing: VarId) -> TemplateBuilder {
+    pub fn new(
+        name: String,
+        node: NodeId,
+        trigger: ChannelId,
+        closing: VarId,
+        records_events: bool,
+    ) -> TemplateBuilder {
         TemplateBuilder {
             name,
             node,
@@ -50,6 +57,7 @@ impl TemplateBuilder {
             location_names: Names::default(),
             edges: vec![],
             events: vec![],
+            records_events,
             trigger,
             closer: None,
             closing,
@@ -100,7 +108,9 @@ impl TemplateBuilder {
         events: Vec<EdgeEvent>,
     ) {
         self.edges.push(Edge { source, target, guard, sync, updates });
-        self.events.push(events);
+        if self.records_events {
+            self.events.push(events);
+        }
     }
 
     /// The edges that wake `location` up: the template's trigger and, in the
@@ -174,7 +184,8 @@ impl TemplateBuilder {
             return;
         }
         updates.extend_from_slice(more);
-        let (guard, events) = (Guard(guard), events.clone());
+        let events = if self.records_events { events.clone() } else { Vec::new() };
+        let guard = Guard(guard);
         match (reply, sync) {
             (None, _) => self.edge_with(source, *location, guard, sync, updates, events),
             (Some(reply), None) => self.edge_with(source, *location, guard, Some(Sync::send(*reply)), updates, events),
