@@ -11,7 +11,7 @@
 
 use std::collections::VecDeque;
 
-use tbt_core::automata::Template;
+use tbt_core::automata::{Edge, Template};
 
 /// Horizontal distance between neighbours in a layer.
 const DX: i64 = 220;
@@ -68,13 +68,28 @@ impl std::ops::Deref for Nails {
     }
 }
 
-/// Where a template's locations and edges are drawn.
+/// Where a template's locations and edges are drawn. An edge's drawing is
+/// made when it is asked for ([`Layout::edge`]): a printer asks once per
+/// edge, and keeping them all would be some 60 bytes per edge of the
+/// largest template.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Layout {
     /// Per location.
     pub locations: Vec<Point>,
-    /// Per edge.
-    pub edges: Vec<EdgeLayout>,
+    /// Per location, its layer.
+    depth: Vec<usize>,
+    /// Per edge, the number of edges before it between the same two
+    /// locations.
+    parallel: Vec<u32>,
+}
+
+impl Layout {
+    /// Where edge `e` of the template, whose index is `i`, is drawn.
+    pub(crate) fn edge(&self, i: usize, e: &Edge) -> EdgeLayout {
+        let (s, g) = (e.source.index(), e.target.index());
+        let (a, b) = (self.locations[s], self.locations[g]);
+        edge_layout(a, b, s == g, self.depth[g] > self.depth[s], self.parallel[i] as usize)
+    }
 }
 
 /// The breadth-first layer of every location (unreached ones in a last layer).
@@ -166,17 +181,7 @@ pub(crate) fn layout(t: &Template) -> Layout {
         locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
     }
-    let parallel = parallel_ranks(t);
-    let edges = t
-        .edges
-        .iter()
-        .zip(parallel)
-        .map(|(e, k)| {
-            let (s, g) = (e.source.index(), e.target.index());
-            edge_layout(locations[s], locations[g], s == g, depth[g] > depth[s], k as usize)
-        })
-        .collect();
-    Layout { locations, edges }
+    Layout { locations, depth, parallel: parallel_ranks(t) }
 }
 
 /// For every edge, the number of edges before it (in edge order) between
@@ -185,7 +190,7 @@ pub(crate) fn layout(t: &Template) -> Layout {
 /// keeps edge order), and within a group a count per other end.
 fn parallel_ranks(t: &Template) -> Vec<u32> {
     let n = t.locations.len();
-    let ends = |e: &tbt_core::automata::Edge| {
+    let ends = |e: &Edge| {
         let (s, g) = (e.source.index(), e.target.index());
         (s.min(g), s.max(g))
     };
@@ -251,7 +256,7 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tbt_core::automata::{Edge, Guard, Location, LocationId, LocationKind, LocationRole};
+    use tbt_core::automata::{Guard, Location, LocationId, LocationKind, LocationRole};
 
     fn template(n: usize, edges: &[(u32, u32)]) -> Template {
         Template {
@@ -295,17 +300,18 @@ mod tests {
         pts.dedup();
         assert_eq!(pts.len(), t.locations.len());
         // Straight down, no nails; the back edge and the loop are bent.
-        assert!(l.edges[0].nails.is_empty());
-        assert_eq!(l.edges[3].nails.len(), 1);
-        assert_eq!(l.edges[4].nails.len(), 2);
+        let edge = |i: usize| l.edge(i, &t.edges[i]);
+        assert!(edge(0).nails.is_empty());
+        assert_eq!(edge(3).nails.len(), 1);
+        assert_eq!(edge(4).nails.len(), 2);
     }
 
     #[test]
     fn parallel_edges_are_bent_apart() {
         let t = template(2, &[(0, 1), (0, 1), (0, 1), (1, 0)]);
         let l = layout(&t);
-        assert!(l.edges[0].nails.is_empty());
-        let nails: Vec<Point> = l.edges[1..].iter().map(|e| e.nails[0]).collect();
+        assert!(l.edge(0, &t.edges[0]).nails.is_empty());
+        let nails: Vec<Point> = (1..4).map(|i| l.edge(i, &t.edges[i]).nails[0]).collect();
         assert_ne!(nails[0], nails[1]);
         assert_ne!(nails[1], nails[2]);
         assert_ne!(nails[0], nails[2]);

@@ -546,7 +546,7 @@ fn write_template(
     id(out, t.initial.index());
     out.push_str("\"/>");
     for (edge_index, e) in t.edges.iter().enumerate() {
-        let edge_layout = &layout.edges[edge_index];
+        let edge_layout = layout.edge(edge_index, e);
         out.push_str("\n    <transition>\n      <source ref=\"");
         id(out, e.source.index());
         out.push_str("\"/>\n      <target ref=\"");
