@@ -224,6 +224,12 @@ fn parallel_ranks(t: &Template) -> Vec<u32> {
     rank
 }
 
+/// `s / 2` rounded half away from zero, as `f64::round` rounds it, in
+/// integers.
+fn half_rounded(s: i64) -> i64 {
+    if s >= 0 { (s + 1) / 2 } else { (s - 1) / 2 }
+}
+
 /// The layout of the `k`-th edge between two locations at `a` and `b`.
 fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -> EdgeLayout {
     if self_loop {
@@ -234,13 +240,13 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
             nails: Nails::two(Point { x: a.x - spread, y: a.y - lift }, Point { x: a.x + spread, y: a.y - lift }),
         };
     }
-    let mid = ((a.x + b.x) as f64 / 2.0, (a.y + b.y) as f64 / 2.0);
     if downwards && k == 0 {
         return EdgeLayout {
-            label: Point { x: mid.0.round() as i64 + 8, y: mid.1.round() as i64 - LINE },
+            label: Point { x: half_rounded(a.x + b.x) + 8, y: half_rounded(a.y + b.y) - LINE },
             nails: Nails::NONE,
         };
     }
+    let mid = ((a.x + b.x) as f64 / 2.0, (a.y + b.y) as f64 / 2.0);
     // The k-th bent edge: offsets 1, -1, 2, -2, … times BEND, perpendicular
     // to the straight line.
     let step = if downwards { k } else { k + 1 };
@@ -344,6 +350,13 @@ mod tests {
             })
             .collect();
         (order, ranks)
+    }
+
+    #[test]
+    fn halves_round_as_floats_do() {
+        for s in -1001..=1001i64 {
+            assert_eq!(half_rounded(s), (s as f64 / 2.0).round() as i64, "{s}");
+        }
     }
 
     proptest::proptest! {
