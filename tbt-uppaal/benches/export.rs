@@ -2,7 +2,7 @@
 //! proposition each) turned into automata with a free environment, then
 //! printed as UPPAAL XML (into one `String`, and streamed in chunks to a
 //! writer, here `io::sink()`, as `tbt export` streams it to its file) and as
-//! TChecker, at `n = 10^3, 10^4, 10^5`. Every
+//! TChecker (both ways), at `n = 10^3, 10^4, 10^5`. Every
 //! step is linear (or `n log n`) in `n`: the time per leaf stays flat.
 //!
 //! `cargo bench -p tbt-uppaal --bench export`
@@ -48,6 +48,12 @@ fn export(c: &mut Criterion) {
             b.iter(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
                 tbt_uppaal::tchecker::to_tck(&nta, "mission").expect("a document")
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("tree_to_tchecker_stream", n), &tree, |b, tree| {
+            b.iter(|| {
+                let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
+                tbt_uppaal::tchecker::write_tck(&nta, "mission", io::sink()).expect("a document")
             })
         });
     }
