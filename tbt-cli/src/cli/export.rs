@@ -93,7 +93,7 @@ fn export(args: &Args) -> Result<(), Error> {
     let context = |e: tbt_uppaal::ExportError| Error::Export { path: source.clone(), source: e };
     if args.format == Format::DotTree {
         let dot = tbt_uppaal::dot::tree_to_dot(&tree);
-        return write_output(args.output.as_deref(), |out| out.write_all(dot.as_bytes()).map_err(Into::into));
+        return write_output(args.output.as_deref(), |out| out.write_all(dot.as_bytes()).map_err(Into::into), context);
     }
     let nta = match &args.world {
         Some(world) => world_network(args, &tree, world, &source)?,
@@ -114,10 +114,7 @@ fn export(args: &Args) -> Result<(), Error> {
         }
         Ok(())
     };
-    match write_output(args.output.as_deref(), print) {
-        Err(Error::Export { source, .. }) => Err(context(source)),
-        other => other,
-    }
+    write_output(args.output.as_deref(), print, context)
 }
 
 /// Why printing to the output stopped.
@@ -142,15 +139,20 @@ impl From<io::Error> for Failure {
 
 /// Runs `print` on the output (the file, else standard output), then
 /// flushes it. An error of the output is reported as the output's, with its
-/// cause, even when it reaches `print` as an [`tbt_uppaal::ExportError`].
-fn write_output(output: Option<&Path>, print: impl FnOnce(&mut dyn Write) -> Result<(), Failure>) -> Result<(), Error> {
+/// cause, even when it reaches `print` as an [`tbt_uppaal::ExportError`];
+/// any other export error as `context` says.
+fn write_output(
+    output: Option<&Path>,
+    print: impl FnOnce(&mut dyn Write) -> Result<(), Failure>,
+    context: impl FnOnce(tbt_uppaal::ExportError) -> Error,
+) -> Result<(), Error> {
     let what = output.map_or_else(|| "the output".to_string(), |p| p.display().to_string());
     let mut sink = Sink { target: Target::Unopened(output), error: None };
     let printed = print(&mut sink).and_then(|()| sink.flush().map_err(Failure::Io));
     match (printed, sink.error) {
         (Ok(()), _) => Ok(()),
         (Err(_), Some(source)) | (Err(Failure::Io(source)), None) => Err(Error::Write { what, source }),
-        (Err(Failure::Export(source)), None) => Err(Error::Export { path: PathBuf::new(), source }),
+        (Err(Failure::Export(source)), None) => Err(context(source)),
     }
 }
 
