@@ -12,8 +12,8 @@
 //! * the exact clock comparisons of SEMANTICS.md 1 ([`crate::time::cmp_diff`]:
 //!   a clock constraint `x <= b` is decided on the exact value of
 //!   `t - t_reset`);
-//! * [`check`], the refusal of bad time stamps, as [`crate::Monitor::step`]
-//!   refuses them;
+//! * [`accepts`] and [`refusal`], the refusal of bad time stamps, as
+//!   [`crate::Monitor::step`] refuses them ([`check`] both at once);
 //! * [`start`] and [`decide`], what the events the builder records beside
 //!   each edge mean for the node statuses (shared with the simulator).
 //!
@@ -43,6 +43,26 @@ pub fn check(position: usize, t: f64, last: Option<f64>, finished: bool) -> Resu
     check_time(position, t, last)
 }
 
+/// Whether an observation at time `t` is accepted after the time stamp
+/// `last` (`-inf` before the first observation) on a monitor that is
+/// `finished` or not: the observations that [`check`] accepts, in one
+/// comparison per condition (`t > last` fails on NaN, `t < inf` on `inf`).
+#[inline]
+pub fn accepts(t: f64, last: f64, finished: bool) -> bool {
+    !finished && t > last && t < f64::INFINITY
+}
+
+/// The error of an observation at time `t` that [`accepts`] refused: the one
+/// that [`check`] returns (the path out of the step, kept out of line).
+#[cold]
+#[inline(never)]
+pub fn refusal(position: usize, t: f64, last: Option<f64>, finished: bool) -> ObservationError {
+    match check(position, t, last, finished) {
+        Err(e) => e,
+        Ok(()) => unreachable!("`accepts` and `check` accept the same observations"),
+    }
+}
+
 /// The node `node` (pre-order index; its subtree ends before `end`) starts at
 /// position `k`: its subtree is reset to idle first, so that a restarted node
 /// reports its current attempt.
@@ -65,4 +85,30 @@ pub fn decide(nodes: &mut [NodeStatus], node: usize, end: usize, value: Ternary,
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepts_what_check_accepts() {
+        let times = [f64::NEG_INFINITY, -1.0, -0.0, 0.0, 0.5, 1.0, 2.0, f64::INFINITY, f64::NAN];
+        for finished in [false, true] {
+            for last in [None, Some(-1.0), Some(0.0), Some(1.0)] {
+                for t in times {
+                    let checked = check(3, t, last, finished);
+                    assert_eq!(
+                        accepts(t, last.unwrap_or(f64::NEG_INFINITY), finished),
+                        checked.is_ok(),
+                        "{t} {last:?}"
+                    );
+                    if let Err(e) = checked {
+                        // Debug, not `==`: a NaN time stamp is not equal to itself.
+                        assert_eq!(format!("{:?}", refusal(3, t, last, finished)), format!("{e:?}"));
+                    }
+                }
+            }
+        }
+    }
 }

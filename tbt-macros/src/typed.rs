@@ -34,8 +34,8 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use tbt_core::__private::network::{
-    AssignOp, ChannelKind, CmpOp, Constraint, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Template, Update,
-    VarKind,
+    AssignOp, ChannelKind, CmpOp, Constraint, Edge, EdgeEvent, Guard, IntTerm, LocationKind, Nta, SyncDir, Template,
+    Update, VarKind,
 };
 use tbt_core::__private::{SpecAst, TypedNetwork, variant_name};
 
@@ -53,10 +53,51 @@ struct Automaton {
     variants: Vec<Ident>,
 }
 
+/// Which cascade a generated function runs in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Either broadcast's: the guards read the propositions and `finished`
+    /// from their fields (a network of several automata).
+    Any,
+    /// `step`'s: `finished` is false, the propositions are read from the
+    /// observed state where a guard needs them.
+    Step,
+    /// `finish`'s: `finished` is true, the propositions are the values kept
+    /// from the last observation.
+    Finish,
+}
+
+/// How a guard of `step`'s cascade reads a proposition (elsewhere it reads
+/// its field).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PropRead {
+    /// From the local that the function set at its start (`prop_NAME`).
+    Local,
+    /// By calling its function on the state.
+    Call,
+}
+
 /// Everything the printer needs to name.
 struct Printer<'a> {
     net: &'a TypedNetwork,
     automata: Vec<Automaton>,
+    /// The type of the observed state.
+    state: TokenStream,
+    /// Per proposition: its Boolean variable, the path of its function and
+    /// its name.
+    props: Vec<(usize, (TokenStream, String))>,
+    /// The variable `finished`.
+    finished: usize,
+    /// Whether `step` and `finish` get cascades of their own
+    /// ([`Printer::split`]).
+    split: bool,
+    /// Per automaton, the locations that `finish`'s cascade may leave
+    /// ([`Printer::finish_reach`]; with `split` only).
+    finish_reach: Vec<(usize, Vec<bool>)>,
+    /// `(automaton, location, propositions)`: the propositions that
+    /// `finish`'s cascade reads when it starts in that location, kept by
+    /// `step` (with `split` only; [`Printer::kept`]).
+    kept: Vec<(usize, usize, Vec<usize>)>,
     /// `(automaton, edge)`: the internal edges between committed locations
     /// that close a cycle of them (a `repeat` or `retry` whose child decides
     /// at once); the cascade does not go on through them by a direct call,
@@ -137,52 +178,112 @@ impl Printer<'_> {
         self.nta().templates[a.index].locations[l].kind == LocationKind::Committed
     }
 
+    /// The proposition that the Boolean variable `v` holds, if it holds one:
+    /// the path of its function (`NAME::prop`) and its name.
+    fn prop(&self, v: usize) -> Option<&(TokenStream, String)> {
+        self.props.iter().find(|(w, _)| *w == v).map(|(_, p)| p)
+    }
+
+    /// The local of a `step_…` function that holds the proposition `name`.
+    fn prop_local(&self, name: &str) -> Ident {
+        format_ident!("prop_{}", name)
+    }
+
+    /// The propositions that `g` reads in `phase` (variable numbers).
+    fn props_read(&self, g: &Guard, phase: Phase) -> Vec<usize> {
+        g.0.iter()
+            .filter_map(|c| match *c {
+                Constraint::Bool { var, .. }
+                    if self.prop(var.index()).is_some() && !(phase != Phase::Any && var.index() == self.finished) =>
+                {
+                    Some(var.index())
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Whether `g` can hold in `phase`: in the cascades of `step` and
+    /// `finish`, `finished` is known (false, true).
+    fn live(&self, g: &Guard, phase: Phase) -> bool {
+        self.guard_in(g, phase, PropRead::Call).is_some()
+    }
+
+    /// The guard `g` as a Boolean expression (`true` when it has no
+    /// constraint).
     fn guard(&self, g: &Guard) -> TokenStream {
-        let parts: Vec<TokenStream> =
-            g.0.iter()
-                .map(|c| match *c {
-                    Constraint::Clock(cc) => {
-                        let clock = self.clock(cc.clock.index());
-                        let bound = Literal::f64_suffixed(self.net.constants[cc.bound as usize]);
-                        let test = match cc.op {
-                            CmpOp::Lt => quote!(is_lt),
-                            CmpOp::Le => quote!(is_le),
-                            CmpOp::Eq => quote!(is_eq),
-                            CmpOp::Ne => quote!(is_ne),
-                            CmpOp::Ge => quote!(is_ge),
-                            CmpOp::Gt => quote!(is_gt),
-                        };
-                        quote!(::tbt::time::cmp_diff(now, self.#clock, #bound).#test())
+        self.guard_in(g, Phase::Any, PropRead::Call).expect("every guard can hold in either cascade")
+    }
+
+    /// The guard `g` in `phase`, its propositions read as `read` says;
+    /// `None` if it cannot hold there (it asks `finished` for the value
+    /// that `phase` excludes), and the test of `finished` left out where it
+    /// is known to hold.
+    fn guard_in(&self, g: &Guard, phase: Phase, read: PropRead) -> Option<TokenStream> {
+        let mut parts: Vec<TokenStream> = Vec::new();
+        for c in &g.0 {
+            parts.push(match *c {
+                Constraint::Clock(cc) => {
+                    let clock = self.clock(cc.clock.index());
+                    let bound = Literal::f64_suffixed(self.net.constants[cc.bound as usize]);
+                    let test = match cc.op {
+                        CmpOp::Lt => quote!(is_lt),
+                        CmpOp::Le => quote!(is_le),
+                        CmpOp::Eq => quote!(is_eq),
+                        CmpOp::Ne => quote!(is_ne),
+                        CmpOp::Ge => quote!(is_ge),
+                        CmpOp::Gt => quote!(is_gt),
+                    };
+                    quote!(::tbt::time::cmp_diff(now, self.#clock, #bound).#test())
+                }
+                Constraint::Int { var, op, rhs } => {
+                    let lhs = self.variable(var.index());
+                    let rhs = match rhs {
+                        IntTerm::Const(z) => {
+                            let z = Literal::i64_unsuffixed(z);
+                            quote!(#z)
+                        }
+                        IntTerm::Var(w) => {
+                            let w = self.variable(w.index());
+                            quote!(self.#w)
+                        }
+                    };
+                    let op = match op {
+                        CmpOp::Lt => quote!(<),
+                        CmpOp::Le => quote!(<=),
+                        CmpOp::Eq => quote!(==),
+                        CmpOp::Ne => quote!(!=),
+                        CmpOp::Ge => quote!(>=),
+                        CmpOp::Gt => quote!(>),
+                    };
+                    quote!(self.#lhs #op #rhs)
+                }
+                Constraint::Bool { var, value } => {
+                    let v = var.index();
+                    if phase != Phase::Any && v == self.finished {
+                        if value == (phase == Phase::Finish) {
+                            continue;
+                        }
+                        return None;
                     }
-                    Constraint::Int { var, op, rhs } => {
-                        let lhs = self.variable(var.index());
-                        let rhs = match rhs {
-                            IntTerm::Const(z) => {
-                                let z = Literal::i64_unsuffixed(z);
-                                quote!(#z)
+                    let read = match (phase, self.prop(v)) {
+                        (Phase::Step, Some((path, name))) => match read {
+                            PropRead::Local => {
+                                let local = self.prop_local(name);
+                                quote!(#local)
                             }
-                            IntTerm::Var(w) => {
-                                let w = self.variable(w.index());
-                                quote!(self.#w)
-                            }
-                        };
-                        let op = match op {
-                            CmpOp::Lt => quote!(<),
-                            CmpOp::Le => quote!(<=),
-                            CmpOp::Eq => quote!(==),
-                            CmpOp::Ne => quote!(!=),
-                            CmpOp::Ge => quote!(>=),
-                            CmpOp::Gt => quote!(>),
-                        };
-                        quote!(self.#lhs #op #rhs)
-                    }
-                    Constraint::Bool { var, value } => {
-                        let v = self.variable(var.index());
-                        if value { quote!(self.#v) } else { quote!(!self.#v) }
-                    }
-                })
-                .collect();
-        if parts.is_empty() { quote!(true) } else { quote!(#(#parts)&&*) }
+                            PropRead::Call => quote!(#path(state)),
+                        },
+                        _ => {
+                            let f = self.variable(v);
+                            quote!(self.#f)
+                        }
+                    };
+                    if value { read } else { quote!(!#read) }
+                }
+            });
+        }
+        Some(if parts.is_empty() { quote!(true) } else { quote!(#(#parts)&&*) })
     }
 
     fn take_name(&self, a: &Automaton, e: usize) -> Ident {
@@ -363,11 +464,12 @@ impl Printer<'_> {
 
     /// The environment's broadcast on `channel`: every automaton that can
     /// receive does, the guards read before any edge is taken.
-    fn broadcast(&self, name: &Ident, channel: usize, doc: &str) -> TokenStream {
+    fn broadcast(&self, name: &Ident, channel: usize, doc: &str, phase: Phase) -> TokenStream {
         let receivers: Vec<&Automaton> = self.automata.iter().filter(|a| self.receives(a, channel)).collect();
         if let [a] = receivers[..] {
-            return self.broadcast_to_one(name, channel, a, doc);
+            return self.broadcast_to_one(name, channel, a, doc, phase);
         }
+        let state = self.state_param(phase);
         let lets = receivers.iter().map(|a| {
             let f = self.receive_name(channel, a);
             let v = format_ident!("edge_{}", a.name);
@@ -380,7 +482,7 @@ impl Printer<'_> {
         });
         quote! {
             #[doc = #doc]
-            fn #name(&mut self, now: f64, k: usize) {
+            fn #name(&mut self, now: f64, k: usize #state) {
                 #(#lets)*
                 #(#takes)*
             }
@@ -432,7 +534,7 @@ impl Printer<'_> {
     /// The environment's broadcast on `channel` when one automaton, `a`,
     /// receives it: the move is that automaton's edge alone, so its target
     /// goes on with the cascade at once ([`Printer::go_on`]).
-    fn broadcast_to_one(&self, name: &Ident, channel: usize, a: &Automaton, doc: &str) -> TokenStream {
+    fn broadcast_to_one(&self, name: &Ident, channel: usize, a: &Automaton, doc: &str, phase: Phase) -> TokenStream {
         let template = &self.nta().templates[a.index];
         let arms = template.edges.iter().enumerate().filter_map(|(i, e)| {
             let s = e.sync?;
@@ -440,26 +542,26 @@ impl Printer<'_> {
                 return None;
             }
             let source = self.location(a, e.source.index());
-            let guard = match &e.guard.0[..] {
-                [] => quote!(),
-                _ => {
-                    let g = self.guard(&e.guard);
-                    quote!(if #g)
-                }
+            let guard = match self.guard_in(&e.guard, phase, PropRead::Call)? {
+                g if g.to_string() == "true" => quote!(),
+                g => quote!(if #g),
             };
             let take = self.take_name(a, i);
-            let go_on = self.go_on(a, i);
+            let keep = self.keep_on_entry(a, i, phase, &[]);
+            let go_on = self.go_on(a, i, phase);
             Some(quote! {
                 #source #guard => {
                     self.#take(now, k);
+                    #keep
                     #go_on
                 }
             })
         });
         let field = &a.field;
+        let state = self.state_param(phase);
         quote! {
             #[doc = #doc]
-            fn #name(&mut self, now: f64, k: usize) {
+            fn #name(&mut self, now: f64, k: usize #state) {
                 match self.#field {
                     #(#arms)*
                     _ => {}
@@ -468,16 +570,40 @@ impl Printer<'_> {
         }
     }
 
-    fn leave_name(&self, a: &Automaton, l: usize) -> Ident {
-        format_ident!("leave_{}_{}", a.name, self.nta().templates[a.index].locations[l].name)
+    /// The parameter of the observed state, for the functions of `step`'s
+    /// cascade.
+    fn state_param(&self, phase: Phase) -> TokenStream {
+        let state = &self.state;
+        if phase == Phase::Step { quote!(, state: &#state) } else { quote!() }
     }
 
-    /// Whether a cascade may move `a` on from its location `l`: `l` has a
-    /// leaving function ([`Printer::leave`]).
-    fn leaves(&self, a: &Automaton, l: usize) -> bool {
+    /// The argument of the observed state, for the functions of `step`'s
+    /// cascade.
+    fn state_arg(&self, phase: Phase) -> TokenStream {
+        if phase == Phase::Step { quote!(, state) } else { quote!() }
+    }
+
+    /// The function that leaves `l` of `a` in `phase`'s cascade:
+    /// `leave_…` (either broadcast's), `step_…`, `finish_…`.
+    fn leave_name(&self, a: &Automaton, l: usize, phase: Phase) -> Ident {
+        let prefix = match phase {
+            Phase::Any => "leave",
+            Phase::Step => "step",
+            Phase::Finish => "finish",
+        };
+        format_ident!("{prefix}_{}_{}", a.name, self.nta().templates[a.index].locations[l].name)
+    }
+
+    /// Whether a cascade of `phase` may move `a` on from its location `l`:
+    /// `l` has a leaving function ([`Printer::leave`]).
+    fn leaves(&self, a: &Automaton, l: usize, phase: Phase) -> bool {
         let committed = self.committed(a, l);
+        if phase == Phase::Finish && !self.finish_reaches(a, l) {
+            return false;
+        }
         self.nta().templates[a.index].edges.iter().any(|e| {
             e.source.index() == l
+                && self.live(&e.guard, phase)
                 && match e.sync {
                     None => committed,
                     Some(s) => s.dir == SyncDir::Send,
@@ -488,42 +614,64 @@ impl Printer<'_> {
     /// What follows a move that took `a` to its location `target`: if the
     /// target is committed, the cascade goes on from there at once (the
     /// network is deterministic: a move enabled now is the only one).
-    fn go_on(&self, a: &Automaton, edge: usize) -> TokenStream {
+    fn go_on(&self, a: &Automaton, edge: usize, phase: Phase) -> TokenStream {
         let target = self.nta().templates[a.index].edges[edge].target.index();
-        if self.committed(a, target) && self.leaves(a, target) && !self.cycle_edges.contains(&(a.index, edge)) {
-            let leave = self.leave_name(a, target);
-            quote!(self.#leave(now, k);)
+        if self.committed(a, target) && self.leaves(a, target, phase) && !self.cycle_edges.contains(&(a.index, edge)) {
+            let leave = self.leave_name(a, target, phase);
+            let state = self.state_arg(phase);
+            quote!(self.#leave(now, k #state);)
         } else {
             quote!()
         }
     }
 
-    /// `leave_AUTOMATON_LOCATION`: the transitions of `a` from its location
-    /// `l` that a committed cascade may take, tried in edge order; takes the
-    /// first enabled one (and, after an edge of `a` alone, goes on from its
-    /// target). `false` if none is enabled.
-    fn leave(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
-        if !self.leaves(a, l) {
+    /// `leave_AUTOMATON_LOCATION` (and, with [`Printer::split`],
+    /// `step_…` and `finish_…`): the transitions of `a` from its location
+    /// `l` that a committed cascade of `phase` may take, tried in edge
+    /// order; takes the first enabled one (and, after an edge of `a` alone,
+    /// goes on from its target). `false` if none is enabled. In `step`'s
+    /// cascade it first reads the propositions that its guards need.
+    fn leave(&self, a: &Automaton, l: usize, phase: Phase) -> Option<TokenStream> {
+        if !self.leaves(a, l, phase) {
             return None;
         }
         let template = &self.nta().templates[a.index];
         let committed = self.committed(a, l);
         let mut tries = Vec::new();
+        let mut exhaustive = false;
+        let mut read: Vec<usize> = Vec::new();
         for (i, e) in template.edges.iter().enumerate() {
             if e.source.index() != l {
                 continue;
             }
-            let guard = self.guard(&e.guard);
+            let Some(guard) = self.guard_in(&e.guard, phase, PropRead::Local) else { continue };
+            for v in self.props_read(&e.guard, phase) {
+                if !read.contains(&v) {
+                    read.push(v);
+                }
+            }
             let take = self.take_name(a, i);
             match e.sync {
                 None if committed => {
-                    let mut go_on = self.go_on(a, i);
+                    let mut go_on = self.go_on(a, i, phase);
                     if self.alone() && self.cycle_edges.contains(&(a.index, i)) {
                         go_on = quote!(self.again = true;);
+                    }
+                    let keep = self.keep_on_entry(a, i, phase, &read);
+                    if guard.to_string() == "true" {
+                        // Taken whenever it is tried: the edges after it never are.
+                        tries.push(quote! {
+                            self.#take(now, k);
+                            #keep
+                            #go_on
+                        });
+                        exhaustive = true;
+                        break;
                     }
                     tries.push(quote! {
                         if #guard {
                             self.#take(now, k);
+                            #keep
                             #go_on
                             return true;
                         }
@@ -594,38 +742,185 @@ impl Printer<'_> {
                 Some(_) => {}
             }
         }
-        let name = self.leave_name(a, l);
+        let reads = read.iter().filter(|_| phase == Phase::Step).map(|&v| {
+            let (path, name) = self.prop(v).expect("a proposition");
+            let local = self.prop_local(name);
+            quote!(let #local = #path(state);)
+        });
+        let name = self.leave_name(a, l, phase);
         let location = &template.locations[l];
         let doc = format!(
-            "Leaves `{}` of `{}`{}: the first enabled transition, in edge order; `false` if none is.",
+            "Leaves `{}` of `{}`{}{}: the first enabled transition, in edge order; `false` if none is.",
             location.name,
             a.name,
-            if committed { " (committed)" } else { "" }
+            if committed { " (committed)" } else { "" },
+            match phase {
+                Phase::Any => "",
+                Phase::Step => " in the cascade of `step`",
+                Phase::Finish => " in the cascade of `finish`",
+            }
         );
+        let state = self.state_param(phase);
+        let taken = if exhaustive { quote!(true) } else { quote!(false) };
         Some(quote! {
             #[doc = #doc]
             #[inline]
-            fn #name(&mut self, now: f64, k: usize) -> bool {
+            fn #name(&mut self, now: f64, k: usize #state) -> bool {
+                #(#reads)*
                 #(#tries)*
-                false
+                #taken
             }
         })
     }
 
     /// The arm of `cascade` for `a` in its location `l`.
-    fn cascade_arm(&self, a: &Automaton, l: usize) -> Option<TokenStream> {
-        if !self.leaves(a, l) {
+    fn cascade_arm(&self, a: &Automaton, l: usize, phase: Phase) -> Option<TokenStream> {
+        if !self.leaves(a, l, phase) {
             return None;
         }
         let location = self.location(a, l);
-        let leave = self.leave_name(a, l);
+        let leave = self.leave_name(a, l, phase);
+        let state = self.state_arg(phase);
         Some(quote! {
             #location => {
-                if self.#leave(now, k) {
+                if self.#leave(now, k #state) {
                     return true;
                 }
             }
         })
+    }
+
+    /// Whether `step` and `finish` get cascades of their own: the network
+    /// is one automaton alone ([`Printer::alone`]) and no edge sets a
+    /// proposition or `finished`. `step`'s cascade then reads each
+    /// proposition from the observed state in the function whose guards
+    /// need it, and keeps for `finish` only the values that `finish`'s
+    /// cascade reads ([`Printer::closing`]); `finished` is known in each
+    /// cascade, so no guard tests it.
+    fn split(&self) -> bool {
+        self.alone()
+            && self.automata.iter().all(|a| {
+                self.nta().templates[a.index].edges.iter().all(|e| {
+                    e.updates.iter().all(|u| match *u {
+                        Update::Bool { var, .. } => var.index() != self.finished && self.prop(var.index()).is_none(),
+                        _ => true,
+                    })
+                })
+            })
+    }
+
+    /// What `finish`'s cascade meets when it starts in the location `l` of
+    /// `a`: the propositions that its guards read (variable numbers) and the
+    /// committed locations it may leave, on every path of live edges from
+    /// `l`, the broadcast's edge first.
+    fn closing(&self, a: &Automaton, l: usize) -> (Vec<usize>, Vec<usize>) {
+        let template = &self.nta().templates[a.index];
+        let close = self.nta().interface.close;
+        let mut read = Vec::new();
+        let mut reached: Vec<usize> = Vec::new();
+        let mut todo = Vec::new();
+        let mut internal: Vec<Vec<&Edge>> = vec![Vec::new(); template.locations.len()];
+        for e in template.edges.iter().filter(|e| e.sync.is_none()) {
+            internal[e.source.index()].push(e);
+        }
+        let mut edges: Vec<&Edge> = template
+            .edges
+            .iter()
+            .filter(|e| {
+                e.source.index() == l && e.sync.is_some_and(|s| s.channel == close && s.dir == SyncDir::Receive)
+            })
+            .collect();
+        loop {
+            for e in edges.drain(..).filter(|e| self.live(&e.guard, Phase::Finish)) {
+                for v in self.props_read(&e.guard, Phase::Finish) {
+                    if !read.contains(&v) {
+                        read.push(v);
+                    }
+                }
+                let t = e.target.index();
+                if self.committed(a, t) && !reached.contains(&t) {
+                    reached.push(t);
+                    todo.push(t);
+                }
+            }
+            let Some(c) = todo.pop() else { break };
+            edges.extend(internal[c].iter().copied());
+        }
+        read.sort_unstable();
+        (read, reached)
+    }
+
+    /// Per location where a step may come to rest (not committed), the
+    /// propositions that `finish`'s cascade reads from there, if any.
+    fn kept(&self) -> Vec<(usize, usize, Vec<usize>)> {
+        self.automata
+            .iter()
+            .flat_map(|a| {
+                (0..self.nta().templates[a.index].locations.len())
+                    .filter(|&l| !self.committed(a, l))
+                    .map(|l| (a.index, l, self.closing(a, l).0))
+                    .filter(|(_, _, read)| !read.is_empty())
+            })
+            .collect()
+    }
+
+    /// Whether every step that starts in the location `l` of `a` takes an
+    /// edge: an edge receives the observation there unguarded.
+    fn always_leaves(&self, a: &Automaton, l: usize) -> bool {
+        let observe = self.nta().interface.observe;
+        self.nta().templates[a.index].edges.iter().any(|e| {
+            e.source.index() == l
+                && e.sync.is_some_and(|s| s.channel == observe && s.dir == SyncDir::Receive)
+                && self.guard_in(&e.guard, Phase::Step, PropRead::Call).is_some_and(|g| g.to_string() == "true")
+        })
+    }
+
+    /// What `step`'s cascade keeps for `finish` when it takes `edge` of `a`
+    /// into a location where it may come to rest ([`Printer::kept`]): the
+    /// propositions read there, from the locals in `locals` or from the
+    /// state.
+    fn keep_on_entry(&self, a: &Automaton, edge: usize, phase: Phase, locals: &[usize]) -> TokenStream {
+        let target = self.nta().templates[a.index].edges[edge].target.index();
+        if phase != Phase::Step || self.committed(a, target) {
+            return quote!();
+        }
+        let Some((_, _, read)) = self.kept.iter().find(|(b, l, _)| *b == a.index && *l == target) else {
+            return quote!();
+        };
+        let sets = read.iter().map(|&v| {
+            let f = self.variable(v);
+            let (path, name) = self.prop(v).expect("a proposition");
+            if locals.contains(&v) {
+                let local = self.prop_local(name);
+                quote!(self.#f = #local;)
+            } else {
+                quote!(self.#f = #path(state);)
+            }
+        });
+        quote!(#(#sets)*)
+    }
+
+    /// Whether `finish`'s cascade may leave the location `l` of `a`, from
+    /// wherever it starts ([`Printer::closing`]).
+    fn finish_reaches(&self, a: &Automaton, l: usize) -> bool {
+        self.finish_reach.iter().any(|(b, reached)| *b == a.index && reached[l])
+    }
+
+    /// Per automaton, the locations that `finish`'s cascade may leave.
+    fn finish_reach(&self) -> Vec<(usize, Vec<bool>)> {
+        self.automata
+            .iter()
+            .map(|a| {
+                let n = self.nta().templates[a.index].locations.len();
+                let mut reached = vec![false; n];
+                for r in (0..n).filter(|&r| !self.committed(a, r)) {
+                    for c in self.closing(a, r).1 {
+                        reached[c] = true;
+                    }
+                }
+                (a.index, reached)
+            })
+            .collect()
     }
 }
 
@@ -670,8 +965,34 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         .collect();
     let cycle_edges =
         automata.iter().flat_map(|a| cycle_edges(&nta.templates[a.index]).into_iter().map(|e| (a.index, e))).collect();
-    let printer = Printer { net, automata, cycle_edges };
+    let props = nta
+        .interface
+        .props
+        .iter()
+        .zip(net.tree.props())
+        .map(|(v, prop)| {
+            let function = spec.props.iter().find(|d| d.name == prop).map_or_else(|| ident(prop), |d| d.name.clone());
+            (v.index(), (quote!(#name::#function), prop.to_string()))
+        })
+        .collect();
+    let mut printer = Printer {
+        net,
+        automata,
+        state: state.clone(),
+        props,
+        finished: nta.interface.finished.index(),
+        split: false,
+        finish_reach: Vec::new(),
+        kept: Vec::new(),
+        cycle_edges,
+    };
+    printer.split = printer.split();
+    if printer.split {
+        printer.finish_reach = printer.finish_reach();
+        printer.kept = printer.kept();
+    }
     let p = &printer;
+    let (step_phase, finish_phase) = if p.split { (Phase::Step, Phase::Finish) } else { (Phase::Any, Phase::Any) };
 
     let enums = p.automata.iter().map(|a| {
         let template = &nta.templates[a.index];
@@ -695,6 +1016,12 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         }
     });
 
+    // With `split`, `finish` reads only the propositions it keeps; the
+    // others and `finished` have no field.
+    let has_field = |v: usize| {
+        !p.split || (v != p.finished && p.prop(v).is_none()) || p.kept.iter().any(|(_, _, read)| read.contains(&v))
+    };
+
     let location_fields = p.automata.iter().map(|a| {
         let (f, e) = (&a.field, &a.enum_name);
         let doc = format!("The current location of `{}`.", a.name);
@@ -705,10 +1032,13 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         let doc = format!("The clock `{}`: the time stamp of its last reset.", c.name);
         quote!(#[doc = #doc] #f: f64,)
     });
-    let var_fields = nta.vars.iter().enumerate().map(|(i, v)| {
+    let var_fields = nta.vars.iter().enumerate().filter(|&(i, _)| has_field(i)).map(|(i, v)| {
         let f = p.variable(i);
         let (ty, doc) = match v.kind {
             VarKind::Int { min, max, .. } => (quote!(i64), format!("The counter `{}` (`{min}..={max}`).", v.name)),
+            VarKind::Bool { .. } if p.split && p.prop(i).is_some() => {
+                (quote!(bool), format!("The Boolean `{}`, as the last observation set it.", v.name))
+            }
             VarKind::Bool { .. } => (quote!(bool), format!("The Boolean `{}`.", v.name)),
         };
         quote!(#[doc = #doc] #f: #ty,)
@@ -722,7 +1052,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         let f = p.clock(i);
         quote!(#f: 0.0,)
     });
-    let var_inits = nta.vars.iter().enumerate().map(|(i, v)| {
+    let var_inits = nta.vars.iter().enumerate().filter(|&(i, _)| has_field(i)).map(|(i, v)| {
         let f = p.variable(i);
         match v.kind {
             VarKind::Int { init, .. } => {
@@ -736,48 +1066,67 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         let f = p.clock(i);
         quote!(self.#f = t;)
     });
-    let valuation = nta.interface.props.iter().zip(net.tree.props()).map(|(v, prop)| {
-        let f = p.variable(v.index());
-        let function = spec.props.iter().find(|d| d.name == prop).map_or_else(|| ident(prop), |d| d.name.clone());
-        quote!(self.#f = #name::#function(state);)
+    // Without `split`, every proposition is set before the broadcast.
+    let valuation = p.props.iter().filter(|_| !p.split).map(|(v, (path, _))| {
+        let f = p.variable(*v);
+        quote!(self.#f = #path(state);)
     });
-    let finished = p.variable(nta.interface.finished.index());
+    let set_finished = (!p.split).then(|| {
+        let finished = p.variable(p.finished);
+        quote!(self.#finished = true;)
+    });
 
     let takes = p.automata.iter().flat_map(|a| (0..nta.templates[a.index].edges.len()).map(move |e| p.take(a, e)));
     let receives = p.automata.iter().flat_map(|a| {
         (0..nta.channels.len()).filter(move |&c| p.receives(a, c) && !p.fused(c)).map(move |c| p.receive(c, a))
     });
-    let committed_fns = p.automata.iter().map(|a| p.committed_fn(a));
+    let committed_fns: Vec<TokenStream> = p.automata.iter().map(|a| p.committed_fn(a)).collect();
     let dispatches = p.automata.iter().map(|a| p.dispatch(a));
-    let committed_calls = p.automata.iter().map(|a| {
-        let c = p.committed_name(a);
-        quote!(self.#c())
-    });
-    let leave_fns =
-        p.automata.iter().flat_map(|a| (0..nta.templates[a.index].locations.len()).filter_map(move |l| p.leave(a, l)));
-    let cascade_matches = p.automata.iter().filter_map(|a| {
-        let arms: Vec<TokenStream> =
-            (0..nta.templates[a.index].locations.len()).filter_map(|l| p.cascade_arm(a, l)).collect();
-        if arms.is_empty() {
-            return None;
-        }
-        let f = &a.field;
-        Some(quote! {
-            match self.#f {
-                #(#arms)*
-                _ => {}
-            }
+    let committed_calls: Vec<TokenStream> = p
+        .automata
+        .iter()
+        .map(|a| {
+            let c = p.committed_name(a);
+            quote!(self.#c())
         })
+        .collect();
+    let phases: &[Phase] = if p.split { &[Phase::Step, Phase::Finish] } else { &[Phase::Any] };
+    let leave_fns = phases.iter().flat_map(|&phase| {
+        p.automata
+            .iter()
+            .flat_map(move |a| (0..nta.templates[a.index].locations.len()).filter_map(move |l| p.leave(a, l, phase)))
     });
-    let observe = p.broadcast(
-        &ident("observe"),
-        nta.interface.observe.index(),
-        "The environment's broadcast of an observation (the propositions are set).",
-    );
+    let cascade_matches = |phase: Phase| -> Vec<TokenStream> {
+        p.automata
+            .iter()
+            .filter_map(|a| {
+                let arms: Vec<TokenStream> =
+                    (0..nta.templates[a.index].locations.len()).filter_map(|l| p.cascade_arm(a, l, phase)).collect();
+                if arms.is_empty() {
+                    return None;
+                }
+                let f = &a.field;
+                Some(quote! {
+                    match self.#f {
+                        #(#arms)*
+                        _ => {}
+                    }
+                })
+            })
+            .collect()
+    };
+    let observe_doc = if p.split {
+        "The environment's broadcast of an observation (each function of the cascade reads the propositions that \
+         its guards need from `state`)."
+    } else {
+        "The environment's broadcast of an observation (the propositions are set)."
+    };
+    let observe = p.broadcast(&ident("observe"), nta.interface.observe.index(), observe_doc, step_phase);
     let close = p.broadcast(
         &ident("close"),
         nta.interface.close.index(),
         "The environment's broadcast of the end of the trace.",
+        finish_phase,
     );
     let root = p.automaton(nta.interface.root.index()).expect("the root automaton runs");
     let root_field = &root.field;
@@ -785,18 +1134,6 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     let failure = p.location(root, nta.interface.failure.index());
     let nodes = net.tree.len();
 
-    let settle_loop = if p.straight() {
-        None
-    } else if p.alone() {
-        Some(quote! {
-            while self.again {
-                self.again = false;
-                self.cascade(now, k);
-            }
-        })
-    } else {
-        Some(quote!(while self.committed() && self.cascade(now, k) {}))
-    };
     let (again_field, again_init) = if p.alone() && !p.straight() {
         (
             quote! {
@@ -820,50 +1157,132 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             }
         }
     });
-    let settle_doc = match (settle_loop.is_some(), settle_verdict.is_some()) {
-        (true, true) => "Runs the committed cascade to rest, then reads the root's verdict.",
-        (true, false) => {
-            "Runs the committed cascade to rest (the edges into the root's success and failure decide the verdict)."
-        }
-        (false, true) => "Reads the root's verdict (the broadcast has brought the cascade to rest).",
-        // The broadcast has brought the cascade to rest, and the edges into
-        // the root's success and failure decide the verdict: no `settle`.
-        (false, false) => "",
+    // `settle` (and `cascade`) per phase: `settle`, or `settle_step` and
+    // `settle_finish`.
+    let settle_names = |phase: Phase| match phase {
+        Phase::Any => (ident("settle"), ident("cascade")),
+        Phase::Step => (ident("settle_step"), ident("cascade_step")),
+        Phase::Finish => (ident("settle_finish"), ident("cascade_finish")),
     };
-    let cascade = settle_loop.is_some().then(|| {
-        quote! {
-            /// Whether some automaton is in a committed location.
-            fn committed(&self) -> bool {
-                #(#committed_calls)||*
+    let settle_needed = !p.straight() || settle_verdict.is_some();
+    let settle_fn = |phase: Phase| -> TokenStream {
+        let (settle, cascade) = settle_names(phase);
+        let state_param = p.state_param(phase);
+        let state_arg = p.state_arg(phase);
+        let settle_loop = if p.straight() {
+            None
+        } else if p.alone() {
+            Some(quote! {
+                while self.again {
+                    self.again = false;
+                    self.#cascade(now, k #state_arg);
+                }
+            })
+        } else {
+            Some(quote!(while self.committed() && self.#cascade(now, k #state_arg) {}))
+        };
+        let settle_doc = match (settle_loop.is_some(), settle_verdict.is_some()) {
+            (true, true) => "Runs the committed cascade to rest, then reads the root's verdict.",
+            (true, false) => {
+                "Runs the committed cascade to rest (the edges into the root's success and failure decide the \
+                 verdict)."
             }
-
-            /// Takes the one transition enabled while an automaton is committed;
-            /// `false` if there is none.
-            fn cascade(&mut self, now: f64, k: usize) -> bool {
-                #(#cascade_matches)*
-                false
+            (false, _) => "Reads the root's verdict (the broadcast has brought the cascade to rest).",
+        };
+        let matches = cascade_matches(phase);
+        let committed = (phase == Phase::Any && settle_loop.is_some()).then(|| {
+            quote! {
+                /// Whether some automaton is in a committed location.
+                fn committed(&self) -> bool {
+                    #(#committed_calls)||*
+                }
             }
-
-            #(#committed_fns)*
-        }
-    });
-    let (settle_step, settle_finish) = if settle_doc.is_empty() {
-        (quote!(), quote!())
-    } else {
-        (quote!(self.settle(t, k);), quote!(self.settle(t, n);))
-    };
-    let settle = (!settle_doc.is_empty()).then(|| {
+        });
+        let cascade_fn = settle_loop.is_some().then(|| {
+            quote! {
+                /// Takes the one transition enabled while an automaton is committed;
+                /// `false` if there is none.
+                fn #cascade(&mut self, now: f64, k: usize #state_param) -> bool {
+                    #(#matches)*
+                    false
+                }
+            }
+        });
+        let committed_fns = (phase == Phase::Any && settle_loop.is_some()).then(|| quote!(#(#committed_fns)*));
         quote! {
             #[doc = #settle_doc]
             #[inline]
-            fn settle(&mut self, now: f64, k: usize) {
+            fn #settle(&mut self, now: f64, k: usize #state_param) {
                 #settle_loop
                 #settle_verdict
             }
 
-            #cascade
+            #committed
+            #cascade_fn
+            #committed_fns
         }
+    };
+    let (settle_step, settle_finish) = if settle_needed {
+        let (s, _) = settle_names(step_phase);
+        let (f, _) = settle_names(finish_phase);
+        let state_arg = p.state_arg(step_phase);
+        (quote!(self.#s(t, k #state_arg);), quote!(self.#f(t, n);))
+    } else {
+        (quote!(), quote!())
+    };
+    let settles = settle_needed.then(|| {
+        let fns = phases.iter().map(|&phase| settle_fn(phase));
+        quote!(#(#fns)*)
     });
+
+    // With `split`, what `finish` reads is kept by the edges into the
+    // location where the step comes to rest; here, for the locations that a
+    // step may leave without taking an edge.
+    let keeps: Vec<TokenStream> = p
+        .automata
+        .iter()
+        .filter_map(|a| {
+            let arms: Vec<TokenStream> = p
+                .kept
+                .iter()
+                .filter(|(b, l, _)| *b == a.index && !p.always_leaves(a, *l))
+                .map(|(_, l, read)| {
+                    let location = p.location(a, *l);
+                    let sets = read.iter().map(|&v| {
+                        let f = p.variable(v);
+                        let (path, _) = p.prop(v).expect("a proposition");
+                        quote!(self.#f = #path(state);)
+                    });
+                    quote!(#location => { #(#sets)* })
+                })
+                .collect();
+            if arms.is_empty() {
+                return None;
+            }
+            let f = &a.field;
+            Some(quote! {
+                match self.#f {
+                    #(#arms)*
+                    _ => {}
+                }
+            })
+        })
+        .collect();
+    let (keep_call, keep_fn) = if keeps.is_empty() {
+        (quote!(), quote!())
+    } else {
+        (
+            quote!(self.keep(state);),
+            quote! {
+                /// Keeps the propositions that `finish` reads from the
+                /// location where the step came to rest.
+                #[inline]
+                fn keep(&mut self, state: &#state) {
+                    #(#keeps)*
+                }
+            },
+        )
+    };
 
     let doc = format!(
         "The typed network of timed automata of [`{name}`]: an online monitor whose whole state is this \
@@ -872,6 +1291,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
          verdicts, decision positions and node statuses after every observation and after `finish()`."
     );
     let make_doc = format!("A fresh typed monitor of [`{name}`] (see [`{ty}`]).");
+    let observe_arg = p.state_arg(step_phase);
     quote! {
         #(#enums)*
 
@@ -884,8 +1304,8 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             #(#var_fields)*
             /// Every node's status, in pre-order.
             statuses: [::tbt::NodeStatus; #nodes],
-            /// The time stamp of the last observation.
-            last: ::core::option::Option<f64>,
+            /// The time stamp of the last observation (`-inf` before the first).
+            last: f64,
             /// The number of observations.
             next: usize,
             /// The root's verdict.
@@ -914,7 +1334,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                     #(#clock_inits)*
                     #(#var_inits)*
                     statuses: [::tbt::NodeStatus::Idle; #nodes],
-                    last: ::core::option::Option::None,
+                    last: f64::NEG_INFINITY,
                     next: 0,
                     verdict: ::tbt::Verdict::RUNNING,
                     finished: false,
@@ -925,17 +1345,21 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             /// Observes `state` at time `t` and returns the root's verdict
             /// (as [`Monitor::step`](::tbt::Monitor::step)). A refused
             /// observation leaves the monitor as it was.
+            #[inline]
             pub fn step(&mut self, t: f64, state: &#state) -> ::core::result::Result<::tbt::Verdict, ::tbt::ObservationError> {
-                ::tbt::typed::check(self.next, t, self.last, self.finished)?;
+                if !::tbt::typed::accepts(t, self.last, self.finished) {
+                    return ::core::result::Result::Err(::tbt::typed::refusal(self.next, t, self.last_time(), self.finished));
+                }
                 let k = self.next;
-                if self.last.is_none() {
+                if k == 0 {
                     #(#first_resets)*
                 }
-                self.last = ::core::option::Option::Some(t);
-                self.next += 1;
+                self.last = t;
+                self.next = k + 1;
                 #(#valuation)*
-                self.observe(t, k);
+                self.observe(t, k #observe_arg);
                 #settle_step
+                #keep_call
                 ::core::result::Result::Ok(self.verdict)
             }
 
@@ -947,9 +1371,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                     return self.verdict;
                 }
                 self.finished = true;
-                let ::core::option::Option::Some(t) = self.last else { return self.verdict };
-                let n = self.next - 1;
-                self.#finished = true;
+                if self.next == 0 {
+                    return self.verdict;
+                }
+                let (t, n) = (self.last, self.next - 1);
+                #set_finished
                 self.close(t, n);
                 #settle_finish
                 self.verdict
@@ -990,10 +1416,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
 
             /// The time stamp of the last accepted observation.
             pub fn last_time(&self) -> ::core::option::Option<f64> {
-                self.last
+                if self.next == 0 { ::core::option::Option::None } else { ::core::option::Option::Some(self.last) }
             }
 
-            #settle
+            #keep_fn
+            #settles
 
             #observe
             #close
