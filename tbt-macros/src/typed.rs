@@ -18,6 +18,11 @@
 //!   and broadcast synchronisations), tried in edge order; after an edge of
 //!   the automaton alone it goes on at once from the target, when that is
 //!   committed, so a hand-over is straight-line calls from edge to edge;
+//! * for a network of one automaton alone ([`Printer::split`]), the cascade
+//!   twice: `step_AUTOMATON_LOCATION` for `step` (reads the propositions its
+//!   guards need from the observed state) and `finish_…` for `finish` (on
+//!   the values that the step kept, [`Printer::closing`]), each with the
+//!   value of `finished` known, so that no guard tests it;
 //! * `observe` / `close`, the environment's broadcasts: with one receiving
 //!   automaton, one `match` on its location that takes the edge and goes on
 //!   with the cascade; with several, every receiver's edge is chosen before
