@@ -800,8 +800,10 @@ impl Printer<'_> {
     /// proposition or `finished`. `step`'s cascade then reads each
     /// proposition from the observed state in the function whose guards
     /// need it, and keeps for `finish` only the values that `finish`'s
-    /// cascade reads ([`Printer::closing`]); `finished` is known in each
-    /// cascade, so no guard tests it.
+    /// cascade reads ([`Printer::closing`]), stored by the edges into the
+    /// location where the step comes to rest (so `typed` keeps the shared
+    /// cascade when a step may stay in such a location without an edge);
+    /// `finished` is known in each cascade, so no guard tests it.
     fn split(&self) -> bool {
         self.alone()
             && self.automata.iter().all(|a| {
@@ -856,7 +858,8 @@ impl Printer<'_> {
     }
 
     /// Per location where a step may come to rest (not committed), the
-    /// propositions that `finish`'s cascade reads from there, if any.
+    /// propositions that `finish`'s cascade reads from there, if any
+    /// ([`Printer::keep_on_entry`] keeps them).
     fn kept(&self) -> Vec<(usize, usize, Vec<usize>)> {
         self.automata
             .iter()
@@ -870,7 +873,8 @@ impl Printer<'_> {
     }
 
     /// Whether every step that starts in the location `l` of `a` takes an
-    /// edge: an edge receives the observation there unguarded.
+    /// edge: an edge receives the observation there unguarded (then the
+    /// values kept for `finish` are always the last observation's).
     fn always_leaves(&self, a: &Automaton, l: usize) -> bool {
         let observe = self.nta().interface.observe;
         self.nta().templates[a.index].edges.iter().any(|e| {
@@ -995,6 +999,16 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
     if printer.split {
         printer.finish_reach = printer.finish_reach();
         printer.kept = printer.kept();
+        // What `finish` reads is kept by the edges into the location where
+        // the step comes to rest: every step must take one.
+        if printer.kept.iter().any(|&(a, l, _)| {
+            let a = printer.automaton(a).expect("a printed automaton");
+            !printer.always_leaves(a, l)
+        }) {
+            printer.split = false;
+            printer.finish_reach.clear();
+            printer.kept.clear();
+        }
     }
     let p = &printer;
     let (step_phase, finish_phase) = if p.split { (Phase::Step, Phase::Finish) } else { (Phase::Any, Phase::Any) };
@@ -1240,55 +1254,6 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         quote!(#(#fns)*)
     });
 
-    // With `split`, what `finish` reads is kept by the edges into the
-    // location where the step comes to rest; here, for the locations that a
-    // step may leave without taking an edge.
-    let keeps: Vec<TokenStream> = p
-        .automata
-        .iter()
-        .filter_map(|a| {
-            let arms: Vec<TokenStream> = p
-                .kept
-                .iter()
-                .filter(|(b, l, _)| *b == a.index && !p.always_leaves(a, *l))
-                .map(|(_, l, read)| {
-                    let location = p.location(a, *l);
-                    let sets = read.iter().map(|&v| {
-                        let f = p.variable(v);
-                        let (path, _) = p.prop(v).expect("a proposition");
-                        quote!(self.#f = #path(state);)
-                    });
-                    quote!(#location => { #(#sets)* })
-                })
-                .collect();
-            if arms.is_empty() {
-                return None;
-            }
-            let f = &a.field;
-            Some(quote! {
-                match self.#f {
-                    #(#arms)*
-                    _ => {}
-                }
-            })
-        })
-        .collect();
-    let (keep_call, keep_fn) = if keeps.is_empty() {
-        (quote!(), quote!())
-    } else {
-        (
-            quote!(self.keep(state);),
-            quote! {
-                /// Keeps the propositions that `finish` reads from the
-                /// location where the step came to rest.
-                #[inline]
-                fn keep(&mut self, state: &#state) {
-                    #(#keeps)*
-                }
-            },
-        )
-    };
-
     let doc = format!(
         "The typed network of timed automata of [`{name}`]: an online monitor whose whole state is this \
          `Copy` value ([`{ty}::STATE_SIZE`] bytes, whatever the trace's length), which never allocates \
@@ -1364,7 +1329,6 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 #(#valuation)*
                 self.observe(t, k #observe_arg);
                 #settle_step
-                #keep_call
                 ::core::result::Result::Ok(self.verdict)
             }
 
@@ -1424,7 +1388,6 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 if self.next == 0 { ::core::option::Option::None } else { ::core::option::Option::Some(self.last) }
             }
 
-            #keep_fn
             #settles
 
             #observe
