@@ -1,8 +1,8 @@
 //! The typed automata of `tbt!` (`NAME::automaton_monitor()`) answer as the
 //! `Monitor` does: the same verdict, decision position and node statuses
 //! after every prefix of random traces and after `finish()`, for specs that
-//! cover every node kind and both nested leaf patterns, with integer, dyadic
-//! and decimal time stamps.
+//! cover every node kind and both nested leaf patterns, networks of several
+//! automata and of one, with integer, dyadic and decimal time stamps.
 
 use proptest::prelude::*;
 use tbt::{Monitor, NodeId, NodeStatus, Verdict};
@@ -117,6 +117,31 @@ tbt::tbt! {
     }
 }
 
+tbt::tbt! {
+    /// Leaves of every operator handing over in sequences and a selector of
+    /// one automaton (no parallel): `step` and `finish` run cascades of their
+    /// own, and a trace that ends inside an `always` decides the leaves after
+    /// it on the propositions that the last step kept.
+    pub spec Handovers for Robot {
+        prop a = |r| r.a;
+        prop b = |r| r.b;
+        prop c = |r| r.c;
+        prop d = |r| r.d;
+        prop high = |r| r.battery >= 50.0;
+
+        root: repeat(3) sequence {
+            always[0, 1] a || b;
+            selector {
+                condition c && high;
+                a until[0, 2] d;
+            }
+            eventually[0, 2] always[0, 1] b;
+            always[0, 1.5] eventually[0, 1] c;
+            eventually[0.5, 2] d;
+        }
+    }
+}
+
 /// Steps a spec's `Monitor` and its typed monitor side by side and compares
 /// them after every observation and after `finish()`.
 macro_rules! agree {
@@ -185,6 +210,11 @@ proptest! {
     #[test]
     fn instant_restarts_agree_with_the_monitor(trace in traces()) {
         agree!(Restarts, trace);
+    }
+
+    #[test]
+    fn hand_overs_agree_with_the_monitor(trace in traces()) {
+        agree!(Handovers, trace);
     }
 }
 
