@@ -1220,7 +1220,9 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         let cascade_fn = settle_loop.is_some().then(|| {
             quote! {
                 /// Takes the one transition enabled while an automaton is committed;
-                /// `false` if there is none.
+                /// `false` if there is none. Out of line: the broadcast's
+                /// direct calls take most cascades.
+                #[inline(never)]
                 fn #cascade(&mut self, now: f64, k: usize #state_param) -> bool {
                     #(#matches)*
                     false
@@ -1322,7 +1324,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 }
                 let k = self.next;
                 if k == 0 {
-                    #(#first_resets)*
+                    self.start_clocks(t);
                 }
                 self.last = t;
                 self.next = k + 1;
@@ -1330,6 +1332,12 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 self.observe(t, k #observe_arg);
                 #settle_step
                 ::core::result::Result::Ok(self.verdict)
+            }
+
+            /// The first observation, at `t`: every clock starts there.
+            #[cold]
+            fn start_clocks(&mut self, t: f64) {
+                #(#first_resets)*
             }
 
             /// Declares that no observation follows (as
