@@ -3,7 +3,9 @@
 //! printed as UPPAAL XML (into one `String`, and streamed in chunks to a
 //! writer, here `io::sink()`, as `tbt export` streams it to its file) and as
 //! TChecker (both ways), at `n = 10^3, 10^4, 10^5`. Every
-//! step is linear (or `n log n`) in `n`: the time per leaf stays flat.
+//! step is linear in `n`: the work per leaf stays flat. The network and the
+//! document are freed outside the measured time, as `tbt export`, which
+//! exits right after writing, does not free them.
 //!
 //! `cargo bench -p tbt-uppaal --bench export`
 
@@ -30,30 +32,34 @@ fn export(c: &mut Criterion) {
         let tree = sequence(n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::new("automata", n), &tree, |b, tree| {
-            b.iter(|| tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network"))
+            b.iter_with_large_drop(|| tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network"))
         });
         group.bench_with_input(BenchmarkId::new("tree_to_xml", n), &tree, |b, tree| {
-            b.iter(|| {
+            b.iter_with_large_drop(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
-                tbt_uppaal::uppaal::to_xml(&nta).expect("a document")
+                let xml = tbt_uppaal::uppaal::to_xml(&nta).expect("a document");
+                (nta, xml)
             })
         });
         group.bench_with_input(BenchmarkId::new("tree_to_xml_stream", n), &tree, |b, tree| {
-            b.iter(|| {
+            b.iter_with_large_drop(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
-                tbt_uppaal::uppaal::write_xml(&nta, io::sink()).expect("a document")
+                tbt_uppaal::uppaal::write_xml(&nta, io::sink()).expect("a document");
+                nta
             })
         });
         group.bench_with_input(BenchmarkId::new("tree_to_tchecker", n), &tree, |b, tree| {
-            b.iter(|| {
+            b.iter_with_large_drop(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
-                tbt_uppaal::tchecker::to_tck(&nta, "mission").expect("a document")
+                let tck = tbt_uppaal::tchecker::to_tck(&nta, "mission").expect("a document");
+                (nta, tck)
             })
         });
         group.bench_with_input(BenchmarkId::new("tree_to_tchecker_stream", n), &tree, |b, tree| {
-            b.iter(|| {
+            b.iter_with_large_drop(|| {
                 let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
-                tbt_uppaal::tchecker::write_tck(&nta, "mission", io::sink()).expect("a document")
+                tbt_uppaal::tchecker::write_tck(&nta, "mission", io::sink()).expect("a document");
+                nta
             })
         });
     }

@@ -114,7 +114,13 @@ fn export(args: &Args) -> Result<(), Error> {
         }
         Ok(())
     };
-    write_output(args.output.as_deref(), print, context)
+    write_output(args.output.as_deref(), print, context)?;
+    // The process exits next: freeing the network and the tree one
+    // allocation at a time (some 10^5 of them for a spec of 10^4 leaves)
+    // would only delay the exit.
+    std::mem::forget(nta);
+    std::mem::forget(tree);
+    Ok(())
 }
 
 /// Why printing to the output stopped.
@@ -262,7 +268,10 @@ fn read_tree(args: &Args) -> Result<(Tree, String, PathBuf), Error> {
     let path = args.spec.as_ref().ok_or(Error::NoInput)?;
     let text = Error::read(path)?;
     let spec = tbt_core::syntax::parse_text(&text).map_err(|d| Error::spec(path, &text, d))?;
-    Ok((spec.tree().clone(), tbt_uppaal::tchecker::system_name(spec.name()), path.clone()))
+    let read = (spec.tree().clone(), tbt_uppaal::tchecker::system_name(spec.name()), path.clone());
+    // Not freed, as the tree and network are not (see `export`).
+    std::mem::forget(spec);
+    Ok(read)
 }
 
 fn file_stem(path: &Path) -> &str {
