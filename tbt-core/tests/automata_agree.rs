@@ -7,7 +7,8 @@
 //! whose time stamps hit window edges exactly as well as irregular ones, and
 //! for trees with decimal bounds (tenths, hundredths) over decimal time
 //! stamps (0.1 s sampling by repeated addition, random decimals), which no
-//! common time unit of the model's integers fits.
+//! common time unit of the model's integers fits. `automata::build`, which
+//! records no edge events, builds the network `build_with_events` builds.
 
 use proptest::prelude::*;
 use tbt_core::automata::Simulator;
@@ -277,5 +278,23 @@ proptest! {
         let tree = Tree::new(node).unwrap();
         let vals: Vec<Vec<bool>> = vals.iter().map(|v| project(&tree, v)).collect();
         check(&tree, &times, &vals)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases() / 8, ..ProptestConfig::default() })]
+
+    /// `automata::build`, which records no edge events, builds the network
+    /// that `build_with_events` builds beside its events (one list per edge).
+    #[test]
+    fn build_is_build_with_events_without_the_events(node in tree()) {
+        let tree = Tree::new(node).unwrap();
+        let unit = tbt_core::automata::exact_time_unit(&tree).unwrap();
+        let (with_events, events) = tbt_core::automata::build_with_events(&tree, unit).unwrap();
+        prop_assert_eq!(tbt_core::automata::build(&tree, unit).unwrap(), with_events.clone());
+        prop_assert_eq!(events.len(), with_events.templates.len());
+        for (t, e) in with_events.templates.iter().zip(&events) {
+            prop_assert_eq!(t.edges.len(), e.len());
+        }
     }
 }
