@@ -170,17 +170,24 @@ impl Error {
 /// Renders the errors of a spec with miette: the message, file, line and
 /// column, the offending line, and a caret under the offending text. Colour
 /// only when standard error is a terminal and `NO_COLOR` is not set.
+///
+/// The text is shared by every report and indexed by line once
+/// ([`Lines`]), so rendering is O(lines shown) per error: a generated spec
+/// with an error on each of its 10^4 lines renders in milliseconds, where
+/// handing miette the whole text for each error rescans (and copies) it
+/// every time.
 pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) -> String {
-    use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report};
+    use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, Report};
     let color = io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
     let theme = if color { GraphicalTheme::ascii() } else { GraphicalTheme::none() };
     let handler = GraphicalReportHandler::new_themed(theme).with_links(false);
     let name = path.display().to_string();
+    let lines = Lines::new(&name, text);
     let mut out = String::new();
     for d in diagnostics.iter() {
         let range = d.location().range.clone();
         let diagnostic = MietteDiagnostic::new(d.message().to_string()).with_label(LabeledSpan::underline(range));
-        let report = Report::new(diagnostic).with_source_code(NamedSource::new(name.clone(), text.to_string()));
+        let report = Report::new(diagnostic).with_source_code(lines.clone());
         if handler.render_report(&mut out, report.as_ref()).is_err() {
             // Formatting into a String fails only if miette does; fall back
             // to the plain form, which loses nothing but the drawing.
@@ -191,6 +198,68 @@ pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) ->
         }
     }
     out
+}
+
+/// A spec's text for miette, shared among its reports, with the offset at
+/// which each line starts: a span is read from the lines around it alone.
+#[derive(Clone, Debug)]
+struct Lines {
+    /// The file's name, as the reports show it.
+    name: std::sync::Arc<str>,
+    /// The whole text.
+    text: std::sync::Arc<str>,
+    /// The byte offset of each line's start, the first being 0. A line
+    /// ends at `\n`, `\r\n` or a lone `\r`, as miette counts them.
+    starts: std::sync::Arc<[usize]>,
+}
+
+impl Lines {
+    fn new(name: &str, text: &str) -> Lines {
+        let bytes = text.as_bytes();
+        let mut starts = vec![0];
+        for (i, &b) in bytes.iter().enumerate() {
+            if b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n')) {
+                starts.push(i + 1);
+            }
+        }
+        Lines { name: name.into(), text: text.into(), starts: starts.into() }
+    }
+
+    /// The line (0-based) that holds byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&s| s <= offset).saturating_sub(1)
+    }
+}
+
+impl miette::SourceCode for Lines {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let (offset, len) = (span.offset(), span.len());
+        if offset + len > self.text.len() {
+            return Err(miette::MietteError::OutOfBounds);
+        }
+        // The window: whole lines, from `context_lines_before` above the
+        // span's first line to `context_lines_after` below its last.
+        let first = self.line_of(offset).saturating_sub(context_lines_before);
+        let last = self.line_of((offset + len).saturating_sub(1).max(offset)) + context_lines_after;
+        let start = self.starts[first];
+        let end = self.starts.get(last + 1).copied().unwrap_or(self.text.len());
+        let window = &self.text.as_bytes()[start..end];
+        let local = miette::SourceSpan::from((offset - start, len));
+        let inner = <[u8] as miette::SourceCode>::read_span(window, &local, context_lines_before, context_lines_after)?;
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.to_string(),
+            inner.data(),
+            miette::SourceSpan::from((inner.span().offset() + start, inner.span().len())),
+            inner.line() + first,
+            inner.column(),
+            inner.line_count(),
+        )))
+    }
 }
 
 impl Error {
@@ -222,5 +291,57 @@ mod tests {
         assert!(drawn.contains("              ^^^^^^"), "{drawn}");
         let plain = Error::spec(path, text, diagnostics).to_string();
         assert!(plain.starts_with("dir/bad.tbt:3:15: interval is reversed"), "{plain}");
+    }
+
+    /// What miette draws from the whole text, as the reports did before
+    /// they read the lines around each span alone.
+    fn drawn_from_whole_text(path: &Path, text: &str, diagnostics: &Diagnostics) -> String {
+        use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report};
+        let handler = GraphicalReportHandler::new_themed(GraphicalTheme::none()).with_links(false);
+        let mut out = String::new();
+        for d in diagnostics.iter() {
+            let label = LabeledSpan::underline(d.location().range.clone());
+            let report = Report::new(MietteDiagnostic::new(d.message().to_string()).with_label(label))
+                .with_source_code(NamedSource::new(path.display().to_string(), text.to_string()));
+            handler.render_report(&mut out, report.as_ref()).unwrap();
+            if !out.ends_with('\n') {
+                out.push('\n');
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_lines_around_a_span_draw_what_the_whole_text_draws() {
+        let texts = [
+            // Errors on the first line, inside, and on the last line with no newline after it.
+            "spec S { prop p = x; eventually[5, 1] p;\n    prop q = ;\n    always[2, 1] p;\n}",
+            // CRLF line ends, a lone CR, and an error spanning lines.
+            "spec S {\r\n    prop p = x;\r\n\r    eventually[5,\r\n 1] p;\r\n    prop p = y;\r\n}\r\n",
+            "spec S {\n    prop p = x;\n    eventually[5, 1] p;\n    prop q = x +;\n    q2: sequence { p; }\n}\n",
+            "\n\n\nspec",
+        ];
+        for text in texts {
+            let diagnostics = tbt_core::syntax::parse_text(text).unwrap_err();
+            let path = Path::new("dir/bad.tbt");
+            let want = drawn_from_whole_text(path, text, &diagnostics);
+            // Colour is off here: standard error is not a terminal under the test harness.
+            assert_eq!(render_spec_errors(path, text, &diagnostics), want, "{text:?}");
+        }
+    }
+
+    #[test]
+    fn errors_far_down_a_long_spec_render_with_their_own_lines() {
+        let mut text = String::from("spec S {\n");
+        for i in 0..2_000 {
+            text.push_str(&format!("    prop p{i} = |s| s.v > {i};\n"));
+        }
+        text.push_str("    eventually[0, 1] p0;\n}\n");
+        let diagnostics = tbt_core::syntax::parse_text(&text).unwrap_err();
+        assert_eq!(diagnostics.iter().count(), 2_000);
+        let drawn = render_spec_errors(Path::new("big.tbt"), &text, &diagnostics);
+        assert!(drawn.contains("[big.tbt:2001:18]"), "{}", &drawn[drawn.len() - 600..]);
+        assert!(drawn.contains(" 2001 |     prop p1999 = |s| s.v > 1999;"));
+        assert!(drawn.contains("[big.tbt:2:15]"));
     }
 }
