@@ -108,8 +108,10 @@ impl Printer<'_> {
         });
         let field = &a.field;
         let state = self.state_param(phase);
+        let inline = (phase == Phase::Step).then(|| quote!(#[inline]));
         quote! {
             #[doc = #doc]
+            #inline
             fn #name(&mut self, now: f64, k: usize #state) {
                 match self.#field {
                     #(#arms)*

@@ -121,8 +121,12 @@ impl Printer<'_> {
             doc.push_str(&format!("; {}", said.join(", ")));
         }
         doc.push('.');
+        // The root's verdict is set once in a run: the edges that set it are
+        // kept out of line and out of the way of the ones taken every step.
+        let cold = verdict.as_ref().map(|_| quote!(#[cold]));
         quote! {
             #[doc = #doc]
+            #cold
             fn #name(&mut self, now: f64, k: usize) {
                 #(#events)*
                 #(#updates)*
