@@ -7,12 +7,19 @@
 //! Run with `cargo bench --bench typed`. Every run starts from a fresh
 //! monitor made outside the measured time, steps it over the whole trace and
 //! finishes it.
+//!
+//! Criterion measures one row after the other, so a change in the machine's
+//! speed between rows shifts their ratio. `TBT_TYPED_ALTERNATE=31 cargo bench
+//! --bench typed` instead samples every monitor of a spec once per round,
+//! in turn, for 31 rounds, and prints the fastest and median samples and the
+//! median of the per-round ratios. `TBT_TYPED_ONCE=SPEC/MONITOR` runs one
+//! monitor once, for an instruction counter.
 
 #[path = "../tbt-core/benches/workload/mod.rs"]
 mod workload;
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group};
 use tbt::time::cmp_diff;
@@ -424,11 +431,108 @@ fn once(which: &str) {
     println!("{which}: {n} observations");
 }
 
+/// The mean time of one run over `n` fresh monitors made by `make` (outside
+/// the measured time), each stepped over its whole trace by `run`.
+fn sample<M, R>(n: usize, make: impl Fn() -> M, mut run: impl FnMut(&mut M) -> R) -> Duration {
+    let mut monitors: Vec<M> = (0..n).map(|_| make()).collect();
+    let start = Instant::now();
+    for m in &mut monitors {
+        black_box(run(m));
+    }
+    let elapsed = start.elapsed();
+    drop(monitors);
+    elapsed / n as u32
+}
+
+/// One spec's monitors measured in turn, `rounds` times: in each round every
+/// monitor is sampled once, so a change in the machine's speed between rows
+/// (which shifts criterion's one-row-after-the-other medians) reaches every
+/// monitor of the round alike. Prints, per monitor, the fastest and the
+/// median sample, and for each pair the median of the per-round ratios.
+fn alternate(spec: &str, rounds: usize, monitors: &mut [(&str, &mut dyn FnMut() -> Duration)]) {
+    let mut times: Vec<Vec<Duration>> = vec![Vec::new(); monitors.len()];
+    for _ in 0..rounds {
+        for (i, (_, f)) in monitors.iter_mut().enumerate() {
+            times[i].push(f());
+        }
+    }
+    println!("{spec} ({rounds} rounds): fastest / median");
+    for (i, (name, _)) in monitors.iter().enumerate() {
+        let mut t = times[i].clone();
+        t.sort();
+        println!("  {name:<13} {:>12.3?} / {:>12.3?}", t[0], t[t.len() / 2]);
+    }
+    let median_ratio = |a: usize, b: usize| {
+        let mut r: Vec<f64> = times[a].iter().zip(&times[b]).map(|(x, y)| x.as_secs_f64() / y.as_secs_f64()).collect();
+        r.sort_by(f64::total_cmp);
+        (r[0], r[r.len() / 2], r[r.len() - 1])
+    };
+    for (a, b) in [(0, 1), (1, 2)] {
+        if b < monitors.len() {
+            let (lo, mid, hi) = median_ratio(a, b);
+            println!("  {} / {}: {mid:.2}× (rounds range {lo:.2}×–{hi:.2}×)", monitors[a].0, monitors[b].0);
+        }
+    }
+}
+
+/// `TBT_TYPED_ALTERNATE=ROUNDS`: every spec's monitors measured in turn
+/// (see [`alternate`]), batches of fresh monitors sized so that a sample
+/// lasts about a millisecond or more.
+fn alternating(rounds: usize) {
+    let trace = mission_trace();
+    alternate(
+        "mission",
+        rounds,
+        &mut [
+            ("monitor", &mut || sample(200, Mission::monitor, |m| run!(m, black_box(&trace)))),
+            ("typed", &mut || sample(2000, Mission::automaton_monitor, |m| run!(m, black_box(&trace)))),
+            ("hand_written", &mut || {
+                sample(2000, HandWritten::new, |m| {
+                    for (i, s) in black_box(&trace).iter().enumerate() {
+                        black_box(m.step(i as f64, s));
+                    }
+                    m.verdict
+                })
+            }),
+        ],
+    );
+    let trace = arm_trace();
+    alternate(
+        "pick_and_place",
+        rounds,
+        &mut [
+            ("monitor", &mut || sample(200, PickAndPlace::monitor, |m| run!(m, black_box(&trace)))),
+            ("typed", &mut || sample(2000, PickAndPlace::automaton_monitor, |m| run!(m, black_box(&trace)))),
+        ],
+    );
+    let trace = workload::trace(workload::N);
+    alternate(
+        "tree_workload",
+        rounds,
+        &mut [
+            ("monitor", &mut || sample(1, Workload::monitor, |m| run!(m, black_box(&trace)))),
+            ("typed", &mut || sample(1, Workload::automaton_monitor, |m| run!(m, black_box(&trace)))),
+        ],
+    );
+}
+
 /// The criterion benches; with `TBT_TYPED_ONCE=SPEC/MONITOR` in the
-/// environment, one run of that monitor instead (see [`once`]).
+/// environment, one run of that monitor instead (see [`once`]); with
+/// `TBT_TYPED_ALTERNATE=ROUNDS`, the monitors measured in turn (see
+/// [`alternating`]).
 fn main() {
     if let Ok(which) = std::env::var("TBT_TYPED_ONCE") {
         once(&which);
+        return;
+    }
+    if let Ok(rounds) = std::env::var("TBT_TYPED_ALTERNATE") {
+        match rounds.parse::<usize>() {
+            Ok(rounds) if rounds > 0 => alternating(rounds),
+            _ => {
+                eprintln!("TBT_TYPED_ALTERNATE: expected a number of rounds (1 or more), got `{rounds}`");
+                std::process::exit(2);
+            }
+        }
         return;
     }
     benches();
