@@ -4,9 +4,9 @@
 //! A printer only: the network, its clock constants and the events of its
 //! edges come from tbt-core, built at compile time exactly as the simulator
 //! of tbt-core builds them; this module turns each part into the item that
-//! holds it (the state and the public methods here, the rest by part:
-//! [`guards`], [`edges`], [`broadcast`], [`cascade`]), and takes the edges in
-//! the simulator's order:
+//! holds it (the public methods here, the rest by part: [`state`],
+//! [`guards`], [`edges`], [`broadcast`], [`cascade`], [`settle`]), and takes
+//! the edges in the simulator's order:
 //!
 //! * one `enum` of locations per automaton; the current location of every
 //!   automaton, every clock (the time stamp of its last reset), every
@@ -52,6 +52,8 @@ mod broadcast;
 mod cascade;
 mod edges;
 mod guards;
+mod settle;
+mod state;
 
 /// The printer's view of one automaton.
 struct Automaton {
@@ -93,6 +95,10 @@ enum PropRead {
 
 /// Everything the printer needs to name.
 struct Printer<'a> {
+    /// The spec (its name, visibility and propositions).
+    spec: &'a SpecAst,
+    /// The name of the generated type, `NAMEAutomaton`.
+    ty: Ident,
     net: &'a TypedNetwork,
     automata: Vec<Automaton>,
     /// The type of the observed state.
@@ -169,151 +175,110 @@ fn node_name(tree: &tbt_core::Tree, id: tbt_core::NodeId) -> String {
     }
 }
 
+impl<'a> Printer<'a> {
+    /// The printer of `net`, the network of `spec`: every automaton but the
+    /// environment named, the propositions' functions found, and whether
+    /// `step` and `finish` get cascades of their own decided.
+    fn new(spec: &'a SpecAst, net: &'a TypedNetwork) -> Printer<'a> {
+        let name = &spec.name;
+        let nta = &net.nta;
+        let automata: Vec<Automaton> = nta
+            .templates
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| nta.interface.environment.is_none_or(|e| e.index() != *i))
+            .map(|(index, t)| {
+                let short = t.name.strip_prefix("T_").unwrap_or(&t.name).to_string();
+                let mut variants: Vec<Ident> = Vec::new();
+                for (i, l) in t.locations.iter().enumerate() {
+                    let mut v = variant_name(&l.name);
+                    if variants.iter().any(|w| *w == v) {
+                        v = format!("{v}{i}");
+                    }
+                    variants.push(ident(&v));
+                }
+                Automaton {
+                    index,
+                    field: format_ident!("location_{}", short),
+                    enum_name: format_ident!("{}{}Location", name, variant_name(&short)),
+                    name: short,
+                    variants,
+                }
+            })
+            .collect();
+        let cycle_edges = automata
+            .iter()
+            .flat_map(|a| cycle_edges(&nta.templates[a.index]).into_iter().map(|e| (a.index, e)))
+            .collect();
+        let props = nta
+            .interface
+            .props
+            .iter()
+            .zip(net.tree.props())
+            .map(|(v, prop)| {
+                let function =
+                    spec.props.iter().find(|d| d.name == prop).map_or_else(|| ident(prop), |d| d.name.clone());
+                (v.index(), (quote!(#name::#function), prop.to_string()))
+            })
+            .collect();
+        let mut printer = Printer {
+            spec,
+            ty: format_ident!("{}Automaton", name),
+            net,
+            automata,
+            state: crate::expand::state_type(spec),
+            props,
+            finished: nta.interface.finished.index(),
+            split: false,
+            finish_reach: Vec::new(),
+            kept: Vec::new(),
+            cycle_edges,
+        };
+        printer.split = printer.split();
+        if printer.split {
+            printer.finish_reach = printer.finish_reach();
+            printer.kept = printer.kept();
+            // What `finish` reads is kept by the edges into the location where
+            // the step comes to rest: every step must take one.
+            if printer.kept.iter().any(|&(a, l, _)| {
+                let a = printer.automaton(a).expect("a printed automaton");
+                !printer.always_leaves(a, l)
+            }) {
+                printer.split = false;
+                printer.finish_reach.clear();
+                printer.kept.clear();
+            }
+        }
+        printer
+    }
+
+    /// The phase of `step`'s cascade: its own with `split`, else either
+    /// broadcast's.
+    fn step_phase(&self) -> Phase {
+        if self.split { Phase::Step } else { Phase::Any }
+    }
+
+    /// The phase of `finish`'s cascade.
+    fn finish_phase(&self) -> Phase {
+        if self.split { Phase::Finish } else { Phase::Any }
+    }
+
+    /// Every phase that has a cascade of its own.
+    fn phases(&self) -> &'static [Phase] {
+        if self.split { &[Phase::Step, Phase::Finish] } else { &[Phase::Any] }
+    }
+}
+
 /// The typed network of `spec`: its location enums, the `NAMEAutomaton`
 /// struct and its methods, and `NAME::automaton_monitor()`.
 pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
-    let name = &spec.name;
-    let vis = &spec.vis;
-    let state = crate::expand::state_type(spec);
-    let ty = format_ident!("{}Automaton", name);
-    let nta = &net.nta;
-    let automata: Vec<Automaton> = nta
-        .templates
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| nta.interface.environment.is_none_or(|e| e.index() != *i))
-        .map(|(index, t)| {
-            let short = t.name.strip_prefix("T_").unwrap_or(&t.name).to_string();
-            let mut variants: Vec<Ident> = Vec::new();
-            for (i, l) in t.locations.iter().enumerate() {
-                let mut v = variant_name(&l.name);
-                if variants.iter().any(|w| *w == v) {
-                    v = format!("{v}{i}");
-                }
-                variants.push(ident(&v));
-            }
-            Automaton {
-                index,
-                field: format_ident!("location_{}", short),
-                enum_name: format_ident!("{}{}Location", name, variant_name(&short)),
-                name: short,
-                variants,
-            }
-        })
-        .collect();
-    let cycle_edges =
-        automata.iter().flat_map(|a| cycle_edges(&nta.templates[a.index]).into_iter().map(|e| (a.index, e))).collect();
-    let props = nta
-        .interface
-        .props
-        .iter()
-        .zip(net.tree.props())
-        .map(|(v, prop)| {
-            let function = spec.props.iter().find(|d| d.name == prop).map_or_else(|| ident(prop), |d| d.name.clone());
-            (v.index(), (quote!(#name::#function), prop.to_string()))
-        })
-        .collect();
-    let mut printer = Printer {
-        net,
-        automata,
-        state: state.clone(),
-        props,
-        finished: nta.interface.finished.index(),
-        split: false,
-        finish_reach: Vec::new(),
-        kept: Vec::new(),
-        cycle_edges,
-    };
-    printer.split = printer.split();
-    if printer.split {
-        printer.finish_reach = printer.finish_reach();
-        printer.kept = printer.kept();
-        // What `finish` reads is kept by the edges into the location where
-        // the step comes to rest: every step must take one.
-        if printer.kept.iter().any(|&(a, l, _)| {
-            let a = printer.automaton(a).expect("a printed automaton");
-            !printer.always_leaves(a, l)
-        }) {
-            printer.split = false;
-            printer.finish_reach.clear();
-            printer.kept.clear();
-        }
-    }
-    let p = &printer;
-    let (step_phase, finish_phase) = if p.split { (Phase::Step, Phase::Finish) } else { (Phase::Any, Phase::Any) };
-
-    let enums = p.automata.iter().map(|a| {
-        let template = &nta.templates[a.index];
-        let variants = template.locations.iter().zip(&a.variants).map(|(l, v)| {
-            let kind = match l.kind {
-                LocationKind::Committed => " (committed)",
-                LocationKind::Urgent => " (urgent)",
-                LocationKind::Normal => "",
-            };
-            let doc = format!("`{}`{kind}.", l.name);
-            quote!(#[doc = #doc] #v,)
-        });
-        let e = &a.enum_name;
-        let doc = format!("The locations of the automaton `{}` of [`{ty}`].", a.name);
-        quote! {
-            #[doc = #doc]
-            #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-            #vis enum #e {
-                #(#variants)*
-            }
-        }
-    });
-
-    // With `split`, `finish` reads only the propositions it keeps; the
-    // others and `finished` have no field.
-    let has_field = |v: usize| {
-        !p.split || (v != p.finished && p.prop(v).is_none()) || p.kept.iter().any(|(_, _, read)| read.contains(&v))
-    };
-
-    let location_fields = p.automata.iter().map(|a| {
-        let (f, e) = (&a.field, &a.enum_name);
-        let doc = format!("The current location of `{}`.", a.name);
-        quote!(#[doc = #doc] #f: #e,)
-    });
-    let clock_fields = nta.clocks.iter().enumerate().map(|(i, c)| {
-        let f = p.clock(i);
-        let doc = format!("The clock `{}`: the time stamp of its last reset.", c.name);
-        quote!(#[doc = #doc] #f: f64,)
-    });
-    let var_fields = nta.vars.iter().enumerate().filter(|&(i, _)| has_field(i)).map(|(i, v)| {
-        let f = p.variable(i);
-        let (ty, doc) = match v.kind {
-            VarKind::Int { min, max, .. } => (quote!(i64), format!("The counter `{}` (`{min}..={max}`).", v.name)),
-            VarKind::Bool { .. } if p.split && p.prop(i).is_some() => {
-                (quote!(bool), format!("The Boolean `{}`, as the last observation set it.", v.name))
-            }
-            VarKind::Bool { .. } => (quote!(bool), format!("The Boolean `{}`.", v.name)),
-        };
-        quote!(#[doc = #doc] #f: #ty,)
-    });
-    let location_inits = p.automata.iter().map(|a| {
-        let f = &a.field;
-        let l = p.location(a, nta.templates[a.index].initial.index());
-        quote!(#f: #l,)
-    });
-    let clock_inits = (0..nta.clocks.len()).map(|i| {
-        let f = p.clock(i);
-        quote!(#f: 0.0,)
-    });
-    let var_inits = nta.vars.iter().enumerate().filter(|&(i, _)| has_field(i)).map(|(i, v)| {
-        let f = p.variable(i);
-        match v.kind {
-            VarKind::Int { init, .. } => {
-                let init = Literal::i64_unsuffixed(init);
-                quote!(#f: #init,)
-            }
-            VarKind::Bool { init } => quote!(#f: #init,),
-        }
-    });
-    let first_resets = (0..nta.clocks.len()).map(|i| {
-        let f = p.clock(i);
-        quote!(self.#f = t;)
-    });
+    let p = Printer::new(spec, net);
+    let (name, ty, state, nta) = (&spec.name, &p.ty, &p.state, &net.nta);
+    let (step_phase, finish_phase) = (p.step_phase(), p.finish_phase());
+    let enums = p.location_enums();
+    let state_struct = p.state_struct();
+    let initial = p.initial_state();
+    let first_resets = p.first_resets();
     // Without `split`, every proposition is set before the broadcast.
     let valuation = p.props.iter().filter(|_| !p.split).map(|(v, (path, _))| {
         let f = p.variable(*v);
@@ -324,45 +289,18 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         quote!(self.#finished = true;)
     });
 
-    let takes = p.automata.iter().flat_map(|a| (0..nta.templates[a.index].edges.len()).map(move |e| p.take(a, e)));
-    let receives = p.automata.iter().flat_map(|a| {
-        (0..nta.channels.len()).filter(move |&c| p.receives(a, c) && !p.fused(c)).map(move |c| p.receive(c, a))
-    });
-    let committed_fns: Vec<TokenStream> = p.automata.iter().map(|a| p.committed_fn(a)).collect();
-    let dispatches = p.automata.iter().map(|a| p.dispatch(a));
-    let committed_calls: Vec<TokenStream> = p
+    let takes = p.automata.iter().flat_map(|a| (0..nta.templates[a.index].edges.len()).map(|e| p.take(a, e)));
+    let receives = p
         .automata
         .iter()
-        .map(|a| {
-            let c = p.committed_name(a);
-            quote!(self.#c())
-        })
-        .collect();
-    let phases: &[Phase] = if p.split { &[Phase::Step, Phase::Finish] } else { &[Phase::Any] };
-    let leave_fns = phases.iter().flat_map(|&phase| {
+        .flat_map(|a| (0..nta.channels.len()).filter(|&c| p.receives(a, c) && !p.fused(c)).map(|c| p.receive(c, a)));
+    let dispatches = p.automata.iter().map(|a| p.dispatch(a));
+    let leave_fns = p.phases().iter().flat_map(|&phase| {
+        let p = &p;
         p.automata
             .iter()
             .flat_map(move |a| (0..nta.templates[a.index].locations.len()).filter_map(move |l| p.leave(a, l, phase)))
     });
-    let cascade_matches = |phase: Phase| -> Vec<TokenStream> {
-        p.automata
-            .iter()
-            .filter_map(|a| {
-                let arms: Vec<TokenStream> =
-                    (0..nta.templates[a.index].locations.len()).filter_map(|l| p.cascade_arm(a, l, phase)).collect();
-                if arms.is_empty() {
-                    return None;
-                }
-                let f = &a.field;
-                Some(quote! {
-                    match self.#f {
-                        #(#arms)*
-                        _ => {}
-                    }
-                })
-            })
-            .collect()
-    };
     let observe_doc = if p.split {
         "The environment's broadcast of an observation (each function of the cascade reads the propositions that \
          its guards need from `state`)."
@@ -376,151 +314,16 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
         "The environment's broadcast of the end of the trace.",
         finish_phase,
     );
-    let root = p.automaton(nta.interface.root.index()).expect("the root automaton runs");
-    let root_field = &root.field;
-    let success = p.location(root, nta.interface.success.index());
-    let failure = p.location(root, nta.interface.failure.index());
     let nodes = net.tree.len();
+    let (settle_step, settle_finish) = p.settle_calls();
+    let settles = p.settles();
 
-    let (again_field, again_init) = if p.alone() && !p.straight() {
-        (
-            quote! {
-                /// The cascade went through an edge that closes a cycle of
-                /// committed locations: `settle` takes another round.
-                again: bool,
-            },
-            quote!(again: false,),
-        )
-    } else {
-        (quote!(), quote!())
-    };
-    let settle_verdict = (!p.verdict_on_edges()).then(|| {
-        quote! {
-            if self.verdict.at.is_none() {
-                if self.#root_field == #success {
-                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Success, at: ::core::option::Option::Some(k) };
-                } else if self.#root_field == #failure {
-                    self.verdict = ::tbt::Verdict { value: ::tbt::Ternary::Failure, at: ::core::option::Option::Some(k) };
-                }
-            }
-        }
-    });
-    // `settle` (and `cascade`) per phase: `settle`, or `settle_step` and
-    // `settle_finish`.
-    let settle_names = |phase: Phase| match phase {
-        Phase::Any => (ident("settle"), ident("cascade")),
-        Phase::Step => (ident("settle_step"), ident("cascade_step")),
-        Phase::Finish => (ident("settle_finish"), ident("cascade_finish")),
-    };
-    let settle_needed = !p.straight() || settle_verdict.is_some();
-    let settle_fn = |phase: Phase| -> TokenStream {
-        let (settle, cascade) = settle_names(phase);
-        let state_param = p.state_param(phase);
-        let state_arg = p.state_arg(phase);
-        let settle_loop = if p.straight() {
-            None
-        } else if p.alone() {
-            Some(quote! {
-                while self.again {
-                    self.again = false;
-                    self.#cascade(now, k #state_arg);
-                }
-            })
-        } else {
-            Some(quote!(while self.committed() && self.#cascade(now, k #state_arg) {}))
-        };
-        let settle_doc = match (settle_loop.is_some(), settle_verdict.is_some()) {
-            (true, true) => "Runs the committed cascade to rest, then reads the root's verdict.",
-            (true, false) => {
-                "Runs the committed cascade to rest (the edges into the root's success and failure decide the \
-                 verdict)."
-            }
-            (false, _) => "Reads the root's verdict (the broadcast has brought the cascade to rest).",
-        };
-        let matches = cascade_matches(phase);
-        let committed = (phase == Phase::Any && settle_loop.is_some()).then(|| {
-            quote! {
-                /// Whether some automaton is in a committed location.
-                fn committed(&self) -> bool {
-                    #(#committed_calls)||*
-                }
-            }
-        });
-        let cascade_fn = settle_loop.is_some().then(|| {
-            quote! {
-                /// Takes the one transition enabled while an automaton is committed;
-                /// `false` if there is none. Out of line: the broadcast's
-                /// direct calls take most cascades.
-                #[inline(never)]
-                fn #cascade(&mut self, now: f64, k: usize #state_param) -> bool {
-                    #(#matches)*
-                    false
-                }
-            }
-        });
-        let committed_fns = (phase == Phase::Any && settle_loop.is_some()).then(|| quote!(#(#committed_fns)*));
-        quote! {
-            #[doc = #settle_doc]
-            #[inline]
-            fn #settle(&mut self, now: f64, k: usize #state_param) {
-                #settle_loop
-                #settle_verdict
-            }
-
-            #committed
-            #cascade_fn
-            #committed_fns
-        }
-    };
-    let (settle_step, settle_finish) = if settle_needed {
-        let (s, _) = settle_names(step_phase);
-        let (f, _) = settle_names(finish_phase);
-        let state_arg = p.state_arg(step_phase);
-        (quote!(self.#s(t, k #state_arg);), quote!(self.#f(t, n);))
-    } else {
-        (quote!(), quote!())
-    };
-    let settles = settle_needed.then(|| {
-        let fns = phases.iter().map(|&phase| settle_fn(phase));
-        quote!(#(#fns)*)
-    });
-
-    let doc = format!(
-        "The typed network of timed automata of [`{name}`]: an online monitor whose whole state is this \
-         `Copy` value ([`{ty}::STATE_SIZE`] bytes, whatever the trace's length), which never allocates \
-         and needs only `core`. It answers as [`{name}::monitor()`](::tbt::Monitor) does: the same \
-         verdicts, decision positions and node statuses after every observation and after `finish()`."
-    );
     let make_doc = format!("A fresh typed monitor of [`{name}`] (see [`{ty}`]).");
     let observe_arg = p.state_arg(step_phase);
     quote! {
-        #(#enums)*
+        #enums
 
-        #[doc = #doc]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        #[allow(non_snake_case)]
-        #vis struct #ty {
-            #(#location_fields)*
-            #(#clock_fields)*
-            #(#var_fields)*
-            /// Every node's status, in pre-order.
-            statuses: [::tbt::NodeStatus; #nodes],
-            /// The time stamp of the last observation (`-inf` before the first).
-            last: f64,
-            /// The number of observations.
-            next: usize,
-            /// The root's verdict.
-            verdict: ::tbt::Verdict,
-            /// `finish()` was called.
-            finished: bool,
-            #again_field
-        }
-
-        impl ::core::default::Default for #ty {
-            fn default() -> #ty {
-                #ty::new()
-            }
-        }
+        #state_struct
 
         #[allow(non_snake_case, unused_variables, dead_code)]
         impl #ty {
@@ -530,17 +333,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
 
             /// A fresh monitor: every automaton in its initial location.
             pub const fn new() -> #ty {
-                #ty {
-                    #(#location_inits)*
-                    #(#clock_inits)*
-                    #(#var_inits)*
-                    statuses: [::tbt::NodeStatus::Idle; #nodes],
-                    last: f64::NEG_INFINITY,
-                    next: 0,
-                    verdict: ::tbt::Verdict::RUNNING,
-                    finished: false,
-                    #again_init
-                }
+                #initial
             }
 
             /// Observes `state` at time `t` and returns the root's verdict
@@ -566,7 +359,7 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             /// The first observation, at `t`: every clock starts there.
             #[cold]
             fn start_clocks(&mut self, t: f64) {
-                #(#first_resets)*
+                #first_resets
             }
 
             /// Declares that no observation follows (as
