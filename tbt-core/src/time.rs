@@ -27,11 +27,9 @@ pub fn cmp_diff(x: f64, y: f64, b: f64) -> Ordering {
     if s > b {
         return Ordering::Greater;
     }
-    if !s.is_finite() {
-        // Only reachable when `b` is infinite too: treat as equal.
-        return Ordering::Equal;
-    }
-    // s == b: the sign of the TwoSum error decides.
+    // s == b (or a NaN): the sign of the TwoSum error decides. When `s` is
+    // infinite (so is `b`) or a NaN, `e` is a NaN and the answer is `Equal`,
+    // with no test of its own: the path stays short where it is inlined.
     let bb = s - x;
     let e = (x - (s - bb)) + (-y - bb);
     if e > 0.0 {
@@ -93,6 +91,24 @@ mod tests {
         let exact = num(0.3) - num(0.1);
         let b = num(0.2);
         assert_eq!(cmp_diff(0.3, 0.1, 0.2), exact.cmp(&b));
+    }
+
+    #[test]
+    fn infinities_and_nans_compare_equal_where_no_order_is_known() {
+        let (inf, nan) = (f64::INFINITY, f64::NAN);
+        // An infinite difference against an infinite bound of its sign.
+        assert_eq!(cmp_diff(inf, 0.0, inf), Ordering::Equal);
+        assert_eq!(cmp_diff(0.0, -inf, inf), Ordering::Equal);
+        assert_eq!(cmp_diff(-inf, 1.0, -inf), Ordering::Equal);
+        assert_eq!(cmp_diff(inf, inf, 0.0), Ordering::Equal);
+        // A NaN anywhere.
+        assert_eq!(cmp_diff(nan, 0.0, 1.0), Ordering::Equal);
+        assert_eq!(cmp_diff(1.0, nan, 1.0), Ordering::Equal);
+        assert_eq!(cmp_diff(1.0, 0.0, nan), Ordering::Equal);
+        // Finite differences against infinite bounds keep their order.
+        assert_eq!(cmp_diff(1.0, 0.0, inf), Ordering::Less);
+        assert_eq!(cmp_diff(1.0, 0.0, -inf), Ordering::Greater);
+        assert_eq!(cmp_diff(inf, 0.0, 1.0), Ordering::Greater);
     }
 
     /// A double (of moderate size) as an exact integer multiple of `2^-70`.
