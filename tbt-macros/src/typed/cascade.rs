@@ -105,6 +105,7 @@ impl Printer<'_> {
         let mut tries = Vec::new();
         let mut exhaustive = false;
         let mut read: Vec<usize> = Vec::new();
+        let mut clocks: Vec<(usize, usize)> = Vec::new();
         for (i, e) in template.edges.iter().enumerate() {
             if e.source.index() != l {
                 continue;
@@ -113,6 +114,11 @@ impl Printer<'_> {
             for v in self.props_read(&e.guard, phase) {
                 if !read.contains(&v) {
                     read.push(v);
+                }
+            }
+            for c in self.clocks_read(&e.guard) {
+                if !clocks.contains(&c) {
+                    clocks.push(c);
                 }
             }
             let take = self.take_name(a, i);
@@ -212,6 +218,7 @@ impl Printer<'_> {
             let local = self.prop_local(name);
             quote!(let #local = #path(state);)
         });
+        let compares = clocks.iter().map(|&(c, b)| self.clock_let(c, b));
         let name = self.leave_name(a, l, phase);
         let location = &template.locations[l];
         let doc = format!(
@@ -232,6 +239,7 @@ impl Printer<'_> {
             #[inline]
             fn #name(&mut self, now: f64, k: usize #state) -> bool {
                 #(#reads)*
+                #(#compares)*
                 #(#tries)*
                 #taken
             }

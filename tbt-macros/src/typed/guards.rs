@@ -18,6 +18,32 @@ impl Printer<'_> {
             .collect()
     }
 
+    /// The clock comparisons that `g` reads: `(clock, constant)` numbers.
+    pub(super) fn clocks_read(&self, g: &Guard) -> Vec<(usize, usize)> {
+        g.0.iter()
+            .filter_map(|c| match *c {
+                Constraint::Clock(cc) => Some((cc.clock.index(), cc.bound as usize)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The local of a `leave_…` method that holds the order of clock
+    /// `clock`'s value against constant `constant` (`x_reach_a_vs_30`).
+    pub(super) fn clock_local(&self, clock: usize, constant: usize) -> Ident {
+        let bound = format!("{}", self.net.constants[constant]).replace('.', "_").replace('-', "minus_");
+        format_ident!("{}_vs_{}", self.nta().clocks[clock].name, bound)
+    }
+
+    /// `let LOCAL = ...;`: the exact order of a clock's value against a
+    /// constant, computed once for the guards of a method that test it.
+    pub(super) fn clock_let(&self, clock: usize, constant: usize) -> TokenStream {
+        let local = self.clock_local(clock, constant);
+        let field = self.clock(clock);
+        let bound = Literal::f64_suffixed(self.net.constants[constant]);
+        quote!(let #local = ::tbt::time::cmp_diff(now, self.#field, #bound);)
+    }
+
     /// Whether `g` can hold in `phase`: in the cascades of `step` and
     /// `finish`, `finished` is known (false, true).
     pub(super) fn live(&self, g: &Guard, phase: Phase) -> bool {
@@ -30,7 +56,8 @@ impl Printer<'_> {
         self.guard_in(g, Phase::Any, PropRead::Call).expect("every guard can hold in either cascade")
     }
 
-    /// The guard `g` in `phase`, its propositions read as `read` says;
+    /// The guard `g` in `phase`, its propositions (and with
+    /// [`PropRead::Local`] its clock comparisons) read as `read` says;
     /// `None` if it cannot hold there (it asks `finished` for the value
     /// that `phase` excludes), and the test of `finished` left out where it
     /// is known to hold.
@@ -39,8 +66,6 @@ impl Printer<'_> {
         for c in &g.0 {
             parts.push(match *c {
                 Constraint::Clock(cc) => {
-                    let clock = self.clock(cc.clock.index());
-                    let bound = Literal::f64_suffixed(self.net.constants[cc.bound as usize]);
                     let test = match cc.op {
                         CmpOp::Lt => quote!(is_lt),
                         CmpOp::Le => quote!(is_le),
@@ -49,7 +74,14 @@ impl Printer<'_> {
                         CmpOp::Ge => quote!(is_ge),
                         CmpOp::Gt => quote!(is_gt),
                     };
-                    quote!(::tbt::time::cmp_diff(now, self.#clock, #bound).#test())
+                    if read == PropRead::Local {
+                        let local = self.clock_local(cc.clock.index(), cc.bound as usize);
+                        quote!(#local.#test())
+                    } else {
+                        let clock = self.clock(cc.clock.index());
+                        let bound = Literal::f64_suffixed(self.net.constants[cc.bound as usize]);
+                        quote!(::tbt::time::cmp_diff(now, self.#clock, #bound).#test())
+                    }
                 }
                 Constraint::Int { var, op, rhs } => {
                     let lhs = self.variable(var.index());
