@@ -84,12 +84,7 @@ impl Printer<'_> {
         doc: &str,
         phase: Phase,
     ) -> TokenStream {
-        let template = &self.nta().templates[a.index];
-        let arms = template.edges.iter().enumerate().filter_map(|(i, e)| {
-            let s = e.sync?;
-            if s.channel.index() != channel || s.dir != SyncDir::Receive {
-                return None;
-            }
+        let arms = self.receiving(a, channel).filter_map(|(i, e)| {
             let source = self.location(a, e.source.index());
             let guard = match self.guard_in(&e.guard, phase, PropRead::Call)? {
                 g if g.to_string() == "true" => quote!(),

@@ -298,13 +298,8 @@ impl Printer<'_> {
         for e in template.edges.iter().filter(|e| e.sync.is_none()) {
             internal[e.source.index()].push(e);
         }
-        let mut edges: Vec<&Edge> = template
-            .edges
-            .iter()
-            .filter(|e| {
-                e.source.index() == l && e.sync.is_some_and(|s| s.channel == close && s.dir == SyncDir::Receive)
-            })
-            .collect();
+        let mut edges: Vec<&Edge> =
+            self.receiving(a, close.index()).map(|(_, e)| e).filter(|e| e.source.index() == l).collect();
         loop {
             for e in edges.drain(..).filter(|e| self.live(&e.guard, Phase::Finish)) {
                 for v in self.props_read(&e.guard, Phase::Finish) {
@@ -344,10 +339,9 @@ impl Printer<'_> {
     /// edge: an edge receives the observation there unguarded (then the
     /// values kept for `finish` are always the last observation's).
     pub(super) fn always_leaves(&self, a: &Automaton, l: usize) -> bool {
-        let observe = self.nta().interface.observe;
-        self.nta().templates[a.index].edges.iter().any(|e| {
+        let observe = self.nta().interface.observe.index();
+        self.receiving(a, observe).any(|(_, e)| {
             e.source.index() == l
-                && e.sync.is_some_and(|s| s.channel == observe && s.dir == SyncDir::Receive)
                 && self.guard_in(&e.guard, Phase::Step, PropRead::Call).is_some_and(|g| g.to_string() == "true")
         })
     }

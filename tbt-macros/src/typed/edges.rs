@@ -44,12 +44,19 @@ impl Printer<'_> {
         format_ident!("committed_{}", a.name)
     }
 
-    /// Whether automaton `a` has an edge receiving on `channel`.
-    pub(super) fn receives(&self, a: &Automaton, channel: usize) -> bool {
+    /// The edges of `a` that receive on `channel`, with their numbers, in
+    /// edge order.
+    pub(super) fn receiving(&self, a: &Automaton, channel: usize) -> impl Iterator<Item = (usize, &Edge)> {
         self.nta().templates[a.index]
             .edges
             .iter()
-            .any(|e| e.sync.is_some_and(|s| s.channel.index() == channel && s.dir == SyncDir::Receive))
+            .enumerate()
+            .filter(move |(_, e)| e.sync.is_some_and(|s| s.channel.index() == channel && s.dir == SyncDir::Receive))
+    }
+
+    /// Whether automaton `a` has an edge receiving on `channel`.
+    pub(super) fn receives(&self, a: &Automaton, channel: usize) -> bool {
+        self.receiving(a, channel).next().is_some()
     }
 
     /// `take_…`: one edge's events, updates and target.
@@ -139,15 +146,10 @@ impl Printer<'_> {
     /// `receive_CHANNEL_AUTOMATON`: the edge of `a` that receives on
     /// `channel` now, if any (the first in edge order whose guard holds).
     pub(super) fn receive(&self, channel: usize, a: &Automaton) -> TokenStream {
-        let template = &self.nta().templates[a.index];
-        let arms = template.edges.iter().enumerate().filter_map(|(i, e)| {
-            let s = e.sync?;
-            if s.channel.index() != channel || s.dir != SyncDir::Receive {
-                return None;
-            }
+        let arms = self.receiving(a, channel).map(|(i, e)| {
             let source = self.location(a, e.source.index());
             let guard = self.guard(&e.guard);
-            Some(quote!(#source if #guard => ::core::option::Option::Some(#i),))
+            quote!(#source if #guard => ::core::option::Option::Some(#i),)
         });
         let name = self.receive_name(channel, a);
         let field = &a.field;
