@@ -7,13 +7,16 @@
 //! document are freed outside the measured time, as `tbt export`, which
 //! exits right after writing, does not free them.
 //!
-//! `cargo bench -p tbt-uppaal --bench export`
+//! `cargo bench -p tbt-uppaal --bench export`; `TBT_EXPORT_ONCE=N` instead
+//! exports the `N`-leaf sequence once, as UPPAAL XML streamed to
+//! `io::sink()`, in a function named `measured`, for an instruction counter
+//! (`valgrind --tool=callgrind --toggle-collect='*measured*'`).
 
 use std::hint::black_box;
 use std::io;
 use std::time::Duration;
 
-use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group};
 use tbt_core::{Formula, Node, Tree};
 
 /// `sequence { l0: eventually[0, 30] p0; … }` with `n` leaves.
@@ -66,9 +69,31 @@ fn export(c: &mut Criterion) {
     group.finish();
 }
 
+/// One export of `tree`, streamed, with the network freed after it.
+#[inline(never)]
+fn measured(tree: &Tree) -> tbt_core::automata::Nta {
+    let nta = tbt_uppaal::network(black_box(tree), Some(1.0)).expect("a network");
+    tbt_uppaal::uppaal::write_xml(&nta, io::sink()).expect("a document");
+    nta
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
     targets = export
 }
-criterion_main!(benches);
+
+fn main() {
+    if let Ok(n) = std::env::var("TBT_EXPORT_ONCE") {
+        let Ok(n) = n.parse::<usize>() else {
+            eprintln!("TBT_EXPORT_ONCE: `{n}` is not a number of leaves");
+            std::process::exit(2);
+        };
+        let tree = sequence(n);
+        let nta = measured(&tree);
+        println!("{n} leaves: {} templates", nta.templates.len());
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

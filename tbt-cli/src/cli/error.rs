@@ -174,8 +174,9 @@ impl Error {
 /// The text is shared by every report and indexed by line once
 /// ([`Lines`]), so the work per error is that of the lines it shows: a
 /// generated spec with an error on each of its 10^4 lines is parsed and
-/// drawn in half a second, where handing miette the whole text for each
-/// error (which rescans and copies it every time) took 18 s.
+/// drawn in 0.4 s, where handing miette the whole text for each error
+/// (which rescans and copies it every time) took 18 s. Each error is drawn
+/// as it is ([`Drawn`]), without a `miette::Report` around it.
 pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) -> String {
     let color = io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
     let theme = if color { miette::GraphicalTheme::ascii() } else { miette::GraphicalTheme::none() };
@@ -184,16 +185,13 @@ pub fn render_spec_errors(path: &Path, text: &str, diagnostics: &Diagnostics) ->
 
 /// [`render_spec_errors`] in the colours of `theme`.
 fn render_themed(path: &Path, text: &str, diagnostics: &Diagnostics, theme: miette::GraphicalTheme) -> String {
-    use miette::{GraphicalReportHandler, LabeledSpan, MietteDiagnostic, Report};
-    let handler = GraphicalReportHandler::new_themed(theme).with_links(false);
+    let handler = miette::GraphicalReportHandler::new_themed(theme).with_links(false);
     let name = path.display().to_string();
     let lines = Lines::new(&name, text);
     let mut out = String::new();
     for d in diagnostics.iter() {
-        let range = d.location().range.clone();
-        let diagnostic = MietteDiagnostic::new(d.message().to_string()).with_label(LabeledSpan::underline(range));
-        let report = Report::new(diagnostic).with_source_code(lines.clone());
-        if handler.render_report(&mut out, report.as_ref()).is_err() {
+        let drawn = Drawn { message: d.message(), range: d.location().range.clone(), lines: &lines };
+        if handler.render_report(&mut out, &drawn).is_err() {
             // Formatting into a String fails only if miette does; fall back
             // to the plain form, which loses nothing but the drawing.
             out.push_str(&format!("{}:{}:{}: {}", name, d.location().line, d.location().column, d.message()));
@@ -203,6 +201,35 @@ fn render_themed(path: &Path, text: &str, diagnostics: &Diagnostics, theme: miet
         }
     }
     out
+}
+
+/// One spec error as miette draws it: the message, its span underlined,
+/// and the spec's lines. Handed to the renderer as it is, not through a
+/// `miette::Report`, which sets up a handler of its own for each error
+/// (reading the environment to choose colours, every time).
+#[derive(Debug)]
+struct Drawn<'a> {
+    message: &'a str,
+    range: std::ops::Range<usize>,
+    lines: &'a Lines,
+}
+
+impl std::fmt::Display for Drawn<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.message)
+    }
+}
+
+impl std::error::Error for Drawn<'_> {}
+
+impl miette::Diagnostic for Drawn<'_> {
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(self.lines)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        Some(Box::new(std::iter::once(miette::LabeledSpan::underline(self.range.clone()))))
+    }
 }
 
 /// A spec's text for miette, shared among its reports, with the offset at
