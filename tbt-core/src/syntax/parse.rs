@@ -257,29 +257,29 @@ impl Parser {
         let leaf = |kind| NodeAst { label: label.clone(), span, kind, children: Vec::new() };
         let composite = input.peek2(token::Brace);
         let with_args = input.peek2(token::Paren);
-        let (kind, children) = if (input.peek(kw::sequence) || input.peek(kw::selector) || input.peek(kw::fallback))
-            && composite
-        {
-            let selector = !input.peek(kw::sequence);
+        let word = next_word(input);
+        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
+        let (kind, children) = if (is("sequence") || is("selector") || is("fallback")) && composite {
+            let selector = !is("sequence");
             input.call(Ident::parse_any)?;
             let kind = if selector { NodeKindAst::Selector } else { NodeKindAst::Sequence };
             (kind, self.braced_children(input, depth)?)
-        } else if input.peek(kw::parallel) && with_args {
+        } else if is("parallel") && with_args {
             input.parse::<kw::parallel>()?;
             let (success, failure) = self.parallel_args(input)?;
             if !input.peek(token::Brace) {
                 return Err(input.error("expected `{` and the children of the parallel").into());
             }
             (NodeKindAst::Parallel { success, failure }, self.braced_children(input, depth)?)
-        } else if input.peek(kw::condition) {
+        } else if is("condition") {
             input.parse::<kw::condition>()?;
             let f = self.formula(input, depth)?;
             self.end_of_leaf(input)?;
             return Ok(leaf(NodeKindAst::Condition(f)));
-        } else if input.peek(kw::invert) {
+        } else if is("invert") {
             input.parse::<kw::invert>()?;
             (NodeKindAst::Invert, vec![self.node(input, depth + 1)?])
-        } else if (input.peek(kw::timeout) || input.peek(kw::retry) || input.peek(kw::repeat)) && with_args {
+        } else if (is("timeout") || is("retry") || is("repeat")) && with_args {
             let word = input.call(Ident::parse_any)?.to_string();
             let (content, paren) = parens(input)?;
             if content.is_empty() {
@@ -299,7 +299,7 @@ impl Parser {
             };
             (kind, vec![self.node(input, depth + 1)?])
         } else {
-            if input.peek(kw::action) && starts_formula(&input.fork(), true) {
+            if is("action") && starts_formula(&input.fork(), true) {
                 input.parse::<kw::action>()?;
             } else {
                 self.unknown_keyword(input)?;
@@ -523,13 +523,15 @@ impl Parser {
             ));
         }
         let l = self.unary(input, depth)?;
-        if (input.peek(kw::until) || input.peek(kw::U)) && input.peek2(token::Bracket) {
+        let word = next_word(input);
+        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
+        if (is("until") || is("U")) && input.peek2(token::Bracket) {
             let op = input.call(Ident::parse_any)?;
             let iv = self.interval(input)?;
             let r = self.until(input, depth + 1)?;
             return Ok(FormulaAst::Until(op.span(), iv, Box::new(l), Box::new(r)));
         }
-        if input.peek(kw::until) {
+        if is("until") {
             return Err(Error::with(
                 Kind::Unbounded,
                 input.error(
@@ -551,8 +553,10 @@ impl Parser {
             let bang: Token![!] = input.parse()?;
             return Ok(FormulaAst::Not(bang.span, Box::new(self.unary(input, depth + 1)?)));
         }
-        let ev = input.peek(kw::eventually) || input.peek(kw::F);
-        let al = input.peek(kw::always) || input.peek(kw::G);
+        let word = next_word(input);
+        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
+        let ev = is("eventually") || is("F");
+        let al = is("always") || is("G");
         if (ev || al) && input.peek2(token::Bracket) {
             let op = input.call(Ident::parse_any)?;
             let iv = self.interval(input)?;
@@ -563,7 +567,7 @@ impl Parser {
                 FormulaAst::Always(op.span(), iv, f)
             });
         }
-        if input.peek(kw::eventually) || input.peek(kw::always) {
+        if is("eventually") || is("always") {
             let op = input.call(Ident::parse_any)?;
             return Err(Error::new(
                 Kind::Unbounded,
@@ -634,6 +638,14 @@ const NODE_PEEKS: [PeekFn; 9] = [
         l.peek(kw::repeat);
     },
 ];
+
+/// The identifier that `input` starts with, if it starts with one: a copy,
+/// for the tests of the keywords it may be. (`input.peek(kw::…)` would
+/// copy it once per keyword tested, and a node or a formula tests up to a
+/// dozen.) `word == "until"` is what `peek(kw::until)` tests.
+fn next_word(input: ParseStream) -> Option<Ident> {
+    input.cursor().ident().map(|(word, _)| word)
+}
 
 /// `true` if the next tokens begin a formula. With `after_word`, the word in
 /// front was consumed by the caller's fork already (it peeks past it).
