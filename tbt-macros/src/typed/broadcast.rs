@@ -84,23 +84,27 @@ impl Printer<'_> {
         doc: &str,
         phase: Phase,
     ) -> TokenStream {
-        let arms = self.receiving(a, channel).filter_map(|(i, e)| {
-            let source = self.location(a, e.source.index());
-            let guard = match self.guard_in(&e.guard, phase, PropRead::Call)? {
-                g if g.to_string() == "true" => quote!(),
-                g => quote!(if #g),
-            };
-            let take = self.take_name(a, i);
-            let keep = self.keep_on_entry(a, i, phase, &[]);
-            let go_on = self.go_on(a, i, phase);
-            Some(quote! {
-                #source #guard => {
-                    self.#take(now, k);
-                    #keep
-                    #go_on
-                }
+        let mut hand_overs = Vec::new();
+        let arms: Vec<TokenStream> = self
+            .receiving(a, channel)
+            .filter_map(|(i, e)| {
+                let source = self.location(a, e.source.index());
+                let guard = match self.guard_in(&e.guard, phase, PropRead::Call)? {
+                    g if g.to_string() == "true" => quote!(),
+                    g => quote!(if #g),
+                };
+                let keep = self.keep_on_entry(a, i, phase, &[]);
+                let go_on = self.go_on(a, i, phase);
+                let (take, go_on) = self.take_and_go_on(a, i, phase, go_on, &mut hand_overs);
+                Some(quote! {
+                    #source #guard => {
+                        #keep
+                        #take
+                        #go_on
+                    }
+                })
             })
-        });
+            .collect();
         let field = &a.field;
         let state = self.state_param(phase);
         let inline = (phase == Phase::Step).then(|| quote!(#[inline]));
@@ -113,6 +117,8 @@ impl Printer<'_> {
                     _ => {}
                 }
             }
+
+            #(#hand_overs)*
         }
     }
 

@@ -59,6 +59,56 @@ impl Printer<'_> {
         format_ident!("{prefix}_{}_{}", a.name, self.nta().templates[a.index].locations[l].name)
     }
 
+    /// The statements that take edge `edge` of `a` and go on after it with
+    /// `go_on`, in `phase`'s cascade: inline for an edge without events; for
+    /// an edge that starts or decides a node, which is taken once per run of
+    /// that node, a call of a function that does both, out of line, pushed
+    /// to `hand_overs` (so that the code taken at every observation stays
+    /// small and together, and the hand-overs, each run once in a while,
+    /// stay out of its way).
+    pub(super) fn take_and_go_on(
+        &self,
+        a: &Automaton,
+        edge: usize,
+        phase: Phase,
+        go_on: TokenStream,
+        hand_overs: &mut Vec<TokenStream>,
+    ) -> (TokenStream, TokenStream) {
+        let take = self.take_name(a, edge);
+        if self.net.events[a.index][edge].is_empty() {
+            return (quote!(self.#take(now, k);), go_on);
+        }
+        let hand_over = self.hand_over_name(a, edge, phase);
+        let state_param = self.state_param(phase);
+        let state_arg = self.state_arg(phase);
+        let doc = format!(
+            "Takes edge {edge} of `{}` and goes on from its target: a hand-over between nodes, taken once \
+             per run of a node (out of line, away from the code of every step).",
+            a.name
+        );
+        hand_overs.push(quote! {
+            #[doc = #doc]
+            #[cold]
+            #[inline(never)]
+            fn #hand_over(&mut self, now: f64, k: usize #state_param) {
+                self.#take(now, k);
+                #go_on
+            }
+        });
+        (quote!(), quote!(self.#hand_over(now, k #state_arg);))
+    }
+
+    /// The function that takes edge `edge` of `a` and goes on in `phase`'s
+    /// cascade, out of line ([`Printer::leave`]).
+    pub(super) fn hand_over_name(&self, a: &Automaton, edge: usize, phase: Phase) -> Ident {
+        let prefix = match phase {
+            Phase::Any => "hand_over",
+            Phase::Step => "step_hand_over",
+            Phase::Finish => "finish_hand_over",
+        };
+        format_ident!("{prefix}_{}_{}", a.name, edge)
+    }
+
     /// Whether a cascade of `phase` may move `a` on from its location `l`:
     /// `l` has a leaving function ([`Printer::leave`]).
     pub(super) fn leaves(&self, a: &Automaton, l: usize, phase: Phase) -> bool {
@@ -103,6 +153,7 @@ impl Printer<'_> {
         let template = &self.nta().templates[a.index];
         let committed = self.committed(a, l);
         let mut tries = Vec::new();
+        let mut hand_overs = Vec::new();
         let mut exhaustive = false;
         let mut read: Vec<usize> = Vec::new();
         let mut clocks: Vec<(usize, usize)> = Vec::new();
@@ -129,11 +180,12 @@ impl Printer<'_> {
                         go_on = quote!(self.again = true;);
                     }
                     let keep = self.keep_on_entry(a, i, phase, &read);
+                    let (take, go_on) = self.take_and_go_on(a, i, phase, go_on, &mut hand_overs);
                     if guard.to_string() == "true" {
                         // Taken whenever it is tried: the edges after it never are.
                         tries.push(quote! {
-                            self.#take(now, k);
                             #keep
+                            #take
                             #go_on
                         });
                         exhaustive = true;
@@ -141,8 +193,8 @@ impl Printer<'_> {
                     }
                     tries.push(quote! {
                         if #guard {
-                            self.#take(now, k);
                             #keep
+                            #take
                             #go_on
                             return true;
                         }
@@ -243,6 +295,8 @@ impl Printer<'_> {
                 #(#tries)*
                 #taken
             }
+
+            #(#hand_overs)*
         })
     }
 

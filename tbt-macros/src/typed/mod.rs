@@ -20,6 +20,13 @@
 //!   and broadcast synchronisations), tried in edge order; after an edge of
 //!   the automaton alone it goes on at once from the target, when that is
 //!   committed, so a hand-over is straight-line calls from edge to edge;
+//! * per edge that starts or decides a node, taken from a cascade: a
+//!   `…hand_over_AUTOMATON_EDGE` function, `#[cold]` and out of line, that
+//!   takes it and goes on from its target. Such an edge is taken once per
+//!   run of its node, while an edge without events (a leaf that keeps
+//!   waiting) may be taken at every observation: so the code that every
+//!   observation runs is a few small methods per leaf, together, and the
+//!   hand-overs, run once in a while, are kept apart from it;
 //! * for a network of one automaton alone ([`Printer::split`]), the cascade
 //!   twice: `step_AUTOMATON_LOCATION` for `step` (reads the propositions its
 //!   guards need from the observed state) and `finish_…` for `finish` (on
