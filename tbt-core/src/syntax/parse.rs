@@ -32,74 +32,43 @@ impl Parser {
 
     /// Parses every `spec` of `tokens`.
     pub(crate) fn specs(&mut self, tokens: TokenStream) -> Vec<SpecAst> {
-        if let Err(e) = check_nesting(&tokens) {
-            self.errors.push(e);
-            return Vec::new();
-        }
-        let mut specs = Vec::new();
-        let res = (|input: ParseStream| {
+        self.parse_all(tokens, |p, input| {
+            let mut specs = Vec::new();
             while !input.is_empty() {
-                match self.spec(input) {
+                match p.spec(input) {
                     Ok(s) => specs.push(s),
                     Err(e) => {
-                        self.errors.push(e);
+                        p.errors.push(e);
                         skip_rest(input);
                     }
                 }
             }
-            Ok(())
+            specs
         })
-        .parse2(tokens);
-        if let Err(e) = res {
-            self.errors.push(e.into());
-        }
-        specs
+        .unwrap_or_default()
     }
 
     /// Parses a bare node (the root of a tree, no spec around it).
     pub(crate) fn bare_node(&mut self, tokens: TokenStream) -> Option<NodeAst> {
-        if let Err(e) = check_nesting(&tokens) {
-            self.errors.push(e);
-            return None;
-        }
-        let mut root = None;
-        let res = (|input: ParseStream| {
-            match self.node(input, 0) {
-                Ok(n) if input.is_empty() => root = Some(n),
-                Ok(n) => {
-                    root = Some(n);
-                    self.errors.push(input.error("expected the end of the input after the root node").into());
-                }
-                Err(e) => self.errors.push(e),
-            }
-            skip_rest(input);
-            Ok(())
-        })
-        .parse2(tokens);
-        if let Err(e) = res {
-            self.errors.push(e.into());
-        }
-        root
+        self.whole(tokens, "expected the end of the input after the root node", |p, input| p.node(input, 0))
     }
 
     /// Parses a bare formula.
     pub(crate) fn bare_formula(&mut self, tokens: TokenStream) -> Option<FormulaAst> {
+        let expected = "expected an operator (`&&`, `||`, `->`, `until[a, b]`) or the end";
+        self.whole(tokens, expected, |p, input| p.formula(input, 0))
+    }
+
+    /// Runs `parse` over `tokens` once [`check_nesting`] accepts them,
+    /// keeping every error met in `self.errors`; `None` if it refused them.
+    fn parse_all<T>(&mut self, tokens: TokenStream, parse: impl FnOnce(&mut Parser, ParseStream) -> T) -> Option<T> {
         if let Err(e) = check_nesting(&tokens) {
             self.errors.push(e);
             return None;
         }
         let mut out = None;
         let res = (|input: ParseStream| {
-            match self.formula(input, 0) {
-                Ok(f) if input.is_empty() => out = Some(f),
-                Ok(f) => {
-                    out = Some(f);
-                    self.errors
-                        .push(input.error("expected an operator (`&&`, `||`, `->`, `until[a, b]`) or the end").into());
-                }
-                Err(e) => self.errors.push(e),
-            }
-            skip_rest(input);
+            out = Some(parse(self, input));
             Ok(())
         })
         .parse2(tokens);
@@ -107,6 +76,33 @@ impl Parser {
             self.errors.push(e.into());
         }
         out
+    }
+
+    /// One `item` that must be all of `tokens`: the item as parsed, also
+    /// when more follows it (then with the error `expected` there).
+    fn whole<T>(
+        &mut self,
+        tokens: TokenStream,
+        expected: &str,
+        item: impl FnOnce(&mut Parser, ParseStream) -> Result<T>,
+    ) -> Option<T> {
+        self.parse_all(tokens, |p, input| {
+            let out = match item(p, input) {
+                Ok(x) => {
+                    if !input.is_empty() {
+                        p.errors.push(input.error(expected).into());
+                    }
+                    Some(x)
+                }
+                Err(e) => {
+                    p.errors.push(e);
+                    None
+                }
+            };
+            skip_rest(input);
+            out
+        })
+        .flatten()
     }
 
     fn spec(&mut self, input: ParseStream) -> Result<SpecAst> {
