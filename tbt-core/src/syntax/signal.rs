@@ -21,6 +21,10 @@
 //! or `e1 > e2` has the robustness `e1 - e2`; `e1 <= e2` or `e1 < e2` has
 //! `e2 - e1` ([`CompiledSignal::robustness`]). Every other prop (a bare
 //! signal, `==`, `!=`, `&&`, …) is Boolean: `+∞` when it holds, `-∞` when not.
+//!
+//! Here are the expressions and their printing; the conversion from `syn`'s
+//! expressions (every refusal at its tokens) is in `signal/convert.rs`, the
+//! binding to a trace's columns and the evaluation in `signal/compiled.rs`.
 
 use std::fmt;
 
@@ -29,6 +33,11 @@ use proc_macro2::Ident;
 use super::ast::SignalAst;
 use super::error::{DiagnosticKind, Diagnostics, Error};
 use crate::props::{Comparison, boolean_robustness};
+
+mod compiled;
+mod convert;
+
+pub use compiled::{CompileError, CompiledSignal};
 
 /// A unary operator of a signal expression.
 #[non_exhaustive]
@@ -257,197 +266,6 @@ pub enum SignalExpr {
 #[error("unknown signal `{0}`: the trace has no column of that name")]
 pub struct UnknownSignal(pub String);
 
-impl SignalAst {
-    /// Converts a parsed Rust expression, refusing what the grammar does not
-    /// have, and functions given arguments of the wrong number or shape.
-    pub(crate) fn from_expr(e: &syn::Expr) -> Result<SignalAst, Error> {
-        let mut names = Vec::new();
-        let expr = convert(e, &mut names)?;
-        Ok(SignalAst { expr, names })
-    }
-}
-
-const ALLOWED: &str = "expected signals, numbers, `true`/`false`, arithmetic, comparisons, `!`, `&&`, `||`, `abs`, `sqrt`, `min`, `max`, `hypot`, `dist`, `norm`";
-
-/// An error of `kind` over the tokens of `$tokens`.
-macro_rules! error_at {
-    ($kind:ident, $tokens:expr, $message:expr $(,)?) => {
-        Error::with(DiagnosticKind::$kind, syn::Error::new_spanned($tokens, $message))
-    };
-}
-
-/// Strips parentheses and invisible groups.
-fn unwrap(mut e: &syn::Expr) -> &syn::Expr {
-    loop {
-        match e {
-            syn::Expr::Paren(p) => e = &p.expr,
-            syn::Expr::Group(g) => e = &g.expr,
-            _ => return e,
-        }
-    }
-}
-
-/// A number-valued expression.
-fn convert(e: &syn::Expr, names: &mut Vec<Ident>) -> Result<SignalExpr, Error> {
-    use syn::{BinOp as B, Expr, Lit, UnOp as Un};
-    match e {
-        Expr::Lit(l) => match &l.lit {
-            Lit::Int(i) => number(i.base10_digits(), i.span()),
-            Lit::Float(f) => number(f.base10_digits(), f.span()),
-            Lit::Bool(b) => Ok(SignalExpr::Bool(b.value)),
-            other => Err(error_at!(PropExpression, other, format!("this literal is not allowed in a prop: {ALLOWED}"))),
-        },
-        Expr::Path(p) => match p.path.get_ident() {
-            Some(id) if p.qself.is_none() => {
-                names.push(id.clone());
-                Ok(SignalExpr::Signal(id.to_string()))
-            }
-            _ => Err(error_at!(PropExpression, p, "expected a signal name (a single identifier)")),
-        },
-        Expr::Paren(p) => convert(&p.expr, names),
-        Expr::Group(g) => convert(&g.expr, names),
-        Expr::Tuple(t) => Err(error_at!(
-            PropShape,
-            t,
-            "a point is only an argument of `dist(p, q)` or `norm(p)`: here a number is expected",
-        )),
-        Expr::Unary(u) => {
-            let op = match u.op {
-                Un::Not(_) => UnaryOperator::Not,
-                Un::Neg(_) => UnaryOperator::Neg,
-                _ => {
-                    return Err(error_at!(
-                        PropExpression,
-                        u.op,
-                        format!("this operator is not allowed in a prop: {ALLOWED}")
-                    ));
-                }
-            };
-            Ok(SignalExpr::Unary(op, Box::new(convert(&u.expr, names)?)))
-        }
-        Expr::Binary(b) => {
-            let op = match b.op {
-                B::Add(_) => BinaryOperator::Add,
-                B::Sub(_) => BinaryOperator::Sub,
-                B::Mul(_) => BinaryOperator::Mul,
-                B::Div(_) => BinaryOperator::Div,
-                B::Rem(_) => BinaryOperator::Rem,
-                B::Eq(_) => BinaryOperator::Eq,
-                B::Ne(_) => BinaryOperator::Ne,
-                B::Lt(_) => BinaryOperator::Lt,
-                B::Le(_) => BinaryOperator::Le,
-                B::Gt(_) => BinaryOperator::Gt,
-                B::Ge(_) => BinaryOperator::Ge,
-                B::And(_) => BinaryOperator::And,
-                B::Or(_) => BinaryOperator::Or,
-                _ => {
-                    return Err(error_at!(
-                        PropExpression,
-                        b.op,
-                        format!("this operator is not allowed in a prop: {ALLOWED}")
-                    ));
-                }
-            };
-            let l = convert(&b.left, names)?;
-            let r = convert(&b.right, names)?;
-            Ok(SignalExpr::Binary(op, Box::new(l), Box::new(r)))
-        }
-        Expr::Call(c) => {
-            let name = match &*c.func {
-                Expr::Path(p) if p.qself.is_none() => p.path.get_ident(),
-                _ => None,
-            };
-            let Some(name) = name else {
-                return Err(error_at!(PropExpression, &c.func, format!("expected a function name: {FUNCTIONS}")));
-            };
-            let Some(func) = Function::from_name(&name.to_string()) else {
-                return Err(error_at!(
-                    PropExpression,
-                    name,
-                    format!("unknown function `{name}` (expected {FUNCTIONS})")
-                ));
-            };
-            if c.args.len() != func.arity() {
-                return Err(error_at!(PropShape, c, arity_message(func, c.args.len())));
-            }
-            let args: Vec<&Expr> = c.args.iter().collect();
-            call(func, &args, names)
-        }
-        Expr::MethodCall(m) => {
-            let func = Function::from_name(&m.method.to_string()).filter(|_| m.turbofish.is_none());
-            let Some(func) = func.filter(|f| f.is_method()) else {
-                let hint = match func {
-                    Some(f) => format!("; write `{}(…)` as a function", f.name()),
-                    None => String::new(),
-                };
-                return Err(error_at!(
-                    PropExpression,
-                    &m.method,
-                    format!("unknown method `{}` (expected {METHODS}{hint})", m.method)
-                ));
-            };
-            if m.args.len() + 1 != func.arity() {
-                return Err(error_at!(PropShape, m, arity_message(func, m.args.len() + 1)));
-            }
-            let args: Vec<&Expr> = std::iter::once(&*m.receiver).chain(&m.args).collect();
-            call(func, &args, names)
-        }
-        other => Err(error_at!(PropExpression, other, format!("this is not allowed in a prop: {ALLOWED}"))),
-    }
-}
-
-fn arity_message(func: Function, found: usize) -> String {
-    let n = func.arity();
-    let what = if n == 1 { "argument" } else { "arguments" };
-    format!("`{}` takes {n} {what} ({}), found {found}", func.name(), func.usage())
-}
-
-/// A call of `func` on `args` (already of the right number).
-fn call(func: Function, args: &[&syn::Expr], names: &mut Vec<Ident>) -> Result<SignalExpr, Error> {
-    if func.shape() == Shape::Numbers {
-        let xs = args.iter().map(|a| convert(a, names)).collect::<Result<_, _>>()?;
-        return Ok(SignalExpr::Call(func, xs));
-    }
-    let mut points = Vec::new();
-    let mut first_dimension = None;
-    for a in args {
-        let syn::Expr::Tuple(t) = unwrap(a) else {
-            return Err(error_at!(
-                PropShape,
-                a,
-                format!("`{}` takes points: expected a point `(x, y)` or `(x, y, z)`, found a number", func.name()),
-            ));
-        };
-        let n = t.elems.len();
-        if !(2..=3).contains(&n) {
-            return Err(error_at!(PropShape, t, format!("a point has 2 or 3 coordinates, found {n}")));
-        }
-        match first_dimension {
-            Some(d) if d != n => {
-                return Err(error_at!(
-                    PropShape,
-                    t,
-                    format!(
-                        "`{}` of points of different dimensions: the first has {d} coordinates, this one {n}",
-                        func.name()
-                    ),
-                ));
-            }
-            _ => first_dimension = Some(n),
-        }
-        let xs = t.elems.iter().map(|x| convert(x, names)).collect::<Result<_, _>>()?;
-        points.push(SignalExpr::Point(xs));
-    }
-    Ok(SignalExpr::Call(func, points))
-}
-
-fn number(digits: &str, span: proc_macro2::Span) -> Result<SignalExpr, Error> {
-    digits
-        .parse::<f64>()
-        .map(SignalExpr::Num)
-        .map_err(|e| Error::with(DiagnosticKind::PropExpression, syn::Error::new(span, format!("invalid number: {e}"))))
-}
-
 impl SignalExpr {
     /// Parses an expression on its own (no constants: every name is a signal).
     pub fn parse(src: &str) -> Result<SignalExpr, Diagnostics> {
@@ -517,65 +335,6 @@ impl SignalExpr {
         }
     }
 
-    /// Binds the signals to the columns of a trace (`columns[i]` is the name of
-    /// the value `row[i]` that [`CompiledSignal::eval`] will be given).
-    ///
-    /// Fails for a signal that is not a column, and for a function given
-    /// arguments of the wrong number or shape or a [`SignalExpr::Point`]
-    /// outside `dist` and `norm` (only an expression built by hand can be so:
-    /// [`SignalExpr::parse`] and the `.tbt` parser refuse them at their tokens).
-    pub fn compile(&self, columns: &[String]) -> Result<CompiledSignal, CompileError> {
-        let top = self.compile_node(columns)?;
-        let comparison = match self.comparison() {
-            Some((op, l, r)) => Some((op, l.compile_node(columns)?, r.compile_node(columns)?)),
-            None => None,
-        };
-        Ok(CompiledSignal { top, comparison })
-    }
-
-    fn compile_node(&self, columns: &[String]) -> Result<Compiled, CompileError> {
-        Ok(match self {
-            SignalExpr::Num(v) | SignalExpr::Const(_, v) => Compiled::Num(*v),
-            SignalExpr::Bool(b) => Compiled::Num(f64::from(u8::from(*b))),
-            SignalExpr::Signal(s) => {
-                Compiled::Col(columns.iter().position(|c| c == s).ok_or_else(|| UnknownSignal(s.clone()))?)
-            }
-            SignalExpr::Unary(op, x) => Compiled::Unary(*op, Box::new(x.compile_node(columns)?)),
-            SignalExpr::Binary(op, l, r) => {
-                Compiled::Binary(*op, Box::new(l.compile_node(columns)?), Box::new(r.compile_node(columns)?))
-            }
-            SignalExpr::Call(f, xs) => {
-                let bad = || CompileError::Shape { function: f.name(), expected: f.usage() };
-                if xs.len() != f.arity() {
-                    return Err(bad());
-                }
-                match f.shape() {
-                    Shape::Numbers => {
-                        Compiled::Call(*f, xs.iter().map(|x| x.compile_node(columns)).collect::<Result<_, _>>()?)
-                    }
-                    Shape::Points => {
-                        let mut points = Vec::new();
-                        for x in xs {
-                            let SignalExpr::Point(coordinates) = x else { return Err(bad()) };
-                            if !(2..=3).contains(&coordinates.len())
-                                || points.first().is_some_and(|p: &Vec<Compiled>| p.len() != coordinates.len())
-                            {
-                                return Err(bad());
-                            }
-                            points.push(coordinates.iter().map(|c| c.compile_node(columns)).collect::<Result<_, _>>()?);
-                        }
-                        match (f, points.as_slice()) {
-                            (Function::Norm, [p]) => Compiled::Norm(p.clone()),
-                            (Function::Dist, [p, q]) => Compiled::Dist(p.clone(), q.clone()),
-                            _ => return Err(bad()),
-                        }
-                    }
-                }
-            }
-            SignalExpr::Point(_) => return Err(CompileError::Point),
-        })
-    }
-
     fn precedence(&self) -> u8 {
         match self {
             SignalExpr::Binary(op, ..) => op.precedence(),
@@ -630,139 +389,6 @@ impl SignalExpr {
 impl fmt::Display for SignalExpr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         self.fmt_at(f, 0)
-    }
-}
-
-/// Why a [`SignalExpr`] could not be bound to the columns of a trace.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[non_exhaustive]
-pub enum CompileError {
-    /// A signal that the trace has no column for.
-    #[error(transparent)]
-    UnknownSignal(#[from] UnknownSignal),
-    /// A function given arguments of the wrong number or shape.
-    #[error("`{function}` is given arguments of the wrong number or shape (expected {expected})")]
-    Shape {
-        /// The function's name.
-        function: &'static str,
-        /// How it is called.
-        expected: &'static str,
-    },
-    /// A point outside the arguments of `dist` and `norm`.
-    #[error("a point is only an argument of `dist(p, q)` or `norm(p)`")]
-    Point,
-}
-
-#[derive(Clone, Debug)]
-enum Compiled {
-    Num(f64),
-    Col(usize),
-    Unary(UnaryOperator, Box<Compiled>),
-    Binary(BinaryOperator, Box<Compiled>, Box<Compiled>),
-    /// A function of numbers, with its arity checked.
-    Call(Function, Vec<Compiled>),
-    /// `norm(p)`, 2 or 3 coordinates.
-    Norm(Vec<Compiled>),
-    /// `dist(p, q)`, points of the same dimension.
-    Dist(Vec<Compiled>, Vec<Compiled>),
-}
-
-/// A [`SignalExpr`] bound to the columns of a trace: its value, its truth
-/// value and its robustness as a prop on a row of signal values.
-#[derive(Clone, Debug)]
-pub struct CompiledSignal {
-    top: Compiled,
-    /// The sides of a comparison `<`, `<=`, `>=`, `>`.
-    comparison: Option<(Comparison, Compiled, Compiled)>,
-}
-
-fn truth(b: bool) -> f64 {
-    if b { 1.0 } else { 0.0 }
-}
-
-impl Compiled {
-    fn eval(&self, row: &[f64]) -> f64 {
-        match self {
-            Compiled::Num(v) => *v,
-            Compiled::Col(i) => row.get(*i).copied().unwrap_or(0.0),
-            Compiled::Unary(UnaryOperator::Not, x) => truth(x.eval(row) == 0.0),
-            Compiled::Unary(UnaryOperator::Neg, x) => -x.eval(row),
-            Compiled::Binary(BinaryOperator::And, l, r) => truth(l.eval(row) != 0.0 && r.eval(row) != 0.0),
-            Compiled::Binary(BinaryOperator::Or, l, r) => truth(l.eval(row) != 0.0 || r.eval(row) != 0.0),
-            Compiled::Binary(op, l, r) => {
-                let (a, b) = (l.eval(row), r.eval(row));
-                match op {
-                    BinaryOperator::Add => a + b,
-                    BinaryOperator::Sub => a - b,
-                    BinaryOperator::Mul => a * b,
-                    BinaryOperator::Div => a / b,
-                    BinaryOperator::Rem => a % b,
-                    BinaryOperator::Eq => truth(a == b),
-                    BinaryOperator::Ne => truth(a != b),
-                    BinaryOperator::Lt => truth(a < b),
-                    BinaryOperator::Le => truth(a <= b),
-                    BinaryOperator::Gt => truth(a > b),
-                    BinaryOperator::Ge => truth(a >= b),
-                    BinaryOperator::And | BinaryOperator::Or => unreachable!("handled above"),
-                }
-            }
-            Compiled::Call(f, xs) => {
-                let x = |i: usize| xs.get(i).map_or(f64::NAN, |e| e.eval(row));
-                match f {
-                    Function::Abs => x(0).abs(),
-                    Function::Sqrt => x(0).sqrt(),
-                    Function::Min => x(0).min(x(1)),
-                    Function::Max => x(0).max(x(1)),
-                    Function::Hypot => x(0).hypot(x(1)),
-                    // Compiled as `Norm` and `Dist`.
-                    Function::Dist | Function::Norm => f64::NAN,
-                }
-            }
-            Compiled::Norm(p) => p.iter().map(|c| c.eval(row).powi(2)).sum::<f64>().sqrt(),
-            Compiled::Dist(p, q) => {
-                p.iter().zip(q).map(|(a, b)| (a.eval(row) - b.eval(row)).powi(2)).sum::<f64>().sqrt()
-            }
-        }
-    }
-}
-
-impl CompiledSignal {
-    /// The value of the expression on a row of signal values (a missing
-    /// value reads `0`).
-    pub fn eval(&self, row: &[f64]) -> f64 {
-        self.top.eval(row)
-    }
-
-    /// `true` if the value is not zero.
-    pub fn holds(&self, row: &[f64]) -> bool {
-        self.eval(row) != 0.0
-    }
-
-    /// `true` if the expression is a comparison `<`, `<=`, `>=` or `>`,
-    /// whose robustness is the difference of its sides; `false` if its
-    /// robustness is `±∞` by its truth value.
-    pub fn is_comparison(&self) -> bool {
-        self.comparison.is_some()
-    }
-
-    /// The robustness of the expression as a prop (SEMANTICS.md 6): for
-    /// `e1 >= e2` and `e1 > e2`, `e1 - e2`; for `e1 <= e2` and `e1 < e2`,
-    /// `e2 - e1` ([`Comparison::robustness`]); for anything else `+∞` if it
-    /// holds, else `-∞`.
-    ///
-    /// ```
-    /// use tbt_core::syntax::SignalExpr;
-    /// let columns = ["x".to_string(), "y".to_string()];
-    /// let near = SignalExpr::parse("dist((x, y), (3, 4)) <= 1").unwrap().compile(&columns).unwrap();
-    /// assert_eq!(near.robustness(&[0.0, 0.0]), -4.0);
-    /// let same = SignalExpr::parse("x == y").unwrap().compile(&columns).unwrap();
-    /// assert_eq!(same.robustness(&[1.0, 1.0]), f64::INFINITY);
-    /// ```
-    pub fn robustness(&self, row: &[f64]) -> f64 {
-        match &self.comparison {
-            Some((op, l, r)) => op.robustness(l.eval(row), r.eval(row)),
-            None => boolean_robustness(self.holds(row)),
-        }
     }
 }
 
