@@ -286,9 +286,10 @@ impl Printer<'_> {
         );
         let state = self.state_param(phase);
         let taken = if exhaustive { quote!(true) } else { quote!(false) };
+        let inline = if phase == Phase::Step { quote!(#[inline(always)]) } else { quote!(#[inline]) };
         Some(quote! {
             #[doc = #doc]
-            #[inline]
+            #inline
             fn #name(&mut self, now: f64, k: usize #state) -> bool {
                 #(#reads)*
                 #(#compares)*

@@ -25,8 +25,10 @@
 //!   takes it and goes on from its target. Such an edge is taken once per
 //!   run of its node, while an edge without events (a leaf that keeps
 //!   waiting) may be taken at every observation: so the code that every
-//!   observation runs is a few small methods per leaf, together, and the
-//!   hand-overs, run once in a while, are kept apart from it;
+//!   observation runs is a few lines per leaf, and the hand-overs, run once
+//!   in a while, are kept apart from it; the `step_…` methods are inlined
+//!   (always) where they are called, so that those lines are the arms of
+//!   `observe`'s one `match`, side by side;
 //! * for a network of one automaton alone ([`Printer::split`]), the cascade
 //!   twice: `step_AUTOMATON_LOCATION` for `step` (reads the propositions its
 //!   guards need from the observed state) and `finish_…` for `finish` (on
