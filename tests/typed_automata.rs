@@ -219,6 +219,63 @@ proptest! {
 }
 
 /// The mission, step by step: `a` at 1 (the charge is enough there), `b` at 2.
+/// Any time stamps, good or bad (repeated, earlier, NaN, infinite), and
+/// observations after `finish()`: the typed monitor accepts and refuses as
+/// the `Monitor` does, with the same errors, and a refused observation
+/// changes nothing.
+fn any_times() -> impl Strategy<Value = Vec<(Option<f64>, Robot)>> {
+    let robot = (any::<bool>(), any::<bool>(), 0.0..100.0f64).prop_map(|(a, b, battery)| Robot {
+        a,
+        b,
+        c: false,
+        d: false,
+        battery,
+    });
+    let time = prop_oneof![
+        6 => (0u32..8).prop_map(|dt| Some(dt as f64 * 0.5)),
+        1 => Just(Some(f64::NAN)),
+        1 => Just(Some(f64::INFINITY)),
+        1 => Just(Some(f64::NEG_INFINITY)),
+        1 => Just(None),
+    ];
+    prop::collection::vec((time, robot), 0..16)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn refusals_agree_with_the_monitor(steps in any_times()) {
+        let mut monitor: Monitor<Robot> = Mission::monitor();
+        let mut typed = Mission::automaton_monitor();
+        let mut t = -1.0;
+        for (i, (time, s)) in steps.iter().enumerate() {
+            match time {
+                // `None`: the trace ends here (and may go on, refused).
+                None => prop_assert_eq!(monitor.finish(), typed.finish(), "finish at {}", i),
+                Some(dt) => {
+                    // Mostly forward, sometimes the same time stamp again.
+                    let at = if dt.is_finite() { t + dt } else { *dt };
+                    let before = typed;
+                    let (expected, got) = (monitor.step(at, s), typed.step(at, s));
+                    // Debug, not `==`: a NaN in an error is not equal to itself.
+                    prop_assert_eq!(format!("{expected:?}"), format!("{got:?}"), "step {} at t = {}", i, at);
+                    if got.is_err() {
+                        prop_assert_eq!(before, typed, "a refused observation changed the monitor");
+                    } else {
+                        t = at;
+                    }
+                }
+            }
+            prop_assert_eq!(monitor.len(), typed.len());
+            prop_assert_eq!(monitor.is_empty(), typed.is_empty());
+            prop_assert_eq!(monitor.is_finished(), typed.is_finished());
+            prop_assert_eq!(monitor.last_time(), typed.last_time());
+            prop_assert_eq!(monitor.verdict(), typed.verdict());
+        }
+    }
+}
+
 #[test]
 fn mission_decides_as_the_worked_example() {
     let robot = |a, b, battery| Robot { a, b, c: false, d: false, battery };

@@ -348,16 +348,15 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             /// Observes `state` at time `t` and returns the root's verdict
             /// (as [`Monitor::step`](::tbt::Monitor::step)). A refused
             /// observation leaves the monitor as it was.
-            #[inline]
+            #[inline(always)]
             pub fn step(&mut self, t: f64, state: &#state) -> ::core::result::Result<::tbt::Verdict, ::tbt::ObservationError> {
-                if !::tbt::typed::accepts(t, self.last, self.finished) {
-                    return ::core::result::Result::Err(::tbt::typed::refusal(self.next, t, self.last_time(), self.finished));
+                // One test for the usual observation; the first one, one after
+                // `finish()` and a bad time stamp go out of line.
+                if !(t > self.after && t < f64::INFINITY) {
+                    self.first_or_refused(t)?;
                 }
                 let k = self.next;
-                if k == 0 {
-                    self.start_clocks(t);
-                }
-                self.last = t;
+                self.after = t;
                 self.next = k + 1;
                 #(#valuation)*
                 self.observe(t, k #observe_arg);
@@ -365,10 +364,17 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 ::core::result::Result::Ok(self.verdict)
             }
 
-            /// The first observation, at `t`: every clock starts there.
+            /// An observation at `t` that is not after the last one, or the
+            /// first: the first (every clock starts at `t`), or the error of
+            /// a refused one (which changes nothing).
             #[cold]
-            fn start_clocks(&mut self, t: f64) {
+            #[inline(never)]
+            fn first_or_refused(&mut self, t: f64) -> ::core::result::Result<(), ::tbt::ObservationError> {
+                if self.next != 0 || !::tbt::typed::accepts(t, f64::NEG_INFINITY, self.finished) {
+                    return ::core::result::Result::Err(::tbt::typed::refusal(self.next, t, self.last_time(), self.finished));
+                }
                 #first_resets
+                ::core::result::Result::Ok(())
             }
 
             /// Declares that no observation follows (as
@@ -382,7 +388,9 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
                 if self.next == 0 {
                     return self.verdict;
                 }
-                let (t, n) = (self.last, self.next - 1);
+                let (t, n) = (self.after, self.next - 1);
+                self.finished_at = t;
+                self.after = f64::INFINITY;
                 #set_finished
                 self.close(t, n);
                 #settle_finish
@@ -424,7 +432,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
 
             /// The time stamp of the last accepted observation.
             pub fn last_time(&self) -> ::core::option::Option<f64> {
-                if self.next == 0 { ::core::option::Option::None } else { ::core::option::Option::Some(self.last) }
+                match (self.next, self.finished) {
+                    (0, _) => ::core::option::Option::None,
+                    (_, true) => ::core::option::Option::Some(self.finished_at),
+                    (_, false) => ::core::option::Option::Some(self.after),
+                }
             }
 
             #settles

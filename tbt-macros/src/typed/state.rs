@@ -95,8 +95,12 @@ impl Printer<'_> {
                 #(#var_fields)*
                 /// Every node's status, in pre-order.
                 statuses: [::tbt::NodeStatus; #nodes],
-                /// The time stamp of the last observation (`-inf` before the first).
-                last: f64,
+                /// The time stamp that the next observation must come after:
+                /// the last one's; `+inf` before the first observation and
+                /// after `finish()`, which `step` handles out of line.
+                after: f64,
+                /// The time stamp of the last observation, kept by `finish()`.
+                finished_at: f64,
                 /// The number of observations.
                 next: usize,
                 /// The root's verdict.
@@ -145,7 +149,8 @@ impl Printer<'_> {
                 #(#clock_inits)*
                 #(#var_inits)*
                 statuses: [::tbt::NodeStatus::Idle; #nodes],
-                last: f64::NEG_INFINITY,
+                after: f64::INFINITY,
+                finished_at: f64::NEG_INFINITY,
                 next: 0,
                 verdict: ::tbt::Verdict::RUNNING,
                 finished: false,
