@@ -3,6 +3,12 @@
 
 use super::*;
 
+/// The most edges of an automaton whose broadcast of an observation is
+/// inlined into `step` always (the mission's automaton has 36, the tree
+/// workload's 1,239; a large one is left to the compiler, which keeps it
+/// out of line).
+const SMALL: usize = 64;
+
 impl Printer<'_> {
     /// The environment's broadcast on `channel`: every automaton that can
     /// receive does, the guards read before any edge is taken.
@@ -107,7 +113,14 @@ impl Printer<'_> {
             .collect();
         let field = &a.field;
         let state = self.state_param(phase);
-        let inline = (phase == Phase::Step).then(|| quote!(#[inline]));
+        // A small automaton's broadcast of an observation goes into `step`
+        // itself: there a call per observation is a good part of the work.
+        let small = self.nta().templates[a.index].edges.len() <= SMALL;
+        let inline = match phase {
+            Phase::Step if small => quote!(#[inline(always)]),
+            Phase::Step => quote!(#[inline]),
+            _ => quote!(),
+        };
         quote! {
             #[doc = #doc]
             #inline
