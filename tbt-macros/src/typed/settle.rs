@@ -83,6 +83,14 @@ impl Printer<'_> {
         let settle_verdict = self.settle_verdict();
         let settle_loop = if self.straight() {
             None
+        } else if self.alone() && phase == Phase::Step {
+            // Rare (a restart at once), so out of line: the step keeps no
+            // values live across its broadcast for it.
+            Some(quote! {
+                if self.again {
+                    self.settle_again(state);
+                }
+            })
         } else if self.alone() {
             Some(quote! {
                 while self.again {
@@ -127,6 +135,24 @@ impl Printer<'_> {
                 }
             }
         });
+        let settle_again = (self.alone() && phase == Phase::Step && !self.straight()).then(|| {
+            let state_type = &self.state;
+            quote! {
+                /// The rounds of `step`'s cascade after an edge that closed a
+                /// cycle of committed locations (`again`), at the observation
+                /// just taken, whose time stamp and number it reads back:
+                /// out of line, as such a restart is rare.
+                #[cold]
+                #[inline(never)]
+                fn settle_again(&mut self, state: &#state_type) {
+                    let (now, k) = (self.after, self.next - 1);
+                    while self.again {
+                        self.again = false;
+                        self.#cascade(now, k, state);
+                    }
+                }
+            }
+        });
         let committed_fns = with_committed.then(|| {
             let fns = self.automata.iter().map(|a| self.committed_fn(a));
             quote!(#(#fns)*)
@@ -141,6 +167,7 @@ impl Printer<'_> {
 
             #committed
             #cascade_fn
+            #settle_again
             #committed_fns
         }
     }
