@@ -114,13 +114,24 @@
 //! (the window's observed positions decided nothing, and no later one will
 //! come), every hold atom as above, and the leaf's combination of its atoms is
 //! then `S` or `F`.
+//!
+//! Here are the atoms and the machine's construction; the clock's regions
+//! and their constraints are in `leaf/regions.rs`, the guards cut from an
+//! outcome table in `leaf/cubes.rs`, and the machines built once per shape
+//! of leaf in `leaf/shapes.rs`.
 
-use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
-use std::rc::Rc;
 
 use crate::formula::{Formula, Interval};
 use crate::ternary::Ternary::{self, Failure, Running, Success};
+
+mod cubes;
+mod regions;
+mod shapes;
+
+use cubes::{bits, cubes};
+use regions::{feasible, interval, region_cmp};
+pub(crate) use shapes::Shapes;
 
 /// The largest number of distinct propositions one leaf may use (its edges
 /// enumerate their valuations).
@@ -328,38 +339,6 @@ type Reaction = (Outcome, u32);
 
 type IndexOf<'a> = dyn FnMut(Vec<AtomState>, &mut Vec<Vec<AtomState>>) -> usize + 'a;
 
-/// A clock region over the sorted constants `c_0 = 0 < c_1 < ... < c_m`:
-/// `2j` is the point `x = c_j`, `2j + 1` the open interval `(c_j, c_{j+1})`
-/// (`(c_m, inf)` for `j = m`).
-fn region_cmp(region: usize, consts: &[f64], c: f64) -> Ordering {
-    let j = consts.iter().position(|&k| k == c).expect("a listed constant");
-    region.cmp(&(2 * j))
-}
-
-/// The supremum of a region of `x` (`r >= 1`): the bound and whether it is
-/// attained, or `None` for the last, unbounded region.
-fn region_sup(region: usize, consts: &[f64]) -> Option<(f64, bool)> {
-    if region.is_multiple_of(2) {
-        Some((consts[region / 2], true))
-    } else {
-        consts.get((region - 1) / 2 + 1).map(|&c| (c, false))
-    }
-}
-
-/// `false` if no clock values with `x` in `region` have every pending hold
-/// clock `y` in its region (`y <= x`: a hold clock is reset at or after the
-/// leaf's start).
-fn feasible(region: usize, consts: &[f64], ys: &[(usize, f64, Ordering)]) -> bool {
-    let Some((sup, attained)) = region_sup(region, consts) else {
-        return true;
-    };
-    ys.iter().all(|&(_, d, ord)| match ord {
-        Ordering::Less => true,
-        Ordering::Equal => sup > d || (sup == d && attained),
-        Ordering::Greater => sup > d,
-    })
-}
-
 /// The value of an atom still `R` after the last observation, once the trace
 /// is closed (`open` false, SEMANTICS.md 3.1): no observed position of the
 /// window decided it, so the window's contributions are all `F` for
@@ -456,83 +435,6 @@ fn leaf_constants(atoms: &[Atom]) -> Vec<f64> {
     consts.sort_by(f64::total_cmp);
     consts.dedup();
     consts
-}
-
-/// The automata of a tree's leaves, each built once per shape.
-///
-/// A leaf automaton depends on its formula only up to the names of the
-/// propositions: its edges read propositions by their index in the order of
-/// first occurrence ([`Formula::props`]). Specs repeat a few patterns
-/// (`eventually[0, T] p` over many `p`), so leaves are keyed by their
-/// formula with every proposition renamed to its index, and the automaton
-/// of a shape is built once and shared. The wiring reads each leaf's own
-/// propositions ([`Formula::props`]), never the shared automaton's.
-#[derive(Debug, Default)]
-pub(crate) struct Shapes {
-    machines: FxHashMap<Vec<u64>, Rc<LeafMachine>>,
-    /// The shape being looked up ([`shape`]), kept to reuse its memory.
-    key: Vec<u64>,
-}
-
-impl Shapes {
-    /// The automaton of `f`, built or found among the shapes seen before,
-    /// and the propositions of `f` in the order its edges index them.
-    pub(crate) fn machine<'f>(&mut self, f: &'f Formula) -> Result<(Rc<LeafMachine>, Vec<&'f str>), LeafError> {
-        let props = f.props();
-        self.key.clear();
-        shape(f, &props, &mut self.key);
-        if let Some(machine) = self.machines.get(self.key.as_slice()) {
-            return Ok((Rc::clone(machine), props));
-        }
-        // Built from `f` itself, so that an error names its own subformula.
-        let machine = Rc::new(LeafMachine::new(f)?);
-        self.machines.insert(self.key.clone(), Rc::clone(&machine));
-        Ok((machine, props))
-    }
-}
-
-/// Appends the shape of `f` to `out`: `f` in prefix order as words, one per
-/// operator (with its arity for `&&` and `||`), the bits of every interval
-/// bound, and for a proposition its index in `props`. Two formulas have the
-/// same shape exactly when they are equal up to renaming their propositions
-/// in order of first occurrence.
-fn shape(f: &Formula, props: &[&str], out: &mut Vec<u64>) {
-    let interval = |tag: u64, i: &crate::formula::Interval, out: &mut Vec<u64>| {
-        out.extend([tag, i.lo().to_bits(), i.hi().to_bits()]);
-    };
-    match f {
-        Formula::True => out.push(0),
-        Formula::False => out.push(1),
-        Formula::Prop(p) => out.extend([2, props.iter().position(|q| q == p).map_or(u64::MAX, |i| i as u64)]),
-        Formula::Not(g) => {
-            out.push(3);
-            shape(g, props, out);
-        }
-        Formula::And(gs) | Formula::Or(gs) => {
-            out.extend([if matches!(f, Formula::And(_)) { 4 } else { 5 }, gs.len() as u64]);
-            for g in gs {
-                shape(g, props, out);
-            }
-        }
-        Formula::Implies(a, b) => {
-            out.push(6);
-            shape(a, props, out);
-            shape(b, props, out);
-        }
-        Formula::Eventually(i, g) => {
-            interval(7, i, out);
-            shape(g, props, out);
-        }
-        Formula::Always(i, g) => {
-            interval(8, i, out);
-            shape(g, props, out);
-        }
-        Formula::Until(i, a, b) => {
-            interval(9, i, out);
-            shape(a, props, out);
-            shape(b, props, out);
-        }
-    }
 }
 
 impl LeafMachine {
@@ -692,97 +594,12 @@ impl LeafMachine {
     }
 }
 
-/// The indices of the set bits of `mask`, in increasing order.
-fn bits(mask: u32) -> Vec<usize> {
-    (0..32).filter(|i| mask >> i & 1 == 1).collect()
-}
-
-/// The clock constraints of the regions `r1..=r2` (with `r1 >= 1`: the clock
-/// is known to be positive).
-fn interval(r1: usize, r2: usize, consts: &[f64]) -> Vec<ClockBound> {
-    use crate::automata::CmpOp::*;
-    let m = consts.len() - 1;
-    if r1 == r2 && r1.is_multiple_of(2) {
-        return vec![ClockBound { op: Eq, bound: consts[r1 / 2] }];
-    }
-    let mut out = Vec::new();
-    if r1.is_multiple_of(2) {
-        out.push(ClockBound { op: Ge, bound: consts[r1 / 2] });
-    } else if r1 > 1 {
-        out.push(ClockBound { op: Gt, bound: consts[(r1 - 1) / 2] });
-    }
-    if r2.is_multiple_of(2) {
-        out.push(ClockBound { op: Le, bound: consts[r2 / 2] });
-    } else if (r2 - 1) / 2 < m {
-        out.push(ClockBound { op: Lt, bound: consts[(r2 - 1) / 2 + 1] });
-    }
-    out
-}
-
-/// Splits an outcome table over `n` propositions (bit `i` of the index is
-/// proposition `i`) into disjoint cubes that cover every valuation, splitting
-/// on propositions in order (value `true` first) and skipping those the
-/// outcome does not depend on.
-fn cubes<T: Copy + PartialEq>(table: &[T], n: usize) -> Vec<(Vec<(usize, bool)>, T)> {
-    fn go<T: Copy + PartialEq>(
-        table: &[T],
-        n: usize,
-        var: usize,
-        fixed: &mut Vec<(usize, bool)>,
-        out: &mut Vec<(Vec<(usize, bool)>, T)>,
-    ) {
-        let base: usize = fixed.iter().filter(|l| l.1).map(|l| 1 << l.0).sum();
-        // The outcomes over the propositions `var..n` (bit 0 of `r` is `var`);
-        // propositions below `var` that are not fixed do not matter here.
-        let sub: Vec<T> = (0usize..1 << (n - var)).map(|r| table[base | r << var]).collect();
-        if sub.iter().all(|o| *o == sub[0]) {
-            out.push((fixed.clone(), sub[0]));
-            return;
-        }
-        let lo = sub.iter().step_by(2);
-        let hi = sub.iter().skip(1).step_by(2);
-        if lo.eq(hi) {
-            go(table, n, var + 1, fixed, out);
-            return;
-        }
-        for b in [true, false] {
-            fixed.push((var, b));
-            go(table, n, var + 1, fixed, out);
-            fixed.pop();
-        }
-    }
-    let mut out = Vec::new();
-    go(table, n, 0, &mut Vec::new(), &mut out);
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn p(n: &str) -> Formula {
         Formula::prop(n)
-    }
-
-    #[test]
-    fn leaves_of_one_shape_share_their_automaton() {
-        let mut shapes = Shapes::default();
-        let reach = |x: &str| Formula::eventually(0.0, 5.0, p(x)).unwrap();
-        let (reach_q, reach_p) = (reach("q"), reach("p"));
-        let a = shapes.machine(&reach_p).unwrap().0;
-        let (b, b_props) = shapes.machine(&reach_q).unwrap();
-        assert!(Rc::ptr_eq(&a, &b), "only the proposition differs");
-        assert_eq!(b_props, ["q"], "each leaf keeps its own propositions");
-        let later = shapes.machine(&Formula::eventually(0.0, 6.0, p("p")).unwrap()).unwrap().0;
-        assert!(!Rc::ptr_eq(&a, &later), "another interval is another shape");
-        // `p && p` reads one proposition, `p && q` two: different shapes.
-        let same = shapes.machine(&p("p").and(p("p"))).unwrap().0;
-        let two = shapes.machine(&p("p").and(p("q"))).unwrap().0;
-        assert!(!Rc::ptr_eq(&same, &two));
-        assert_eq!(two.entry.len(), LeafMachine::new(&p("x").and(p("y"))).unwrap().entry.len());
-        // An error names the leaf's own subformula, never a renamed one.
-        let nested = Formula::eventually(0.0, 10.0, Formula::eventually(0.0, 2.0, p("target")).unwrap()).unwrap();
-        assert_eq!(shapes.machine(&nested).unwrap_err(), LeafError::Unsupported(nested.to_string()));
     }
 
     #[test]
