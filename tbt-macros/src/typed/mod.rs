@@ -350,9 +350,11 @@ pub(crate) fn typed(spec: &SpecAst, net: &TypedNetwork) -> TokenStream {
             /// observation leaves the monitor as it was.
             #[inline(always)]
             pub fn step(&mut self, t: f64, state: &#state) -> ::core::result::Result<::tbt::Verdict, ::tbt::ObservationError> {
-                // One test for the usual observation; the first one, one after
-                // `finish()` and a bad time stamp go out of line.
-                if !(t > self.after && t < f64::INFINITY) {
+                // One test for the usual observation (`after` is `+inf` before
+                // the first one and after `finish()`, so `finished` needs no
+                // test of its own); the first one, one after `finish()` and a
+                // bad time stamp go out of line.
+                if !::tbt::typed::accepts(t, self.after, false) {
                     self.first_or_refused(t)?;
                 }
                 let k = self.next;

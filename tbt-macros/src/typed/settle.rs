@@ -81,23 +81,26 @@ impl Printer<'_> {
         let state_param = self.state_param(phase);
         let state_arg = self.state_arg(phase);
         let settle_verdict = self.settle_verdict();
+        // The rounds after an edge that closed a cycle of committed locations.
+        let rounds = quote! {
+            while self.again {
+                self.again = false;
+                self.#cascade(now, k #state_arg);
+            }
+        };
+        // In `step` they are rare (a restart at once), so out of line: the
+        // step keeps no values live across its broadcast for them.
+        let rounds_out_of_line = !self.straight() && self.alone() && phase == Phase::Step;
         let settle_loop = if self.straight() {
             None
-        } else if self.alone() && phase == Phase::Step {
-            // Rare (a restart at once), so out of line: the step keeps no
-            // values live across its broadcast for it.
+        } else if rounds_out_of_line {
             Some(quote! {
                 if self.again {
                     self.settle_again(state);
                 }
             })
         } else if self.alone() {
-            Some(quote! {
-                while self.again {
-                    self.again = false;
-                    self.#cascade(now, k #state_arg);
-                }
-            })
+            Some(rounds.clone())
         } else {
             Some(quote!(while self.committed() && self.#cascade(now, k #state_arg) {}))
         };
@@ -135,7 +138,7 @@ impl Printer<'_> {
                 }
             }
         });
-        let settle_again = (self.alone() && phase == Phase::Step && !self.straight()).then(|| {
+        let settle_again = rounds_out_of_line.then(|| {
             let state_type = &self.state;
             quote! {
                 /// The rounds of `step`'s cascade after an edge that closed a
@@ -146,10 +149,7 @@ impl Printer<'_> {
                 #[inline(never)]
                 fn settle_again(&mut self, state: &#state_type) {
                     let (now, k) = (self.after, self.next - 1);
-                    while self.again {
-                        self.again = false;
-                        self.#cascade(now, k, state);
-                    }
+                    #rounds
                 }
             }
         });
