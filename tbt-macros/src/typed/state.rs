@@ -159,7 +159,8 @@ impl Printer<'_> {
         }
     }
 
-    /// The body of `start_clocks`: every clock reset at the first time stamp.
+    /// What `first_or_refused` does at the first observation: every clock
+    /// reset at its time stamp `t`.
     pub(super) fn first_resets(&self) -> TokenStream {
         let resets = (0..self.nta().clocks.len()).map(|i| {
             let f = self.clock(i);
