@@ -211,7 +211,7 @@ fn render_themed(path: &Path, text: &str, diagnostics: &Diagnostics, theme: miet
 struct Drawn<'a> {
     message: &'a str,
     range: std::ops::Range<usize>,
-    lines: &'a Lines,
+    lines: &'a Lines<'a>,
 }
 
 impl std::fmt::Display for Drawn<'_> {
@@ -232,21 +232,21 @@ impl miette::Diagnostic for Drawn<'_> {
     }
 }
 
-/// A spec's text for miette, shared among its reports, with the offset at
+/// A spec's text for miette, borrowed by every report, with the offset at
 /// which each line starts: a span is read from the lines around it alone.
-#[derive(Clone, Debug)]
-struct Lines {
+#[derive(Debug)]
+struct Lines<'t> {
     /// The file's name, as the reports show it.
-    name: std::sync::Arc<str>,
+    name: &'t str,
     /// The whole text.
-    text: std::sync::Arc<str>,
+    text: &'t str,
     /// The byte offset of each line's start, the first being 0. A line
     /// ends at `\n`, `\r\n` or a lone `\r`, as miette counts them.
-    starts: std::sync::Arc<[usize]>,
+    starts: Vec<usize>,
 }
 
-impl Lines {
-    fn new(name: &str, text: &str) -> Lines {
+impl<'t> Lines<'t> {
+    fn new(name: &'t str, text: &'t str) -> Lines<'t> {
         let bytes = text.as_bytes();
         let mut starts = vec![0];
         for (i, &b) in bytes.iter().enumerate() {
@@ -254,7 +254,7 @@ impl Lines {
                 starts.push(i + 1);
             }
         }
-        Lines { name: name.into(), text: text.into(), starts: starts.into() }
+        Lines { name, text, starts }
     }
 
     /// The line (0-based) that holds byte `offset`.
@@ -263,7 +263,7 @@ impl Lines {
     }
 }
 
-impl miette::SourceCode for Lines {
+impl miette::SourceCode for Lines<'_> {
     fn read_span<'a>(
         &'a self,
         span: &miette::SourceSpan,
