@@ -253,29 +253,28 @@ impl Parser {
         let leaf = |kind| NodeAst { label: label.clone(), span, kind, children: Vec::new() };
         let composite = input.peek2(token::Brace);
         let with_args = input.peek2(token::Paren);
-        let word = next_word(input);
-        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
-        let (kind, children) = if (is("sequence") || is("selector") || is("fallback")) && composite {
-            let selector = !is("sequence");
+        let word = Word::next(input);
+        let (kind, children) = if (word.is("sequence") || word.is("selector") || word.is("fallback")) && composite {
+            let selector = !word.is("sequence");
             input.call(Ident::parse_any)?;
             let kind = if selector { NodeKindAst::Selector } else { NodeKindAst::Sequence };
             (kind, self.braced_children(input, depth)?)
-        } else if is("parallel") && with_args {
+        } else if word.is("parallel") && with_args {
             input.parse::<kw::parallel>()?;
             let (success, failure) = self.parallel_args(input)?;
             if !input.peek(token::Brace) {
                 return Err(input.error("expected `{` and the children of the parallel").into());
             }
             (NodeKindAst::Parallel { success, failure }, self.braced_children(input, depth)?)
-        } else if is("condition") {
+        } else if word.is("condition") {
             input.parse::<kw::condition>()?;
             let f = self.formula(input, depth)?;
             self.end_of_leaf(input)?;
             return Ok(leaf(NodeKindAst::Condition(f)));
-        } else if is("invert") {
+        } else if word.is("invert") {
             input.parse::<kw::invert>()?;
             (NodeKindAst::Invert, vec![self.node(input, depth + 1)?])
-        } else if (is("timeout") || is("retry") || is("repeat")) && with_args {
+        } else if (word.is("timeout") || word.is("retry") || word.is("repeat")) && with_args {
             let word = input.call(Ident::parse_any)?.to_string();
             let (content, paren) = parens(input)?;
             if content.is_empty() {
@@ -295,7 +294,7 @@ impl Parser {
             };
             (kind, vec![self.node(input, depth + 1)?])
         } else {
-            if is("action") && starts_formula(&input.fork(), true) {
+            if word.is("action") && starts_formula(&input.fork(), true) {
                 input.parse::<kw::action>()?;
             } else {
                 self.unknown_keyword(input)?;
@@ -519,15 +518,14 @@ impl Parser {
             ));
         }
         let l = self.unary(input, depth)?;
-        let word = next_word(input);
-        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
-        if (is("until") || is("U")) && input.peek2(token::Bracket) {
+        let word = Word::next(input);
+        if (word.is("until") || word.is("U")) && input.peek2(token::Bracket) {
             let op = input.call(Ident::parse_any)?;
             let iv = self.interval(input)?;
             let r = self.until(input, depth + 1)?;
             return Ok(FormulaAst::Until(op.span(), iv, Box::new(l), Box::new(r)));
         }
-        if is("until") {
+        if word.is("until") {
             return Err(Error::with(
                 Kind::Unbounded,
                 input.error(
@@ -549,10 +547,9 @@ impl Parser {
             let bang: Token![!] = input.parse()?;
             return Ok(FormulaAst::Not(bang.span, Box::new(self.unary(input, depth + 1)?)));
         }
-        let word = next_word(input);
-        let is = |keyword: &str| word.as_ref().is_some_and(|w| w == keyword);
-        let ev = is("eventually") || is("F");
-        let al = is("always") || is("G");
+        let word = Word::next(input);
+        let ev = word.is("eventually") || word.is("F");
+        let al = word.is("always") || word.is("G");
         if (ev || al) && input.peek2(token::Bracket) {
             let op = input.call(Ident::parse_any)?;
             let iv = self.interval(input)?;
@@ -563,7 +560,7 @@ impl Parser {
                 FormulaAst::Always(op.span(), iv, f)
             });
         }
-        if is("eventually") || is("always") {
+        if word.is("eventually") || word.is("always") {
             let op = input.call(Ident::parse_any)?;
             return Err(Error::new(
                 Kind::Unbounded,
@@ -635,12 +632,21 @@ const NODE_PEEKS: [PeekFn; 9] = [
     },
 ];
 
-/// The identifier that `input` starts with, if it starts with one: a copy,
+/// The identifier that a stream starts with, if it starts with one: a copy,
 /// for the tests of the keywords it may be. (`input.peek(kw::…)` would
 /// copy it once per keyword tested, and a node or a formula tests up to a
-/// dozen.) `word == "until"` is what `peek(kw::until)` tests.
-fn next_word(input: ParseStream) -> Option<Ident> {
-    input.cursor().ident().map(|(word, _)| word)
+/// dozen.)
+struct Word(Option<Ident>);
+
+impl Word {
+    fn next(input: ParseStream) -> Word {
+        Word(input.cursor().ident().map(|(word, _)| word))
+    }
+
+    /// Whether the word is `keyword`: what `peek(kw::keyword)` tests.
+    fn is(&self, keyword: &str) -> bool {
+        self.0.as_ref().is_some_and(|w| w == keyword)
+    }
 }
 
 /// `true` if the next tokens begin a formula. With `after_word`, the word in
