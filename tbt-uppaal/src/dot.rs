@@ -26,7 +26,7 @@ use tbt_core::{NodeKind, Tree};
 
 use crate::ExportError;
 use crate::names::Names;
-use crate::text::{self, Syntax};
+use crate::text::{self, Doc, Syntax};
 use crate::uppaal;
 use crate::uppaal::Label;
 
@@ -189,9 +189,9 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
             }
         }
         if !loc.invariant.is_empty() {
-            let mut invariant = String::new();
+            let mut invariant = Doc::default();
             text::clock_constraints(&mut invariant, &loc.invariant, names, Syntax::Uppaal);
-            lines.push(invariant);
+            lines.push(invariant.into_string());
         }
         let terminal =
             template_id == i.root && (location_index == i.success.index() || location_index == i.failure.index());
@@ -205,9 +205,9 @@ fn template_body(out: &mut String, nta: &Nta, names: &Names, template_id: Templa
     for e in &t.edges {
         let text: Vec<String> = Label::of(e)
             .map(|label| {
-                let mut text = String::new();
+                let mut text = Doc::default();
                 label.write(&mut text, e, names, Syntax::Uppaal);
-                text
+                text.into_string()
             })
             .collect();
         if text.is_empty() {

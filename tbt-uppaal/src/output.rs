@@ -1,7 +1,7 @@
-//! Where a printer's document goes: into one `String`, or a chunk at a time
+//! Where a printer's document goes: into one buffer, or a chunk at a time
 //! into an [`io::Write`](std::io::Write).
 //!
-//! A printer appends its text to a `String` buffer ([`crate::text`]) and,
+//! A printer appends its text to a buffer, a [`Doc`] ([`crate::text`]) and,
 //! after every element it writes (a location, a transition, a line), asks
 //! [`Spill::check`] whether the buffer holds a chunk; when it streams, the
 //! chunk goes to the writer and the buffer is emptied. So `to_xml` and
@@ -14,6 +14,7 @@
 use std::io;
 
 use crate::ExportError;
+use crate::text::Doc;
 
 /// The size of a chunk handed to the writer.
 pub(crate) const CHUNK: usize = 1 << 16;
@@ -42,12 +43,12 @@ impl<'w> Spill<'w> {
 
     /// Hands `out` to the writer, if there is one and `out` holds a chunk.
     #[inline]
-    pub(crate) fn check(&mut self, out: &mut String) -> Result<(), ExportError> {
+    pub(crate) fn check(&mut self, out: &mut Doc) -> Result<(), ExportError> {
         if self.sink.is_some() && out.len() >= CHUNK { self.flush(out) } else { Ok(()) }
     }
 
     /// Hands all of `out` to the writer, if there is one, and flushes it.
-    pub(crate) fn finish(&mut self, out: &mut String) -> Result<(), ExportError> {
+    pub(crate) fn finish(&mut self, out: &mut Doc) -> Result<(), ExportError> {
         self.flush(out)?;
         match &mut self.sink {
             Some(sink) => sink.flush().map_err(|e| self.error(&e)),
@@ -56,7 +57,7 @@ impl<'w> Spill<'w> {
     }
 
     #[cold]
-    fn flush(&mut self, out: &mut String) -> Result<(), ExportError> {
+    fn flush(&mut self, out: &mut Doc) -> Result<(), ExportError> {
         let Some(sink) = &mut self.sink else { return Ok(()) };
         let written = sink.write_all(out.as_bytes());
         out.clear();
@@ -95,7 +96,7 @@ mod tests {
     #[test]
     fn chunks_reach_the_writer_in_order() {
         let mut sink = Vec::new();
-        let mut out = String::new();
+        let mut out = Doc::default();
         let mut spill = Spill::to(&mut sink, "test");
         let mut expected = String::new();
         for i in 0..20_000 {
@@ -106,13 +107,14 @@ mod tests {
             assert!(out.len() < CHUNK);
         }
         spill.finish(&mut out).unwrap();
-        assert!(out.is_empty());
+        assert_eq!(out.len(), 0);
         assert_eq!(String::from_utf8(sink).unwrap(), expected);
     }
 
     #[test]
     fn without_a_writer_the_buffer_keeps_everything() {
-        let mut out = "x".repeat(3 * CHUNK);
+        let mut out = Doc::default();
+        out.push_str(&"x".repeat(3 * CHUNK));
         let mut spill = Spill::none("test");
         spill.check(&mut out).unwrap();
         spill.finish(&mut out).unwrap();
@@ -122,7 +124,8 @@ mod tests {
     #[test]
     fn a_failing_writer_is_an_error_that_names_the_format() {
         let mut sink = Full { budget: 10 };
-        let mut out = "y".repeat(CHUNK);
+        let mut out = Doc::default();
+        out.push_str(&"y".repeat(CHUNK));
         let mut spill = Spill::to(&mut sink, "UPPAAL");
         let e = spill.check(&mut out).unwrap_err();
         assert_eq!(e.to_string(), "cannot write the UPPAAL document: no space left");

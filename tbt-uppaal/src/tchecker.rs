@@ -58,7 +58,7 @@ use tbt_core::automata::{AssignOp, ChannelKind, Edge, LocationKind, Nta, SyncDir
 use crate::ExportError;
 use crate::names::{Names, Rules};
 use crate::output::{self, Spill};
-use crate::text::{self, Syntax};
+use crate::text::{self, Doc, Syntax};
 
 const FORMAT: &str = "TChecker";
 
@@ -145,9 +145,9 @@ fn can_fire(kind: ChannelKind, dir: SyncDir, p: usize, parts: &Partners) -> bool
 /// channel or updates whose order TChecker would change (see the module
 /// documentation).
 pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
-    let mut out = String::new();
+    let mut out = Doc::default();
     print(nta, name, &mut out, &mut Spill::none(FORMAT), estimated_size(nta))?;
-    Ok(out)
+    Ok(out.into_string())
 }
 
 /// Writes the document of [`to_tck`] to `sink`, a chunk of 64 KiB at a time
@@ -168,7 +168,7 @@ pub fn to_tck(nta: &Nta, name: &str) -> Result<String, ExportError> {
 /// # Errors
 /// As [`to_tck`], and [`ExportError::Write`] if `sink` fails.
 pub fn write_tck(nta: &Nta, name: &str, mut sink: impl io::Write) -> Result<(), ExportError> {
-    let mut out = String::new();
+    let mut out = Doc::default();
     let mut spill = Spill::to(&mut sink, FORMAT);
     print(nta, name, &mut out, &mut spill, output::STREAM_CAPACITY)?;
     spill.finish(&mut out)
@@ -176,7 +176,7 @@ pub fn write_tck(nta: &Nta, name: &str, mut sink: impl io::Write) -> Result<(), 
 
 /// Checks the network and prints its document into `out` (reserved with
 /// `capacity` once the checks pass), handing it to `spill` as it grows.
-fn print(nta: &Nta, name: &str, out: &mut String, spill: &mut Spill, capacity: usize) -> Result<(), ExportError> {
+fn print(nta: &Nta, name: &str, out: &mut Doc, spill: &mut Spill, capacity: usize) -> Result<(), ExportError> {
     crate::check(nta)?;
     if crate::names::identifier(name) != name || is_reserved(name) {
         return Err(ExportError::Name {
@@ -250,7 +250,7 @@ fn print(nta: &Nta, name: &str, out: &mut String, spill: &mut Spill, capacity: u
         };
         out.push_str("int:1:");
         for bound in [lo, hi, init] {
-            text::int(out, bound);
+            out.int(bound);
             out.push(':');
         }
         out.push_str(&names.vars[i]);
@@ -346,7 +346,7 @@ fn print(nta: &Nta, name: &str, out: &mut String, spill: &mut Spill, capacity: u
             if others.peek().is_none() {
                 continue;
             }
-            let mut sync = |out: &mut String| {
+            let mut sync = |out: &mut Doc| {
                 if std::mem::take(&mut first_sync) {
                     out.push('\n');
                 }
@@ -384,17 +384,17 @@ fn estimated_size(nta: &Nta) -> usize {
 
 /// The attributes of a location or edge, `a : b : c`, written in place.
 struct Attributes<'o> {
-    out: &'o mut String,
+    out: &'o mut Doc,
     first: bool,
 }
 
 impl<'o> Attributes<'o> {
-    fn new(out: &'o mut String) -> Attributes<'o> {
+    fn new(out: &'o mut Doc) -> Attributes<'o> {
         Attributes { out, first: true }
     }
 
     /// The buffer, after the separator if this is not the first attribute.
-    fn next(&mut self) -> &mut String {
+    fn next(&mut self) -> &mut Doc {
         if !std::mem::take(&mut self.first) {
             self.out.push_str(" : ");
         }

@@ -54,7 +54,7 @@ impl Syntax {
     }
 
     /// An operator between two operands.
-    fn op(self, out: &mut String, symbol: &str) {
+    fn op(self, out: &mut Doc, symbol: &str) {
         match self {
             Syntax::Uppaal => {
                 out.push(' ');
@@ -77,13 +77,131 @@ impl Syntax {
     }
 }
 
-/// Appends the decimal digits of `value`.
-pub(crate) fn int(out: &mut String, value: impl itoa::Integer) {
-    out.push_str(itoa::Buffer::new().format(value));
+/// A document being written: bytes that are always UTF-8 (text goes in as
+/// `&str` and `char`), with `String`'s `push_str` and `push`, and integers
+/// written in place.
+///
+/// A byte buffer of its own rather than a `String`: most of an exported
+/// document is short numbers (coordinates, ids, bounds), and a `String` can
+/// only take a number's digits as a `&str` of some length, which is a call
+/// to `memcpy` for a few bytes. [`Doc::int`] instead appends eight bytes at
+/// once, writes the digits over them and cuts the rest off again.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Doc {
+    bytes: Vec<u8>,
+}
+
+impl Doc {
+    /// An empty document with room for `capacity` bytes.
+    pub(crate) fn with_capacity(capacity: usize) -> Doc {
+        Doc { bytes: Vec::with_capacity(capacity) }
+    }
+
+    /// Reserves room for `additional` more bytes.
+    pub(crate) fn reserve(&mut self, additional: usize) {
+        self.bytes.reserve(additional);
+    }
+
+    /// The number of bytes written.
+    pub(crate) fn len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    /// Empties the document, keeping its memory.
+    pub(crate) fn clear(&mut self) {
+        self.bytes.clear();
+    }
+
+    /// The bytes written.
+    pub(crate) fn as_bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+
+    /// The document as a `String`.
+    pub(crate) fn into_string(self) -> String {
+        String::from_utf8(self.bytes).expect("a document is written from `&str` and `char` only")
+    }
+
+    /// Appends `text`.
+    #[inline]
+    pub(crate) fn push_str(&mut self, text: &str) {
+        self.bytes.extend_from_slice(text.as_bytes());
+    }
+
+    /// Appends `c`.
+    #[inline]
+    pub(crate) fn push(&mut self, c: char) {
+        if c.is_ascii() {
+            self.bytes.push(c as u8);
+        } else {
+            self.push_str(c.encode_utf8(&mut [0; 4]));
+        }
+    }
+
+    /// Appends the decimal digits of `value` (with a `-` if negative).
+    #[inline]
+    pub(crate) fn int(&mut self, value: i64) {
+        if value < 0 {
+            self.bytes.push(b'-');
+        }
+        self.count(value.unsigned_abs());
+    }
+
+    /// Appends the decimal digits of `value`.
+    #[inline]
+    pub(crate) fn count(&mut self, value: impl Into<u64>) {
+        let value = value.into();
+        match u32::try_from(value) {
+            Ok(short) if short < 100_000_000 => self.short(short),
+            _ => self.push_str(itoa::Buffer::new().format(value)),
+        }
+    }
+
+    /// Appends the digits of `value`, which has at most eight: written two
+    /// at a time from the right into an eight-byte block, which is then
+    /// shifted so that the number starts the block, appended whole, and cut
+    /// back to the number's length.
+    fn short(&mut self, mut value: u32) {
+        let mut block = [b'0'; 8];
+        let mut start = 8;
+        while value >= 100 {
+            let pair = 2 * (value % 100) as usize;
+            value /= 100;
+            start -= 2;
+            block[start..start + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        }
+        if value >= 10 {
+            let pair = 2 * value as usize;
+            start -= 2;
+            block[start..start + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        } else {
+            start -= 1;
+            block[start] = b'0' + value as u8;
+        }
+        let number = u64::from_le_bytes(block) >> (8 * start);
+        let end = self.bytes.len() + (8 - start);
+        self.bytes.extend_from_slice(&number.to_le_bytes());
+        self.bytes.truncate(end);
+    }
+}
+
+/// `00`, `01`, …, `99`.
+const PAIRS: &[u8; 200] = b"\
+    0001020304050607080910111213141516171819\
+    2021222324252627282930313233343536373839\
+    4041424344454647484950515253545556575859\
+    6061626364656667686970717273747576777879\
+    8081828384858687888990919293949596979899";
+
+impl std::fmt::Write for Doc {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.push_str(s);
+        Ok(())
+    }
 }
 
 /// Appends `text` with `<`, `>`, `&`, `'` and `"` escaped for XML.
-pub(crate) fn escaped(out: &mut String, text: &str) {
+pub(crate) fn escaped(out: &mut Doc, text: &str) {
     let mut start = 0;
     for (i, b) in text.bytes().enumerate() {
         let entity = match b {
@@ -102,7 +220,7 @@ pub(crate) fn escaped(out: &mut String, text: &str) {
 }
 
 /// Appends `items`, each written by `write`, with `separator` between them.
-fn joined<T>(out: &mut String, items: &[T], separator: &str, mut write: impl FnMut(&mut String, &T)) {
+fn joined<T>(out: &mut Doc, items: &[T], separator: &str, mut write: impl FnMut(&mut Doc, &T)) {
     for (i, item) in items.iter().enumerate() {
         if i > 0 {
             out.push_str(separator);
@@ -112,26 +230,26 @@ fn joined<T>(out: &mut String, items: &[T], separator: &str, mut write: impl FnM
 }
 
 /// Appends a clock constraint: `x <= 30` / `x<=30`.
-pub(crate) fn clock_constraint(out: &mut String, c: &ClockConstraint, names: &Names, syntax: Syntax) {
+pub(crate) fn clock_constraint(out: &mut Doc, c: &ClockConstraint, names: &Names, syntax: Syntax) {
     out.push_str(&names.clocks[c.clock.index()]);
     syntax.op(out, c.op.symbol());
-    int(out, c.bound);
+    out.int(c.bound);
 }
 
 /// Appends a conjunction of clock constraints (an invariant).
-pub(crate) fn clock_constraints(out: &mut String, cs: &[ClockConstraint], names: &Names, syntax: Syntax) {
+pub(crate) fn clock_constraints(out: &mut Doc, cs: &[ClockConstraint], names: &Names, syntax: Syntax) {
     joined(out, cs, syntax.and(), |out, c| clock_constraint(out, c, names, syntax));
 }
 
 /// Appends one conjunct of a guard.
-pub(crate) fn constraint(out: &mut String, c: &Constraint, names: &Names, syntax: Syntax) {
+pub(crate) fn constraint(out: &mut Doc, c: &Constraint, names: &Names, syntax: Syntax) {
     match *c {
         Constraint::Clock(cc) => clock_constraint(out, &cc, names, syntax),
         Constraint::Int { var, op, rhs } => {
             out.push_str(&names.vars[var.index()]);
             syntax.op(out, op.symbol());
             match rhs {
-                IntTerm::Const(k) => int(out, k),
+                IntTerm::Const(k) => out.int(k),
                 IntTerm::Var(v) => out.push_str(&names.vars[v.index()]),
             }
         }
@@ -151,12 +269,12 @@ pub(crate) fn constraint(out: &mut String, c: &Constraint, names: &Names, syntax
 }
 
 /// Appends a guard (a conjunction; nothing for the empty guard).
-pub(crate) fn guard(out: &mut String, cs: &[Constraint], names: &Names, syntax: Syntax) {
+pub(crate) fn guard(out: &mut Doc, cs: &[Constraint], names: &Names, syntax: Syntax) {
     joined(out, cs, syntax.and(), |out, c| constraint(out, c, names, syntax));
 }
 
 /// Appends one update.
-pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax) {
+pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
     match (*u, syntax.uppaal()) {
         (Update::ResetClock(c), _) => {
             out.push_str(&names.clocks[c.index()]);
@@ -169,7 +287,7 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
                 AssignOp::Add => " += ",
                 AssignOp::Sub => " -= ",
             });
-            int(out, value);
+            out.int(value);
         }
         (Update::Int { var, op, value }, false) => {
             let v = &names.vars[var.index()];
@@ -178,7 +296,7 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
             // TChecker has no `+=`: `m=m+1`, with the sign folded in.
             let adds = match op {
                 AssignOp::Set => {
-                    int(out, value);
+                    out.int(value);
                     return;
                 }
                 AssignOp::Add => value >= 0,
@@ -186,7 +304,7 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
             };
             out.push_str(v);
             out.push(if adds { '+' } else { '-' });
-            int(out, value.unsigned_abs());
+            out.count(value.unsigned_abs());
         }
         (Update::Bool { var, value }, true) => {
             out.push_str(&names.vars[var.index()]);
@@ -200,7 +318,7 @@ pub(crate) fn update(out: &mut String, u: &Update, names: &Names, syntax: Syntax
 }
 
 /// Appends a sequence of updates.
-pub(crate) fn updates(out: &mut String, us: &[Update], names: &Names, syntax: Syntax) {
+pub(crate) fn updates(out: &mut Doc, us: &[Update], names: &Names, syntax: Syntax) {
     joined(out, us, syntax.then(), |out, u| update(out, u, names, syntax));
 }
 
@@ -210,19 +328,43 @@ mod tests {
 
     #[test]
     fn escaping_keeps_other_text() {
-        let mut out = String::from("[");
+        let mut out = Doc::default();
+        out.push('[');
         escaped(&mut out, "x < 3 && y > 'a' \"b\" é");
-        assert_eq!(out, "[x &lt; 3 &amp;&amp; y &gt; &apos;a&apos; &quot;b&quot; é");
-        let mut plain = String::new();
+        assert_eq!(out.into_string(), "[x &lt; 3 &amp;&amp; y &gt; &apos;a&apos; &quot;b&quot; é");
+        let mut plain = Doc::default();
         escaped(&mut plain, "no entities");
-        assert_eq!(plain, "no entities");
+        assert_eq!(plain.into_string(), "no entities");
     }
 
     #[test]
-    fn integers() {
-        let mut out = String::new();
-        int(&mut out, -42i64);
-        int(&mut out, 7u64);
-        assert_eq!(out, "-427");
+    fn integers_are_written_as_itoa_writes_them() {
+        let mut values: Vec<i64> = vec![0, 7, -42, i64::MIN, i64::MAX, 99_999_999, 100_000_000, -100_000_000];
+        for digits in 0..19 {
+            let p = 10i64.pow(digits);
+            values.extend([p - 1, p, p + 1, -p, -(p - 1)]);
+        }
+        for v in values {
+            let mut out = Doc::default();
+            out.push_str("a");
+            out.int(v);
+            out.push('é');
+            assert_eq!(out.into_string(), format!("a{v}é"));
+        }
+        let mut out = Doc::default();
+        out.count(u64::MAX);
+        out.count(0u32);
+        assert_eq!(out.into_string(), format!("{}0", u64::MAX));
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_integer_is_written_as_display_writes_it(v: i64, u: u64) {
+            let mut out = Doc::default();
+            out.int(v);
+            out.push(' ');
+            out.count(u);
+            proptest::prop_assert_eq!(out.into_string(), format!("{v} {u}"));
+        }
     }
 }

@@ -49,7 +49,7 @@ use crate::ExportError;
 use crate::layout::{self, LINE, Point};
 use crate::names::{Names, Rules};
 use crate::output::{self, Spill};
-use crate::text::{self, Syntax};
+use crate::text::{self, Doc, Syntax};
 
 /// The document type declaration (without `<!DOCTYPE` and `>`).
 pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.6//EN' \
@@ -277,7 +277,7 @@ pub fn to_xml(nta: &Nta) -> Result<String, ExportError> {
     crate::check(nta)?;
     let mut w = Xml::new(estimated_size(nta));
     print(&mut w, nta, &mut Spill::none(FORMAT))?;
-    Ok(w.out)
+    Ok(w.out.into_string())
 }
 
 /// Writes the document of [`to_xml`] to `sink`, a chunk of 64 KiB at a time
@@ -357,7 +357,7 @@ fn print(w: &mut Xml, nta: &Nta, spill: &mut Spill) -> Result<(), ExportError> {
 /// wrote before (the snapshot tests hold it byte for byte), and the
 /// `parse_back` tests read every exported document with `quick-xml`'s reader.
 struct Xml {
-    out: String,
+    out: Doc,
     depth: usize,
     /// The tag of the last start tag.
     tag: &'static str,
@@ -365,7 +365,7 @@ struct Xml {
 
 impl Xml {
     fn new(capacity: usize) -> Xml {
-        Xml { out: String::with_capacity(capacity), depth: 0, tag: "" }
+        Xml { out: Doc::with_capacity(capacity), depth: 0, tag: "" }
     }
 
     fn line(&mut self) {
@@ -430,7 +430,8 @@ impl Xml {
 
 /// The global declarations.
 fn declarations(nta: &Nta, names: &Names) -> String {
-    let mut s = format!("// Clock constants are ticks: one tick is {} time unit(s) of the spec.\n", nta.time_unit);
+    let mut s = Doc::default();
+    s.push_str(&format!("// Clock constants are ticks: one tick is {} time unit(s) of the spec.\n", nta.time_unit));
     for c in &names.clocks {
         s.push_str("clock ");
         s.push_str(c);
@@ -441,13 +442,13 @@ fn declarations(nta: &Nta, names: &Names) -> String {
         match v.kind {
             VarKind::Int { min, max, init } => {
                 s.push_str("int[");
-                text::int(&mut s, min);
+                s.int(min);
                 s.push(',');
-                text::int(&mut s, max);
+                s.int(max);
                 s.push_str("] ");
                 s.push_str(name);
                 s.push_str(" = ");
-                text::int(&mut s, init);
+                s.int(init);
             }
             VarKind::Bool { init } => {
                 s.push_str("bool ");
@@ -465,7 +466,7 @@ fn declarations(nta: &Nta, names: &Names) -> String {
         s.push_str(&names.channels[i]);
         s.push_str(";\n");
     }
-    s
+    s.into_string()
 }
 
 /// The system declaration: one instance per template, then the system line.
@@ -502,19 +503,17 @@ fn write_template(
     // written as a few literal pieces that carry their indentation, rather
     // than tag by tag through `Xml`.
     //
-    // The ids `id<template>_<location>` are written once, into one string:
-    // each is used by its location and by every transition from or to it.
-    let mut ids = String::with_capacity(12 * t.locations.len());
-    let mut id_ends = Vec::with_capacity(t.locations.len() + 1);
-    id_ends.push(0);
-    for location in 0..t.locations.len() {
-        ids.push_str("id");
-        text::int(&mut ids, template_index);
-        ids.push('_');
-        text::int(&mut ids, location);
-        id_ends.push(ids.len());
-    }
-    let id = |out: &mut String, location: usize| out.push_str(&ids[id_ends[location]..id_ends[location + 1]]);
+    // The ids are `id<template>_<location>`: the `id<template>_` of this
+    // template once, then the location's number, per use.
+    let mut prefix = Doc::default();
+    prefix.push_str("id");
+    prefix.count(template_index as u64);
+    prefix.push('_');
+    let prefix = prefix.into_string();
+    let id = |out: &mut Doc, location: usize| {
+        out.push_str(&prefix);
+        out.count(location as u64);
+    };
     let out = &mut w.out;
     for (location_index, loc) in t.locations.iter().enumerate() {
         let p = layout.locations[location_index];
@@ -576,11 +575,11 @@ fn write_template(
 }
 
 /// ` x="X" y="Y"`: the coordinates of an element.
-fn xy(out: &mut String, p: Point) {
+fn xy(out: &mut Doc, p: Point) {
     out.push_str(" x=\"");
-    text::int(out, p.x);
+    out.int(p.x);
     out.push_str("\" y=\"");
-    text::int(out, p.y);
+    out.int(p.y);
     out.push('"');
 }
 
@@ -615,7 +614,7 @@ impl Label {
     }
 
     /// Appends the label's text for `e`, in UPPAAL's syntax.
-    pub(crate) fn write(self, out: &mut String, e: &Edge, names: &Names, syntax: Syntax) {
+    pub(crate) fn write(self, out: &mut Doc, e: &Edge, names: &Names, syntax: Syntax) {
         match self {
             Label::Guard => text::guard(out, &e.guard.0, names, syntax),
             Label::Synchronisation => {

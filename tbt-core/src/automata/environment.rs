@@ -36,10 +36,11 @@ pub fn add_free_environment_with_finish(nta: &mut Nta) -> TemplateId {
 
 /// The free environment, with or without the end of the trace.
 fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
-    let mut names = Names::with_taken(all_names(nta));
+    let mut names = environment_scope(nta);
     let clock = ClockId(nta.clocks.len() as u32);
     nta.clocks.push(Clock { name: names.fresh("t_env") });
-    let mut locations = Vec::new();
+    let props = nta.interface.props.len();
+    let mut locations = Vec::with_capacity(props + 5);
     let mut location = |name: String, kind| {
         locations.push(environment_location(name, kind));
         LocationId(locations.len() as u32 - 1)
@@ -50,11 +51,18 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
         .interface
         .props
         .iter()
-        .map(|&p| location(format!("set_{}", nta.vars[p.index()].name), LocationKind::Committed))
+        .map(|&p| {
+            let var = &nta.vars[p.index()].name;
+            let mut name = String::with_capacity(4 + var.len());
+            name.push_str("set_");
+            name.push_str(var);
+            location(name, LocationKind::Committed)
+        })
         .collect();
     let send = location("send".into(), LocationKind::Committed);
     let first = chain.first().copied().unwrap_or(send);
-    let mut edges = vec![
+    let mut edges = Vec::with_capacity(2 * props + 5);
+    edges.extend([
         Edge { source: init, target: first, guard: Guard::always(), sync: None, updates: vec![] },
         Edge {
             source: ready,
@@ -63,7 +71,7 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
             sync: None,
             updates: vec![],
         },
-    ];
+    ]);
     for (i, &p) in nta.interface.props.iter().enumerate() {
         let next = chain.get(i + 1).copied().unwrap_or(send);
         for value in [true, false] {
@@ -152,7 +160,7 @@ fn trace_environment(
         .enumerate()
         .map(|(k, &t)| to_ticks(t, nta.time_unit, &format!("observation {k}: time stamp")))
         .collect::<Result<_, _>>()?;
-    let mut names = Names::with_taken(all_names(nta));
+    let mut names = environment_scope(nta);
     let clock = ClockId(nta.clocks.len() as u32);
     nta.clocks.push(Clock { name: names.fresh("t_env") });
     let mut locations = Vec::new();
@@ -279,7 +287,7 @@ pub fn add_world_environment(
         }
         durations.push(to_ticks(d, nta.time_unit, &what)?);
     }
-    let mut names = Names::with_taken(all_names(nta));
+    let mut names = environment_scope(nta);
     let clock = ClockId(nta.clocks.len() as u32);
     nta.clocks.push(Clock { name: names.fresh("t_env") });
     let state = VarId(nta.vars.len() as u32);
@@ -376,13 +384,23 @@ fn check_trace(times: &[f64], valuations: &[Vec<bool>]) -> Result<(), AutomataEr
     Ok(())
 }
 
-/// Every global name of the network.
-fn all_names(nta: &Nta) -> impl Iterator<Item = &str> {
+/// The global names an environment declares, before a suffix makes them
+/// free: the clock, the world's state, the template and the process.
+const ENVIRONMENT_NAMES: [&str; 4] = ["t_env", "world_state", "Env", "env"];
+
+/// The scope in which an environment's names are made: the global names of
+/// the network that start with one of [`ENVIRONMENT_NAMES`]. A name made
+/// from the base `b` is `b` or `b_<n>`, so only names that start with `b`
+/// can take it, and the scope needs no other (a network of `n` leaves has
+/// some `2n` global names, hashing them all would be most of the work of
+/// adding the environment).
+fn environment_scope(nta: &Nta) -> Names {
     let clocks = nta.clocks.iter().map(|c| c.name.as_str());
     let vars = nta.vars.iter().map(|v| v.name.as_str());
     let channels = nta.channels.iter().map(|c| c.name.as_str());
     let templates = nta.templates.iter().map(|t| t.name.as_str());
-    clocks.chain(vars).chain(channels).chain(templates).chain(nta.system.iter().map(|p| p.name.as_str()))
+    let all = clocks.chain(vars).chain(channels).chain(templates).chain(nta.system.iter().map(|p| p.name.as_str()));
+    Names::with_taken(all.filter(|name| ENVIRONMENT_NAMES.iter().any(|base| name.starts_with(base))))
 }
 
 /// Adds (or replaces) the environment template and its process.

@@ -42,19 +42,22 @@ impl Continuation {
         Continuation::Split { condition, yes: Rc::new(yes), no: Rc::new(no) }
     }
 
-    /// The same continuation, with `events` happening first on every branch.
-    pub(super) fn tagged(&self, events: &[EdgeEvent]) -> Continuation {
+    /// The same continuation, with `event` (if any) happening first on every
+    /// branch; without an event (a builder that records none), the same
+    /// continuation.
+    pub(super) fn tagged(&self, event: Option<EdgeEvent>) -> Continuation {
+        let Some(event) = event else { return self.clone() };
         match self {
             Continuation::Go(Arrival { location, updates, reply, events: more }) => Continuation::Go(Arrival {
                 location: *location,
                 updates: updates.clone(),
                 reply: *reply,
-                events: events.iter().chain(more).copied().collect(),
+                events: std::iter::once(event).chain(more.iter().copied()).collect(),
             }),
             Continuation::Split { condition, yes, no } => Continuation::Split {
                 condition: *condition,
-                yes: Rc::new(yes.tagged(events)),
-                no: Rc::new(no.tagged(events)),
+                yes: Rc::new(yes.tagged(Some(event))),
+                no: Rc::new(no.tagged(Some(event))),
             },
         }
     }
@@ -86,23 +89,29 @@ impl Exits {
         next
     }
 
-    /// The exits of a child whose decision `v` makes `id` decide `v` too.
-    pub(super) fn deciding(&self, id: NodeId) -> Exits {
+    /// The exits of a child whose decision `v` makes `id` decide `v` too
+    /// (recorded as events if `records`).
+    pub(super) fn deciding(&self, id: NodeId, records: bool) -> Exits {
         Exits {
-            success: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
-            failure: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
+            success: self.success.tagged(decision(id, Ternary::Success, records)),
+            failure: self.failure.tagged(decision(id, Ternary::Failure, records)),
             expiries: self.expiries.clone(),
             running: self.running,
         }
     }
 
     /// The exits of the child of `Not` node `id`.
-    pub(super) fn swapped(&self, id: NodeId) -> Exits {
+    pub(super) fn swapped(&self, id: NodeId, records: bool) -> Exits {
         Exits {
-            success: self.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]),
-            failure: self.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]),
+            success: self.failure.tagged(decision(id, Ternary::Failure, records)),
+            failure: self.success.tagged(decision(id, Ternary::Success, records)),
             expiries: self.expiries.clone(),
             running: self.running,
         }
     }
+}
+
+/// The event of `id` deciding `v`, if events are recorded.
+pub(super) fn decision(id: NodeId, v: Ternary, records: bool) -> Option<EdgeEvent> {
+    records.then_some(EdgeEvent::Decide(id, v))
 }

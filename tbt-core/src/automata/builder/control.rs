@@ -20,7 +20,7 @@ impl Builder<'_> {
         let node = self.tree.node(id);
         let sequence = matches!(node.kind(), NodeKind::Sequence);
         let children = node.children();
-        let own = exits.deciding(id);
+        let own = exits.deciding(id, self.records_events);
         for (i, &child) in children.iter().enumerate() {
             let next = if let Some(&following) = children.get(i + 1) {
                 self.start_continuation(following)
@@ -47,7 +47,7 @@ impl Builder<'_> {
         exits: &Exits,
     ) -> Result<(), AutomataError> {
         let child = self.tree.node(id).children()[0];
-        self.wire(template, child, &exits.swapped(id))
+        self.wire(template, child, &exits.swapped(id, self.records_events))
     }
 
     /// A node that is its only child (a single-child Parallel, a one-attempt
@@ -59,6 +59,6 @@ impl Builder<'_> {
         exits: &Exits,
     ) -> Result<(), AutomataError> {
         let child = self.tree.node(id).children()[0];
-        self.wire(template, child, &exits.deciding(id))
+        self.wire(template, child, &exits.deciding(id, self.records_events))
     }
 }

@@ -70,7 +70,7 @@ impl Builder<'_> {
         exits: &Exits,
     ) -> Result<(), AutomataError> {
         let within = Constraint::Clock(ClockConstraint { clock: timeout.clock, op: CmpOp::Le, bound: timeout.bound });
-        let own = exits.deciding(id);
+        let own = exits.deciding(id, self.records_events);
         let mut child_exits = own.clone();
         child_exits.success = Continuation::split(within, own.success.clone(), own.failure.clone());
         child_exits.expiries.push((negate(within), own.failure.clone()));
@@ -89,7 +89,7 @@ impl Builder<'_> {
         let node = self.tree.node(id);
         let retry = matches!(node.kind(), NodeKind::Retry(_));
         let child = node.children()[0];
-        let own = exits.deciding(id);
+        let own = exits.deciding(id, self.records_events);
         let (location, mut updates, events) = self.start(child);
         updates.splice(
             0..0,

@@ -10,27 +10,41 @@ use std::borrow::Cow;
 use std::rc::Rc;
 
 use super::Builder;
-use super::continuation::{Continuation, Exits};
+use super::continuation::{Continuation, Exits, decision};
 use super::template::TemplateBuilder;
 use crate::automata::AutomataError;
-use crate::automata::events::EdgeEvent;
 use crate::automata::guards::negate;
 use crate::automata::leaf::{ClockBound, LeafMachine, Outcome};
 use crate::automata::model::*;
 use crate::ternary::Ternary;
 use crate::tree::NodeId;
 
-/// The locations and clocks of one leaf.
-#[derive(Clone, Debug)]
+/// The locations and clocks of one leaf. They are made one after the
+/// other, so a few numbers say where they all are: the entry, then a
+/// waiting location and its step location per waiting state; the hold
+/// clocks in a row.
+#[derive(Clone, Copy, Debug)]
 pub(super) struct LeafLocations {
-    /// The committed entry.
+    /// The committed entry; waiting state `j` waits in `entry + 1 + 2j` and
+    /// steps in the location after it.
     pub entry: LocationId,
-    /// Per waiting state: the waiting location and its step location.
-    pub waits: Vec<(LocationId, LocationId)>,
     /// The leaf clock, reset at the start (if some atom is temporal).
     pub clock: Option<ClockId>,
-    /// The clock of every hold atom of the leaf.
-    pub holds: Vec<ClockId>,
+    /// The clock of the first hold atom of the leaf (the others follow).
+    first_hold: ClockId,
+}
+
+impl LeafLocations {
+    /// The waiting location of waiting state `j` and its step location.
+    fn wait(&self, j: usize) -> (LocationId, LocationId) {
+        let wait = self.entry.0 + 1 + 2 * j as u32;
+        (LocationId(wait), LocationId(wait + 1))
+    }
+
+    /// The clock of hold atom `h`.
+    fn hold(&self, h: usize) -> ClockId {
+        ClockId(self.first_hold.0 + h as u32)
+    }
 }
 
 impl Builder<'_> {
@@ -42,22 +56,22 @@ impl Builder<'_> {
         let timed = machine.timed;
         let holds = if states > 0 { machine.holds } else { 0 };
         let entry = template.location_joined(&base, "_entry", LocationKind::Committed, Some(id), LocationRole::Entry);
-        let waits = (0..states)
-            .map(|j| {
-                let (wait, step): (Cow<str>, Cow<str>) = if states == 1 {
-                    ("_wait".into(), "_step".into())
-                } else {
-                    (format!("_wait{j}").into(), format!("_step{j}").into())
-                };
-                let wait = template.location_joined(&base, &wait, LocationKind::Normal, Some(id), LocationRole::Wait);
-                let step =
-                    template.location_joined(&base, &step, LocationKind::Committed, Some(id), LocationRole::Step);
-                (wait, step)
-            })
-            .collect();
+        for j in 0..states {
+            let (wait, step): (Cow<str>, Cow<str>) = if states == 1 {
+                ("_wait".into(), "_step".into())
+            } else {
+                (format!("_wait{j}").into(), format!("_step{j}").into())
+            };
+            let wait = template.location_joined(&base, &wait, LocationKind::Normal, Some(id), LocationRole::Wait);
+            let step = template.location_joined(&base, &step, LocationKind::Committed, Some(id), LocationRole::Step);
+            debug_assert_eq!((wait, step), LeafLocations { entry, clock: None, first_hold: ClockId(0) }.wait(j));
+        }
         let clock = if timed && states > 0 { Some(self.clock("x_", &base)) } else { None };
-        let holds = (0..holds).map(|_| self.clock("y_", &base)).collect();
-        LeafLocations { entry, waits, clock, holds }
+        let first_hold = ClockId(self.clocks.len() as u32);
+        for _ in 0..holds {
+            self.clock("y_", &base);
+        }
+        LeafLocations { entry, clock, first_hold }
     }
 
     /// The edges of leaf `id`: from its entry, and from the step location of
@@ -73,8 +87,8 @@ impl Builder<'_> {
         let machine = Rc::clone(machine);
         let vars = props.iter().map(|p| self.prop_vars[p]).collect();
         let closing_now = closing_now(template);
-        let success = Rc::new(exits.success.tagged(&[EdgeEvent::Decide(id, Ternary::Success)]));
-        let failure = Rc::new(exits.failure.tagged(&[EdgeEvent::Decide(id, Ternary::Failure)]));
+        let success = Rc::new(exits.success.tagged(decision(id, Ternary::Success, self.records_events)));
+        let failure = Rc::new(exits.failure.tagged(decision(id, Ternary::Failure, self.records_events)));
         let wiring =
             LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now, success, failure };
         for edge in &machine.entry {
@@ -82,7 +96,7 @@ impl Builder<'_> {
             template.emit(leaf.entry, Guard(wiring.literals(&edge.cube).collect()), None, vec![], &next);
         }
         for (j, edges) in machine.states.iter().enumerate() {
-            let (wait, step) = leaf.waits[j];
+            let (wait, step) = leaf.wait(j);
             template.wake(wait, step);
             // The end of the trace: decide with `open` false.
             template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], wiring.decided(machine.closed[j]));
@@ -94,7 +108,7 @@ impl Builder<'_> {
                     constraints.push(wiring.on(clock, bound)?);
                 }
                 for &(hold, bound) in &edge.holds {
-                    constraints.push(wiring.on(leaf.holds[hold], bound)?);
+                    constraints.push(wiring.on(leaf.hold(hold), bound)?);
                 }
                 constraints.extend(wiring.literals(&edge.cube));
                 let guard = Guard(constraints);
@@ -160,8 +174,8 @@ impl LeafWiring<'_, '_> {
             _ => vec![],
         };
         // The hold clocks of the counted starts made here.
-        updates.extend(resets.iter().map(|&h| Update::ResetClock(self.leaf.holds[h])));
-        let wait = Rc::new(self.exits.wait(self.leaf.waits[j].0, updates));
+        updates.extend(resets.iter().map(|&h| Update::ResetClock(self.leaf.hold(h))));
+        let wait = Rc::new(self.exits.wait(self.leaf.wait(j).0, updates));
         if at_entry {
             let closed = Rc::clone(self.decided(self.machine.closed[j]));
             Rc::new(Continuation::Split { condition: self.closing_now, yes: closed, no: wait })

@@ -236,7 +236,9 @@ impl Builder<'_> {
             }
             Allocation::Nothing => self.start(node.children()[0]),
         };
-        events.insert(0, EdgeEvent::Start(id));
+        if self.records_events {
+            events.insert(0, EdgeEvent::Start(id));
+        }
         (location, updates, events)
     }
 

@@ -129,7 +129,7 @@ impl Builder<'_> {
             Some(Sync::send(p.run)),
             vec![set_zero(p.successes), set_zero(p.failures), flag(false)],
         );
-        let own = exits.deciding(id);
+        let own = exits.deciding(id, self.records_events);
         let closing_now = Constraint::Bool { var: template.closing, value: true };
         // A pass asks every child, in order, to process the observation;
         // when the template is being closed, a second pass (with `closing`
