@@ -16,7 +16,7 @@
 //! those characters, and [`Syntax::UppaalXml`] writes the operators already
 //! escaped, straight into the document.
 
-use tbt_core::automata::{AssignOp, ClockConstraint, Constraint, IntTerm, Update};
+use tbt_core::automata::{AssignOp, ClockConstraint, CmpOp, Constraint, IntTerm, Update};
 
 use crate::names::Names;
 
@@ -53,27 +53,21 @@ impl Syntax {
         }
     }
 
-    /// An operator between two operands.
-    fn op(self, out: &mut Doc, symbol: &str) {
-        match self {
-            Syntax::Uppaal => {
-                out.push(' ');
-                out.push_str(symbol);
-                out.push(' ');
-            }
-            Syntax::UppaalXml => {
-                out.push(' ');
-                out.push_str(match symbol {
-                    "<" => "&lt;",
-                    "<=" => "&lt;=",
-                    ">" => "&gt;",
-                    ">=" => "&gt;=",
-                    _ => symbol,
-                });
-                out.push(' ');
-            }
-            Syntax::Tchecker => out.push_str(symbol),
-        }
+    /// A comparison between two operands, with the spaces around it.
+    fn op(self, out: &mut Doc, op: CmpOp) {
+        out.push_str(match (self, op) {
+            (Syntax::Uppaal, CmpOp::Lt) => " < ",
+            (Syntax::Uppaal, CmpOp::Le) => " <= ",
+            (Syntax::Uppaal, CmpOp::Gt) => " > ",
+            (Syntax::Uppaal, CmpOp::Ge) => " >= ",
+            (Syntax::UppaalXml, CmpOp::Lt) => " &lt; ",
+            (Syntax::UppaalXml, CmpOp::Le) => " &lt;= ",
+            (Syntax::UppaalXml, CmpOp::Gt) => " &gt; ",
+            (Syntax::UppaalXml, CmpOp::Ge) => " &gt;= ",
+            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Eq) => " == ",
+            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Ne) => " != ",
+            (Syntax::Tchecker, op) => op.symbol(),
+        });
     }
 }
 
@@ -232,7 +226,7 @@ fn joined<T>(out: &mut Doc, items: &[T], separator: &str, mut write: impl FnMut(
 /// Appends a clock constraint: `x <= 30` / `x<=30`.
 pub(crate) fn clock_constraint(out: &mut Doc, c: &ClockConstraint, names: &Names, syntax: Syntax) {
     out.push_str(&names.clocks[c.clock.index()]);
-    syntax.op(out, c.op.symbol());
+    syntax.op(out, c.op);
     out.int(c.bound);
 }
 
@@ -247,7 +241,7 @@ pub(crate) fn constraint(out: &mut Doc, c: &Constraint, names: &Names, syntax: S
         Constraint::Clock(cc) => clock_constraint(out, &cc, names, syntax),
         Constraint::Int { var, op, rhs } => {
             out.push_str(&names.vars[var.index()]);
-            syntax.op(out, op.symbol());
+            syntax.op(out, op);
             match rhs {
                 IntTerm::Const(k) => out.int(k),
                 IntTerm::Var(v) => out.push_str(&names.vars[v.index()]),

@@ -49,6 +49,11 @@ impl Names {
         Names { used: FxHashSet::with_capacity_and_hasher(n, Default::default()), ..Names::default() }
     }
 
+    /// Makes room for `n` more names.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        self.used.reserve(n);
+    }
+
     /// A scope in which `taken` are already used.
     pub(crate) fn with_taken<'a>(taken: impl IntoIterator<Item = &'a str>) -> Names {
         Names { used: taken.into_iter().map(hash).collect(), ..Names::default() }

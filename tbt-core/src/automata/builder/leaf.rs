@@ -167,20 +167,20 @@ impl LeafWiring<'_, '_> {
     /// Where an edge of the leaf automaton leads. At the entry, a leaf that
     /// keeps running waits for the next observation, or, when the trace has
     /// ended (a start during `finish()`), is closed at once.
-    fn target(&self, outcome: Outcome, resets: &[usize], at_entry: bool) -> Rc<Continuation> {
-        let Outcome::Stay(j) = outcome else { return Rc::clone(self.decided(outcome)) };
+    fn target(&self, outcome: Outcome, resets: &[usize], at_entry: bool) -> Cow<'_, Continuation> {
+        let Outcome::Stay(j) = outcome else { return Cow::Borrowed(self.decided(outcome)) };
         let mut updates = match (at_entry, self.leaf.clock) {
             (true, Some(clock)) => vec![Update::ResetClock(clock)],
             _ => vec![],
         };
         // The hold clocks of the counted starts made here.
         updates.extend(resets.iter().map(|&h| Update::ResetClock(self.leaf.hold(h))));
-        let wait = Rc::new(self.exits.wait(self.leaf.wait(j).0, updates));
+        let wait = self.exits.wait(self.leaf.wait(j).0, updates);
         if at_entry {
             let closed = Rc::clone(self.decided(self.machine.closed[j]));
-            Rc::new(Continuation::Split { condition: self.closing_now, yes: closed, no: wait })
+            Cow::Owned(Continuation::Split { condition: self.closing_now, yes: closed, no: Rc::new(wait) })
         } else {
-            wait
+            Cow::Owned(wait)
         }
     }
 }

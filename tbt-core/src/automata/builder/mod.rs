@@ -437,6 +437,22 @@ impl<'a> Builder<'a> {
         Ok(builder)
     }
 
+    /// About how many locations and edges the network's templates have in
+    /// all, from the leaves' automata (most of a network), so that the root
+    /// template, which holds all but the children of parallel nodes, grows
+    /// its vectors once: an entry and two locations per waiting state; the
+    /// entry's edges twice (a start splits on the end of the trace), and
+    /// per waiting state its edges and the three that wake and close it.
+    fn estimated_size(&self) -> (usize, usize) {
+        let (mut locations, mut edges) = (3, 1);
+        for (machine, _) in self.leaves.iter().flatten() {
+            let waits = machine.states.len();
+            locations += 1 + 2 * waits;
+            edges += 2 * machine.entry.len() + machine.states.iter().map(|e| 3 + e.len()).sum::<usize>();
+        }
+        (locations, edges)
+    }
+
     /// The root template, which runs the tree on `observe`: its success and
     /// failure locations.
     fn root_template(&mut self, observe: ChannelId) -> Result<(LocationId, LocationId), AutomataError> {
@@ -445,6 +461,8 @@ impl<'a> Builder<'a> {
         let base = self.node_name(root);
         let mut template = self.new_template(&base, root, observe, self.finished);
         template.closer = Some(self.close);
+        let (locations, edges) = self.estimated_size();
+        template.reserve(locations, edges);
         let idle = template.location("idle", LocationKind::Normal, None, LocationRole::Idle);
         self.allocate(&mut template, root)?;
         let success = template.location("success", LocationKind::Normal, None, LocationRole::Success);

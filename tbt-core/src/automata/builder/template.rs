@@ -66,6 +66,16 @@ impl TemplateBuilder {
         }
     }
 
+    /// Makes room for `locations` more locations and `edges` more edges.
+    pub fn reserve(&mut self, locations: usize, edges: usize) {
+        self.locations.reserve(locations);
+        self.location_names.reserve(locations);
+        self.edges.reserve(edges);
+        if self.records_events {
+            self.events.reserve(edges);
+        }
+    }
+
     /// A new location; its name is made unique in the template.
     pub fn location(&mut self, name: &str, kind: LocationKind, node: Option<NodeId>, role: LocationRole) -> LocationId {
         self.location_joined(name, "", kind, node, role)
