@@ -267,7 +267,7 @@ fn networks_are_deterministic_and_valid() {
         .templates
         .iter()
         .flat_map(|t| &t.edges)
-        .flat_map(|e| &e.guard.0)
+        .flat_map(|e| e.guard.constraints())
         .filter_map(|c| match c {
             Constraint::Clock(cc) => Some(cc.bound),
             _ => None,

@@ -326,7 +326,7 @@ fn print(nta: &Nta, name: &str, out: &mut Doc, spill: &mut Spill, capacity: usiz
             if !e.guard.is_true() {
                 let out = attributes.next();
                 out.push_str("provided:");
-                text::guard(out, &e.guard.0, &names, Syntax::Tchecker);
+                text::guard(out, e.guard.constraints(), &names, Syntax::Tchecker);
             }
             if !e.updates.is_empty() {
                 let out = attributes.next();

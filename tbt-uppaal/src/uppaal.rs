@@ -616,7 +616,7 @@ impl Label {
     /// Appends the label's text for `e`, in UPPAAL's syntax.
     pub(crate) fn write(self, out: &mut Doc, e: &Edge, names: &Names, syntax: Syntax) {
         match self {
-            Label::Guard => text::guard(out, &e.guard.0, names, syntax),
+            Label::Guard => text::guard(out, e.guard.constraints(), names, syntax),
             Label::Synchronisation => {
                 if let Some(s) = e.sync {
                     out.push_str(&names.channels[s.channel.index()]);

@@ -231,7 +231,7 @@ fn check_document(xml: &str, nta: &Nta) {
             }
             assert_eq!(kinds, expected);
             if let Some(g) = tr.all("label").find(|l| l.attr("kind") == Some("guard")) {
-                assert_eq!(g.text.matches(" && ").count() + 1, e.guard.0.len());
+                assert_eq!(g.text.matches(" && ").count() + 1, e.guard.len());
             }
             if let Some(s) = e.sync {
                 let l = tr.all("label").find(|l| l.attr("kind") == Some("synchronisation")).unwrap();
@@ -329,7 +329,7 @@ fn feature_network() -> Nta {
     let edge = |s: u32, t: u32, guard: Vec<Constraint>, sync, updates| Edge {
         source: LocationId(s),
         target: LocationId(t),
-        guard: Guard(guard),
+        guard: Guard::from(guard),
         sync,
         updates,
     };

@@ -152,7 +152,7 @@ fn loc(name: &str, kind: LocationKind) -> Location {
 }
 
 fn edge(s: u32, t: u32, guard: Vec<Constraint>, sync: Option<Sync>, updates: Vec<Update>) -> Edge {
-    Edge { source: LocationId(s), target: LocationId(t), guard: Guard(guard), sync, updates }
+    Edge { source: LocationId(s), target: LocationId(t), guard: Guard::from(guard), sync, updates }
 }
 
 /// Three processes `a`, `b`, `c` over a binary channel `h`, a broadcast
@@ -264,7 +264,7 @@ fn channels_become_events_and_sync_vectors() {
 #[test]
 fn guarded_broadcast_receivers_are_refused() {
     let mut nta = channels_network();
-    nta.templates[2].edges[2].guard = Guard(vec![Constraint::Bool { var: VarId(1), value: true }]);
+    nta.templates[2].edges[2].guard = Guard::new([Constraint::Bool { var: VarId(1), value: true }]);
     assert_eq!(nta.validate(), Ok(()));
     let e = tchecker::to_tck(&nta, "chans").unwrap_err();
     assert!(matches!(&e, ExportError::Unsupported { format: "TChecker", .. }), "{e:?}");

@@ -152,7 +152,7 @@ impl Network {
                 }
             }
             for e in &tpl.edges {
-                for c in &e.guard.0 {
+                for c in e.guard.constraints() {
                     if let Constraint::Clock(c) = c {
                         clock_bound(c)?;
                         use_clock(c.clock.0, t, &mut users);
@@ -193,7 +193,7 @@ impl Network {
                 .collect();
             for (index, e) in tpl.edges.iter().enumerate() {
                 let (clocks, discrete): (Vec<Constraint>, Vec<Constraint>) =
-                    e.guard.0.iter().partition(|c| matches!(c, Constraint::Clock(_)));
+                    e.guard.iter().partition(|c| matches!(c, Constraint::Clock(_)));
                 let clocks: Vec<ClockConstraint> = clocks
                     .into_iter()
                     .map(|c| match c {
@@ -701,7 +701,7 @@ mod tests {
         let mut edges = vec![ModelEdge {
             source: LocationId(0),
             target: LocationId(1),
-            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock: x, op: CmpOp::Ge, bound: 1 })]),
+            guard: Guard::new([Constraint::Clock(ClockConstraint { clock: x, op: CmpOp::Ge, bound: 1 })]),
             sync: None,
             updates: vec![],
         }];

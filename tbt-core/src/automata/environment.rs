@@ -67,7 +67,7 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
         Edge {
             source: ready,
             target: first,
-            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Gt, bound: 0 })]),
+            guard: Guard::new([Constraint::Clock(ClockConstraint { clock, op: CmpOp::Gt, bound: 0 })]),
             sync: None,
             updates: vec![],
         },
@@ -102,7 +102,7 @@ fn free_environment(nta: &mut Nta, finish: bool) -> TemplateId {
         edges.push(Edge {
             source: ready,
             target: finish_location,
-            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: 0 })]),
+            guard: Guard::new([Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: 0 })]),
             sync: None,
             updates: vec![],
         });
@@ -190,7 +190,7 @@ fn trace_environment(
         edges.push(Edge {
             source: LocationId(k as u32),
             target: observed,
-            guard: Guard(vec![Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: at(k) })]),
+            guard: Guard::new([Constraint::Clock(ClockConstraint { clock, op: CmpOp::Eq, bound: at(k) })]),
             sync: None,
             updates,
         });
@@ -329,7 +329,7 @@ pub fn add_world_environment(
     let mut edges = vec![Edge {
         source: init,
         target: arrived(initial),
-        guard: Guard(vec![at(0)]),
+        guard: Guard::new([at(0)]),
         sync: None,
         updates: arrive(initial),
     }];
@@ -347,7 +347,7 @@ pub fn add_world_environment(
         edges.push(Edge {
             source: ready(from),
             target: arrived(to),
-            guard: Guard(vec![is_from, at(ticks)]),
+            guard: Guard::new([is_from, at(ticks)]),
             sync: None,
             updates: arrive(to),
         });

@@ -105,7 +105,7 @@ fn write_listing(out: &mut String, nta: &Nta) -> fmt::Result {
             write!(out, "  edge {} -> {}", location_name(t, e.source), location_name(t, e.target))?;
             let mut separator = ": ";
             if !e.guard.is_true() {
-                write!(out, "{separator}when {}", Conjunction(&e.guard.0, nta))?;
+                write!(out, "{separator}when {}", Conjunction(e.guard.constraints(), nta))?;
                 separator = "; ";
             }
             if let Some(s) = e.sync {

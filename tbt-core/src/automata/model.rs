@@ -25,6 +25,7 @@
 use std::fmt;
 
 use rustc_hash::FxHashSet;
+use smallvec::SmallVec;
 
 use crate::tree::NodeId;
 
@@ -206,18 +207,48 @@ pub enum Constraint {
 }
 
 /// A conjunction of [`Constraint`]s; the empty guard is `true`.
+///
+/// A guard dereferences to the slice of its constraints. Up to three of
+/// them (every guard of a leaf's waiting step: the closing flag, a clock
+/// region, a proposition) are kept inline, without an allocation of their
+/// own: a network has a guard on nearly every edge, and a large network
+/// has some 10^5 edges.
+///
+/// ```
+/// use tbt_core::automata::{Constraint, Guard, VarId};
+/// let p = Constraint::Bool { var: VarId(0), value: true };
+/// let guard = Guard::new([p]).with(Constraint::Bool { var: VarId(1), value: false });
+/// assert_eq!(guard.len(), 2);
+/// assert_eq!(guard[0], p);
+/// assert!(Guard::always().is_true());
+/// ```
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Guard(pub Vec<Constraint>);
+pub struct Guard(SmallVec<[Constraint; 3]>);
 
 impl Guard {
     /// The guard `true`.
     pub fn always() -> Guard {
-        Guard(Vec::new())
+        Guard(SmallVec::new())
+    }
+
+    /// The conjunction of `constraints`, in order.
+    pub fn new(constraints: impl IntoIterator<Item = Constraint>) -> Guard {
+        Guard(constraints.into_iter().collect())
+    }
+
+    /// The constraints, in order.
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.0
     }
 
     /// `true` for the guard `true`.
     pub fn is_true(&self) -> bool {
         self.0.is_empty()
+    }
+
+    /// Adds `c` to the conjunction.
+    pub fn push(&mut self, c: Constraint) {
+        self.0.push(c);
     }
 
     /// `self && c`.
@@ -232,6 +263,32 @@ impl Guard {
     pub fn and(mut self, other: &Guard) -> Guard {
         self.0.extend_from_slice(&other.0);
         self
+    }
+}
+
+impl std::ops::Deref for Guard {
+    type Target = [Constraint];
+
+    fn deref(&self) -> &[Constraint] {
+        &self.0
+    }
+}
+
+impl From<Vec<Constraint>> for Guard {
+    fn from(constraints: Vec<Constraint>) -> Guard {
+        Guard(SmallVec::from_vec(constraints))
+    }
+}
+
+impl From<&[Constraint]> for Guard {
+    fn from(constraints: &[Constraint]) -> Guard {
+        Guard(SmallVec::from_slice(constraints))
+    }
+}
+
+impl FromIterator<Constraint> for Guard {
+    fn from_iter<I: IntoIterator<Item = Constraint>>(constraints: I) -> Guard {
+        Guard::new(constraints)
     }
 }
 
@@ -571,7 +628,7 @@ impl Nta {
                 if e.source.index() >= n || e.target.index() >= n {
                     return Err(E::MissingLocation { scope: scope() });
                 }
-                for c in &e.guard.0 {
+                for c in e.guard.constraints() {
                     match *c {
                         Constraint::Clock(c) => clock(c, &scope)?,
                         Constraint::Int { var, rhs, .. } => {

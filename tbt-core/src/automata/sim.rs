@@ -212,7 +212,7 @@ impl Simulator {
     }
 
     fn holds(&self, g: &Guard, now: f64) -> bool {
-        g.0.iter().all(|c| match *c {
+        g.iter().all(|c| match *c {
             Constraint::Clock(cc) => self.clock_cmp(cc, now),
             Constraint::Int { var, op, rhs } => {
                 let r = match rhs {

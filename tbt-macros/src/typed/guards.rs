@@ -6,7 +6,7 @@ use super::*;
 impl Printer<'_> {
     /// The propositions that `g` reads in `phase` (variable numbers).
     pub(super) fn props_read(&self, g: &Guard, phase: Phase) -> Vec<usize> {
-        g.0.iter()
+        g.iter()
             .filter_map(|c| match *c {
                 Constraint::Bool { var, .. }
                     if self.prop(var.index()).is_some() && !(phase != Phase::Any && var.index() == self.finished) =>
@@ -20,7 +20,7 @@ impl Printer<'_> {
 
     /// The clock comparisons that `g` reads: `(clock, constant)` numbers.
     pub(super) fn clocks_read(&self, g: &Guard) -> Vec<(usize, usize)> {
-        g.0.iter()
+        g.iter()
             .filter_map(|c| match *c {
                 Constraint::Clock(cc) => Some((cc.clock.index(), cc.bound as usize)),
                 _ => None,
@@ -63,7 +63,7 @@ impl Printer<'_> {
     /// is known to hold.
     pub(super) fn guard_in(&self, g: &Guard, phase: Phase, read: PropRead) -> Option<TokenStream> {
         let mut parts: Vec<TokenStream> = Vec::new();
-        for c in &g.0 {
+        for c in g.constraints() {
             parts.push(match *c {
                 Constraint::Clock(cc) => {
                     let test = match cc.op {

@@ -93,25 +93,25 @@ impl Builder<'_> {
             LeafWiring { builder: self, id, leaf, exits, machine: &machine, vars, closing_now, success, failure };
         for edge in &machine.entry {
             let next = wiring.target(edge.outcome, &edge.resets, true);
-            template.emit(leaf.entry, Guard(wiring.literals(&edge.cube).collect()), None, vec![], &next);
+            template.emit(leaf.entry, Guard::new(wiring.literals(&edge.cube)), None, vec![], &next);
         }
         for (j, edges) in machine.states.iter().enumerate() {
             let (wait, step) = leaf.wait(j);
             template.wake(wait, step);
             // The end of the trace: decide with `open` false.
-            template.emit(step, Guard(vec![wiring.closing_now]), None, vec![], wiring.decided(machine.closed[j]));
+            template.emit(step, Guard::new([wiring.closing_now]), None, vec![], wiring.decided(machine.closed[j]));
             for edge in edges {
                 let clock = leaf.clock.expect("a leaf with states has a clock");
-                let mut constraints = Vec::with_capacity(1 + edge.clock.len() + edge.holds.len() + edge.cube.len());
-                constraints.push(negate(wiring.closing_now));
+                let mut guard = Guard::new([negate(wiring.closing_now)]);
                 for &bound in &edge.clock {
-                    constraints.push(wiring.on(clock, bound)?);
+                    guard.push(wiring.on(clock, bound)?);
                 }
                 for &(hold, bound) in &edge.holds {
-                    constraints.push(wiring.on(leaf.hold(hold), bound)?);
+                    guard.push(wiring.on(leaf.hold(hold), bound)?);
                 }
-                constraints.extend(wiring.literals(&edge.cube));
-                let guard = Guard(constraints);
+                for literal in wiring.literals(&edge.cube) {
+                    guard.push(literal);
+                }
                 template.emit(step, guard, None, vec![], &wiring.target(edge.outcome, &edge.resets, false));
             }
         }

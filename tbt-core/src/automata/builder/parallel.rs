@@ -183,9 +183,9 @@ impl Builder<'_> {
             for (var, threshold, channel, exit) in counted {
                 let decided = decided_at(i, exit);
                 if threshold > 1 {
-                    let below = Guard(vec![compare(var, CmpOp::Lt, threshold - 1)]);
+                    let below = Guard::new([compare(var, CmpOp::Lt, threshold - 1)]);
                     template.emit(answer, below, receive(channel), vec![increment(var)], &next);
-                    let reached = Guard(vec![compare(var, CmpOp::Ge, threshold - 1)]);
+                    let reached = Guard::new([compare(var, CmpOp::Ge, threshold - 1)]);
                     template.emit(answer, reached, receive(channel), vec![increment(var)], &decided);
                 } else {
                     template.emit(answer, Guard::always(), receive(channel), vec![increment(var)], &decided);

@@ -144,11 +144,11 @@ impl TemplateBuilder {
     ) {
         match next {
             // The usual case: one edge, whose guard and updates are the ones given.
-            Continuation::Go(arrival) => self.go(source, guard.0, sync, updates, arrival),
+            Continuation::Go(arrival) => self.go(source, guard, sync, updates, arrival),
             Continuation::Split { .. } => {
                 let mut conditions = std::mem::take(&mut self.conditions);
                 conditions.clear();
-                conditions.extend_from_slice(&guard.0);
+                conditions.extend_from_slice(&guard);
                 self.split(source, &mut conditions, sync, &updates, next);
                 self.conditions = conditions;
             }
@@ -157,7 +157,7 @@ impl TemplateBuilder {
 
     /// The edges of `next` from `source`: `conditions` is the guard so far,
     /// a stack to which each split pushes its condition (then its negation)
-    /// while its branch is emitted, so that only the edges made allocate.
+    /// while its branch is emitted, so that only the edges made hold guards.
     fn split(
         &mut self,
         source: LocationId,
@@ -175,7 +175,7 @@ impl TemplateBuilder {
                 self.split(source, conditions, sync, updates, no);
                 conditions.pop();
             }
-            Continuation::Go(arrival) => self.go(source, conditions.clone(), sync, updates.to_vec(), arrival),
+            Continuation::Go(arrival) => self.go(source, Guard::from(&conditions[..]), sync, updates.to_vec(), arrival),
         }
     }
 
@@ -184,7 +184,7 @@ impl TemplateBuilder {
     fn go(
         &mut self,
         source: LocationId,
-        guard: Vec<Constraint>,
+        guard: Guard,
         sync: Option<Sync>,
         mut updates: Vec<Update>,
         arrival: &Arrival,
@@ -195,7 +195,6 @@ impl TemplateBuilder {
         }
         updates.extend_from_slice(more);
         let events = if self.records_events { events.clone() } else { Vec::new() };
-        let guard = Guard(guard);
         match (reply, sync) {
             (None, _) => self.edge_with(source, *location, guard, sync, updates, events),
             (Some(reply), None) => self.edge_with(source, *location, guard, Some(Sync::send(*reply)), updates, events),
