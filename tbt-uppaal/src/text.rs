@@ -151,29 +151,30 @@ impl Doc {
         }
     }
 
-    /// Appends the digits of `value`, which has at most eight: written two
-    /// at a time from the right into an eight-byte block, which is then
-    /// shifted so that the number starts the block, appended whole, and cut
-    /// back to the number's length.
+    /// Appends the digits of `value`, which has at most eight: gathered in
+    /// one `u64`, two at a time from the right, each pair going below the
+    /// ones after it, so that the first digit is its lowest byte; appended
+    /// as eight bytes at once and cut back to the number's length. (The
+    /// digits stay in a register: writing them into a byte array and
+    /// reading that back as one word would stall the processor.)
     fn short(&mut self, mut value: u32) {
-        let mut block = [b'0'; 8];
-        let mut start = 8;
+        let mut number = 0u64;
+        let mut digits = 0;
         while value >= 100 {
             let pair = 2 * (value % 100) as usize;
             value /= 100;
-            start -= 2;
-            block[start..start + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+            number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
+            digits += 2;
         }
         if value >= 10 {
             let pair = 2 * value as usize;
-            start -= 2;
-            block[start..start + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+            number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
+            digits += 2;
         } else {
-            start -= 1;
-            block[start] = b'0' + value as u8;
+            number = number << 8 | u64::from(b'0' + value as u8);
+            digits += 1;
         }
-        let number = u64::from_le_bytes(block) >> (8 * start);
-        let end = self.bytes.len() + (8 - start);
+        let end = self.bytes.len() + digits;
         self.bytes.extend_from_slice(&number.to_le_bytes());
         self.bytes.truncate(end);
     }
