@@ -13,7 +13,7 @@
 //!   target reads (each target's reserved words are in its printer).
 //!
 //! Every printer writes straight into one growing buffer (the private
-//! `text` module: expressions, integers with `itoa`, XML escaping), with no
+//! `text` module: expressions, integers written in place, XML escaping), with no
 //! `String` per expression, attribute or line: an export of a large spec is
 //! tens of megabytes, and its time is then proportional to the bytes
 //! written. The UPPAAL and TChecker printers either keep the whole document

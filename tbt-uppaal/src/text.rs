@@ -1,10 +1,10 @@
 //! Writing a document into one buffer: guards, invariants, updates and
 //! integers appended in place, in UPPAAL's or TChecker's syntax.
 //!
-//! Every printer of the crate writes straight into one `String` that grows
+//! Every printer of the crate writes straight into one [`Doc`] that grows
 //! with the document: no piece of a document (an expression, an attribute, a
-//! line) is a `String` of its own, and integers are written with `itoa`
-//! rather than through `core::fmt`. A network of `n` leaves is a document of
+//! line) is a `String` of its own, and integers are written in place
+//! ([`Doc::int`]) rather than through `core::fmt`. A network of `n` leaves is a document of
 //! some kilobytes per leaf, so this is what makes exporting a large spec take
 //! time proportional to the bytes written, with a small constant (see the
 //! crate's `export` benchmark).
@@ -78,8 +78,8 @@ impl Syntax {
 /// A byte buffer of its own rather than a `String`: most of an exported
 /// document is short numbers (coordinates, ids, bounds), and a `String` can
 /// only take a number's digits as a `&str` of some length, which is a call
-/// to `memcpy` for a few bytes. [`Doc::int`] instead appends eight bytes at
-/// once, writes the digits over them and cuts the rest off again.
+/// to `memcpy` for a few bytes. [`Doc::int`] instead gathers the digits in
+/// one word, appends its eight bytes at once and cuts the rest off again.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Doc {
     bytes: Vec<u8>,
