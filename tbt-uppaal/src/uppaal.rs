@@ -39,6 +39,7 @@
 //! All text is escaped as it is written; the output depends only on the
 //! network, byte for byte.
 
+use std::fmt::Write as _;
 use std::io;
 use std::sync::LazyLock;
 
@@ -431,7 +432,7 @@ impl Xml {
 /// The global declarations.
 fn declarations(nta: &Nta, names: &Names) -> String {
     let mut s = Doc::default();
-    s.push_str(&format!("// Clock constants are ticks: one tick is {} time unit(s) of the spec.\n", nta.time_unit));
+    let _ = writeln!(s, "// Clock constants are ticks: one tick is {} time unit(s) of the spec.", nta.time_unit);
     for c in &names.clocks {
         s.push_str("clock ");
         s.push_str(c);
@@ -505,11 +506,7 @@ fn write_template(
     //
     // The ids are `id<template>_<location>`: the `id<template>_` of this
     // template once, then the location's number, per use.
-    let mut prefix = Doc::default();
-    prefix.push_str("id");
-    prefix.count(template_index as u64);
-    prefix.push('_');
-    let prefix = prefix.into_string();
+    let prefix = format!("id{template_index}_");
     let id = |out: &mut Doc, location: usize| {
         out.push_str(&prefix);
         out.count(location as u64);

@@ -37,14 +37,20 @@ pub(super) struct LeafLocations {
 impl LeafLocations {
     /// The waiting location of waiting state `j` and its step location.
     fn wait(&self, j: usize) -> (LocationId, LocationId) {
-        let wait = self.entry.0 + 1 + 2 * j as u32;
-        (LocationId(wait), LocationId(wait + 1))
+        wait_after(self.entry, j)
     }
 
     /// The clock of hold atom `h`.
     fn hold(&self, h: usize) -> ClockId {
         ClockId(self.first_hold.0 + h as u32)
     }
+}
+
+/// The waiting and step locations of waiting state `j` of the leaf whose
+/// entry is `entry`.
+fn wait_after(entry: LocationId, j: usize) -> (LocationId, LocationId) {
+    let wait = entry.0 + 1 + 2 * j as u32;
+    (LocationId(wait), LocationId(wait + 1))
 }
 
 impl Builder<'_> {
@@ -64,7 +70,7 @@ impl Builder<'_> {
             };
             let wait = template.location_joined(&base, &wait, LocationKind::Normal, Some(id), LocationRole::Wait);
             let step = template.location_joined(&base, &step, LocationKind::Committed, Some(id), LocationRole::Step);
-            debug_assert_eq!((wait, step), LeafLocations { entry, clock: None, first_hold: ClockId(0) }.wait(j));
+            debug_assert_eq!((wait, step), wait_after(entry, j));
         }
         let clock = if timed && states > 0 { Some(self.clock("x_", &base)) } else { None };
         let first_hold = ClockId(self.clocks.len() as u32);
