@@ -92,32 +92,42 @@ impl Layout {
     }
 }
 
-/// The breadth-first layer of every location (unreached ones in a last layer).
-fn layers(t: &Template) -> Vec<usize> {
-    let n = t.locations.len();
+/// The two ends of every edge, `(source, target)`, in edge order: read off
+/// the template once, so that the passes of the layout walk eight bytes per
+/// edge rather than whole edges (a large template's edges are megabytes).
+fn ends(t: &Template) -> Vec<(u32, u32)> {
+    t.edges.iter().map(|e| (e.source.0, e.target.0)).collect()
+}
+
+/// The breadth-first layer of every location of a template with `n`
+/// locations, `initial` and edges with these `ends` (unreached ones in a
+/// last layer).
+fn layers(n: usize, initial: usize, ends: &[(u32, u32)]) -> Vec<usize> {
     // The targets of every location's edges, in edge order, as one array
     // (`targets[start[l]..start[l + 1]]`).
-    let mut start = vec![0usize; n + 1];
-    for e in &t.edges {
-        start[e.source.index() + 1] += 1;
+    let mut start = vec![0u32; n + 1];
+    for &(s, _) in ends {
+        start[s as usize + 1] += 1;
     }
     for l in 0..n {
         start[l + 1] += start[l];
     }
-    let mut targets = vec![0usize; t.edges.len()];
+    let mut targets = vec![0u32; ends.len()];
     let mut next = start.clone();
-    for e in &t.edges {
-        targets[next[e.source.index()]] = e.target.index();
-        next[e.source.index()] += 1;
+    for &(s, g) in ends {
+        let slot = &mut next[s as usize];
+        targets[*slot as usize] = g;
+        *slot += 1;
     }
     let mut depth = vec![usize::MAX; n];
     let mut queue = VecDeque::new();
-    if t.initial.index() < n {
-        depth[t.initial.index()] = 0;
-        queue.push_back(t.initial.index());
+    if initial < n {
+        depth[initial] = 0;
+        queue.push_back(initial);
     }
     while let Some(l) = queue.pop_front() {
-        for &m in &targets[start[l]..start[l + 1]] {
+        for &m in &targets[start[l] as usize..start[l + 1] as usize] {
+            let m = m as usize;
             if depth[m] == usize::MAX {
                 depth[m] = depth[l] + 1;
                 queue.push_back(m);
@@ -130,17 +140,18 @@ fn layers(t: &Template) -> Vec<usize> {
 
 /// The layout of `t`. Deterministic: it depends only on the template.
 pub(crate) fn layout(t: &Template) -> Layout {
-    let depth = layers(t);
+    let ends = ends(t);
     let n = t.locations.len();
+    let depth = layers(n, t.initial.index(), &ends);
     // Order within a layer: breadth-first discovery order, which is the order
     // of the first edge reaching each location; ties (unreached) by index.
     let mut first_seen = vec![u32::MAX; n];
     if t.initial.index() < n {
         first_seen[t.initial.index()] = 0;
     }
-    for (i, e) in t.edges.iter().enumerate() {
-        let m = e.target.index();
-        if first_seen[m] == u32::MAX && depth[m] == depth[e.source.index()] + 1 {
+    for (i, &(s, g)) in ends.iter().enumerate() {
+        let m = g as usize;
+        if first_seen[m] == u32::MAX && depth[m] == depth[s as usize] + 1 {
             first_seen[m] = i as u32 + 1;
         }
     }
@@ -181,44 +192,42 @@ pub(crate) fn layout(t: &Template) -> Layout {
         locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
     }
-    Layout { locations, depth, parallel: parallel_ranks(t) }
+    Layout { locations, depth, parallel: parallel_ranks(n, &ends) }
 }
 
-/// For every edge, the number of edges before it (in edge order) between
-/// the same two locations, either way round. Linear in the size of the
-/// template: the edges grouped by their smaller end (a counting sort, which
-/// keeps edge order), and within a group a count per other end.
-fn parallel_ranks(t: &Template) -> Vec<u32> {
-    let n = t.locations.len();
-    let ends = |e: &Edge| {
-        let (s, g) = (e.source.index(), e.target.index());
-        (s.min(g), s.max(g))
-    };
-    let mut start = vec![0usize; n + 1];
-    for e in &t.edges {
-        start[ends(e).0 + 1] += 1;
+/// For every edge (given by its `ends`, between `n` locations), the number
+/// of edges before it (in edge order) between the same two locations,
+/// either way round. Linear in the size of the template: the edges grouped
+/// by their smaller end (a counting sort, which keeps edge order), and
+/// within a group a count per other end.
+fn parallel_ranks(n: usize, ends: &[(u32, u32)]) -> Vec<u32> {
+    let sorted = |&(s, g): &(u32, u32)| (s.min(g) as usize, s.max(g) as usize);
+    let mut start = vec![0u32; n + 1];
+    for e in ends {
+        start[sorted(e).0 + 1] += 1;
     }
     for l in 0..n {
         start[l + 1] += start[l];
     }
-    let mut grouped = vec![0u32; t.edges.len()];
+    // Per group, in edge order: the edge and its larger end.
+    let mut grouped = vec![(0u32, 0u32); ends.len()];
     let mut next = start.clone();
-    for (i, e) in t.edges.iter().enumerate() {
-        let slot = &mut next[ends(e).0];
-        grouped[*slot] = i as u32;
+    for (i, e) in ends.iter().enumerate() {
+        let (low, high) = sorted(e);
+        let slot = &mut next[low];
+        grouped[*slot as usize] = (i as u32, high as u32);
         *slot += 1;
     }
-    let mut rank = vec![0u32; t.edges.len()];
+    let mut rank = vec![0u32; ends.len()];
     let mut count = vec![0u32; n];
     for l in 0..n {
-        let group = &grouped[start[l]..start[l + 1]];
-        for &i in group {
-            let other = ends(&t.edges[i as usize]).1;
-            rank[i as usize] = count[other];
-            count[other] += 1;
+        let group = &grouped[start[l] as usize..start[l + 1] as usize];
+        for &(i, high) in group {
+            rank[i as usize] = count[high as usize];
+            count[high as usize] += 1;
         }
-        for &i in group {
-            count[ends(&t.edges[i as usize]).1] = 0;
+        for &(_, high) in group {
+            count[high as usize] = 0;
         }
     }
     rank
@@ -228,6 +237,28 @@ fn parallel_ranks(t: &Template) -> Vec<u32> {
 /// integers.
 fn half_rounded(s: i64) -> i64 {
     if s >= 0 { (s + 1) / 2 } else { (s - 1) / 2 }
+}
+
+/// `x.round() as i64` (half away from zero), without the call to the
+/// library's `round` that `f64::round` is on processors without SSE 4.1: the
+/// truncated value, moved one away from zero if the part cut off is at
+/// least a half. The cut-off part is exact below 2^52 (the truncation has
+/// at most the binary exponent of `x`), and from 2^52 on every `f64` is an
+/// integer.
+fn rounded(x: f64) -> i64 {
+    let truncated = x as i64;
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        // NaN, or 2^52 or more: an integer, or saturated.
+        return truncated;
+    }
+    let rest = x - truncated as f64;
+    if rest >= 0.5 {
+        truncated + 1
+    } else if rest <= -0.5 {
+        truncated - 1
+    } else {
+        truncated
+    }
 }
 
 /// The layout of the `k`-th edge between two locations at `a` and `b`.
@@ -255,7 +286,7 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
     let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
     let len = (dx * dx + dy * dy).sqrt().max(1.0);
     let (px, py) = (-dy / len * magnitude * sign, dx / len * magnitude * sign);
-    let nail = Point { x: (mid.0 + px).round() as i64, y: (mid.1 + py).round() as i64 };
+    let nail = Point { x: rounded(mid.0 + px), y: rounded(mid.1 + py) };
     EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: Nails::one(nail) }
 }
 
@@ -263,6 +294,10 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
 mod tests {
     use super::*;
     use tbt_core::automata::{Guard, Location, LocationId, LocationKind, LocationRole};
+
+    fn depths(t: &Template) -> Vec<usize> {
+        layers(t.locations.len(), t.initial.index(), &ends(t))
+    }
 
     fn template(n: usize, edges: &[(u32, u32)]) -> Template {
         Template {
@@ -296,7 +331,7 @@ mod tests {
         // 0 -> 1, 0 -> 2, 1 -> 3, 3 -> 0 (back), 1 -> 1 (loop), 4 unreached.
         let t = template(5, &[(0, 1), (0, 2), (1, 3), (3, 0), (1, 1)]);
         let l = layout(&t);
-        assert_eq!(layers(&t), [0, 1, 1, 2, 3]);
+        assert_eq!(depths(&t), [0, 1, 1, 2, 3]);
         assert_eq!(l.locations[0], Point { x: 0, y: 0 });
         assert_eq!(l.locations[1], Point { x: -DX / 2, y: DY });
         assert_eq!(l.locations[2], Point { x: DX / 2, y: DY });
@@ -326,7 +361,7 @@ mod tests {
     /// The layout's definition, written out: locations sorted by
     /// `(depth, first_seen, index)`, parallel edges counted in a map.
     fn by_definition(t: &Template) -> (Vec<usize>, Vec<usize>) {
-        let depth = layers(t);
+        let depth = depths(t);
         let n = t.locations.len();
         let mut first_seen = vec![u32::MAX; n];
         first_seen[t.initial.index()] = 0;
@@ -359,7 +394,24 @@ mod tests {
         }
     }
 
+    #[test]
+    fn rounding_agrees_with_f64_round_at_the_halves() {
+        for x in
+            [0.5, -0.5, 1.5, -1.5, 2.5, 0.49999999999999994, -0.49999999999999994, 4503599627370495.5, 1e300, -1e300]
+        {
+            assert_eq!(rounded(x), x.round() as i64, "{x}");
+        }
+        assert_eq!(rounded(f64::NAN), 0);
+    }
+
     proptest::proptest! {
+        #[test]
+        fn rounding_agrees_with_f64_round(x: f64, k in -100_000i64..100_000) {
+            proptest::prop_assert_eq!(rounded(x), x.round() as i64);
+            let half = k as f64 + 0.5;
+            proptest::prop_assert_eq!(rounded(half), half.round() as i64);
+        }
+
         #[test]
         fn layout_agrees_with_its_definition(
             n in 1usize..12,
@@ -370,13 +422,13 @@ mod tests {
             let (order, ranks) = by_definition(&t);
             let l = layout(&t);
             // Within a layer, locations are placed left to right in order.
-            let depth = layers(&t);
+            let depth = depths(&t);
             for pair in order.windows(2) {
                 if depth[pair[0]] == depth[pair[1]] {
                     proptest::prop_assert!(l.locations[pair[0]].x < l.locations[pair[1]].x);
                 }
             }
-            proptest::prop_assert_eq!(parallel_ranks(&t), ranks.iter().map(|&k| k as u32).collect::<Vec<_>>());
+            proptest::prop_assert_eq!(parallel_ranks(n, &ends(&t)), ranks.iter().map(|&k| k as u32).collect::<Vec<_>>());
         }
     }
 }

@@ -18,23 +18,25 @@ use std::borrow::Cow;
 use rustc_hash::{FxHashMap, FxHashSet};
 use tbt_core::automata::Nta;
 
+use crate::text::Name;
+
 /// The resolved names of one network for one target language: borrowed from
 /// the network where they need no change (the usual case), so resolving
 /// allocates only for the names it changes.
 #[derive(Clone, Debug)]
 pub(crate) struct Names<'a> {
     /// Per clock.
-    pub clocks: Vec<Cow<'a, str>>,
+    pub clocks: Vec<Name<'a>>,
     /// Per variable.
-    pub vars: Vec<Cow<'a, str>>,
+    pub vars: Vec<Name<'a>>,
     /// Per channel.
-    pub channels: Vec<Cow<'a, str>>,
+    pub channels: Vec<Name<'a>>,
     /// Per template.
-    pub templates: Vec<Cow<'a, str>>,
+    pub templates: Vec<Name<'a>>,
     /// Per process of the system line.
-    pub processes: Vec<Cow<'a, str>>,
+    pub processes: Vec<Name<'a>>,
     /// Per template, per location.
-    pub locations: Vec<Vec<Cow<'a, str>>>,
+    pub locations: Vec<Vec<Name<'a>>>,
     /// Every global name (and every reserved word), for names a printer adds.
     taken: Scope<'a>,
 }
@@ -78,7 +80,7 @@ impl<'a> Names<'a> {
     pub fn new(nta: &'a Nta, rules: &Rules) -> Names<'a> {
         let globals = nta.clocks.len() + nta.vars.len() + nta.channels.len() + 2 * nta.templates.len();
         let mut taken = Scope::reserved(rules.reserved, globals);
-        let mut global = |name: &'a str| fresh(Cow::Borrowed(name), &mut taken, None);
+        let mut global = |name: &'a str| Name::new(fresh(Cow::Borrowed(name), &mut taken, None));
         let clocks = nta.clocks.iter().map(|c| global(&c.name)).collect();
         let vars = nta.vars.iter().map(|v| global(&v.name)).collect();
         let channels = nta.channels.iter().map(|c| global(&c.name)).collect();
@@ -96,11 +98,11 @@ impl<'a> Names<'a> {
                 // resolution, found with one lookup per name.
                 let usual = t.locations.iter().all(|l| is_identifier(&l.name) && !seen_by_locations.contains(&l.name));
                 if usual {
-                    return t.locations.iter().map(|l| Cow::Borrowed(l.name.as_str())).collect();
+                    return t.locations.iter().map(|l| Name::new(Cow::Borrowed(l.name.as_str()))).collect();
                 }
                 let mut local = Scope::reserved(rules.reserved, t.locations.len());
                 let globals = rules.locations_see_globals.then_some(&taken);
-                t.locations.iter().map(|l| fresh(Cow::Borrowed(&l.name), &mut local, globals)).collect()
+                t.locations.iter().map(|l| Name::new(fresh(Cow::Borrowed(&l.name), &mut local, globals))).collect()
             })
             .collect();
         Names { clocks, vars, channels, templates, processes, locations, taken }

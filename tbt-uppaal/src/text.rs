@@ -16,6 +16,9 @@
 //! those characters, and [`Syntax::UppaalXml`] writes the operators already
 //! escaped, straight into the document.
 
+use std::borrow::{Borrow, Cow};
+use std::fmt;
+
 use tbt_core::automata::{AssignOp, ClockConstraint, CmpOp, Constraint, IntTerm, Update};
 
 use crate::names::Names;
@@ -146,37 +149,161 @@ impl Doc {
     pub(crate) fn count(&mut self, value: impl Into<u64>) {
         let value = value.into();
         match u32::try_from(value) {
-            Ok(short) if short < 100_000_000 => self.short(short),
+            Ok(short) if short < 100_000_000 => self.digits(short),
             _ => self.push_str(itoa::Buffer::new().format(value)),
         }
     }
 
-    /// Appends the digits of `value`, which has at most eight: gathered in
-    /// one `u64`, two at a time from the right, each pair going below the
-    /// ones after it, so that the first digit is its lowest byte; appended
-    /// as eight bytes at once and cut back to the number's length. (The
-    /// digits stay in a register: writing them into a byte array and
-    /// reading that back as one word would stall the processor.)
-    fn short(&mut self, mut value: u32) {
-        let mut number = 0u64;
-        let mut digits = 0;
-        while value >= 100 {
-            let pair = 2 * (value % 100) as usize;
-            value /= 100;
-            number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
-            digits += 2;
-        }
-        if value >= 10 {
-            let pair = 2 * value as usize;
-            number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
-            digits += 2;
-        } else {
-            number = number << 8 | u64::from(b'0' + value as u8);
-            digits += 1;
-        }
+    /// Appends the digits of `value`, which has at most eight, as one
+    /// eight-byte store cut back to the number's length ([`register`]).
+    fn digits(&mut self, value: u32) {
+        let (number, digits) = register(value);
         let end = self.bytes.len() + digits;
         self.bytes.extend_from_slice(&number.to_le_bytes());
         self.bytes.truncate(end);
+    }
+
+    /// Appends a name: its 16-byte block, cut back to the name's length,
+    /// when it has one (the usual case), else its text.
+    #[inline]
+    pub(crate) fn name(&mut self, name: &Name<'_>) {
+        let len = name.text.len();
+        if len <= Name::BLOCK {
+            let end = self.bytes.len() + len;
+            self.bytes.extend_from_slice(&name.block);
+            self.bytes.truncate(end);
+        } else {
+            self.push_str(&name.text);
+        }
+    }
+
+    /// Appends a short text, as one fixed-size copy cut back to its length.
+    #[inline]
+    pub(crate) fn short(&mut self, text: &Short) {
+        let end = self.bytes.len() + usize::from(text.len);
+        self.bytes.extend_from_slice(&text.bytes);
+        self.bytes.truncate(end);
+    }
+}
+
+/// The digits of `value`, which has at most eight, and their number:
+/// gathered in one `u64`, two at a time from the right, each pair going
+/// below the ones after it, so that the first digit is its lowest byte.
+/// (The digits stay in a register: writing them into a byte array and
+/// reading that back as one word would stall the processor.)
+fn register(mut value: u32) -> (u64, usize) {
+    debug_assert!(value < 100_000_000);
+    let mut number = 0u64;
+    let mut digits = 0;
+    while value >= 100 {
+        let pair = 2 * (value % 100) as usize;
+        value /= 100;
+        number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
+        digits += 2;
+    }
+    if value >= 10 {
+        let pair = 2 * value as usize;
+        number = number << 16 | u64::from(u16::from_le_bytes([PAIRS[pair], PAIRS[pair + 1]]));
+        digits += 2;
+    } else {
+        number = number << 8 | u64::from(b'0' + value as u8);
+        digits += 1;
+    }
+    (number, digits)
+}
+
+/// A resolved name of a network, as the printers hold it: its text, and,
+/// when it has at most [`Name::BLOCK`] bytes (nearly every name does), the
+/// same bytes padded with zeros to a block of that size, so that
+/// [`Doc::name`] appends it as one fixed-size copy. A printer writes a name
+/// for every clock, variable and channel an expression mentions; as a
+/// `&str` of some length each would be a call to `memcpy`, and reading it
+/// would follow a pointer to the network's heap.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Name<'a> {
+    text: Cow<'a, str>,
+    block: [u8; Name::BLOCK],
+}
+
+impl<'a> Name<'a> {
+    /// The size of the block.
+    const BLOCK: usize = 16;
+
+    /// The name `text`.
+    pub(crate) fn new(text: Cow<'a, str>) -> Name<'a> {
+        let mut block = [0; Name::BLOCK];
+        if let Some(bytes) = block.get_mut(..text.len()) {
+            bytes.copy_from_slice(text.as_bytes());
+        }
+        Name { text, block }
+    }
+}
+
+impl std::ops::Deref for Name<'_> {
+    type Target = str;
+
+    fn deref(&self) -> &str {
+        &self.text
+    }
+}
+
+impl Borrow<str> for Name<'_> {
+    fn borrow(&self) -> &str {
+        &self.text
+    }
+}
+
+impl fmt::Display for Name<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+impl PartialEq<str> for Name<'_> {
+    fn eq(&self, other: &str) -> bool {
+        self.text == other
+    }
+}
+
+impl PartialEq<&str> for Name<'_> {
+    fn eq(&self, other: &&str) -> bool {
+        self.text == *other
+    }
+}
+
+/// An ASCII text of at most [`Short::CAPACITY`] bytes, kept in a block of
+/// that size, so that [`Doc::short`] appends it as one fixed-size copy: the
+/// UPPAAL printer's location ids (`id<template>_<location>`, at most 23
+/// bytes), which every transition writes twice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Short {
+    bytes: [u8; Short::CAPACITY],
+    len: u8,
+}
+
+impl Short {
+    /// The size of the block.
+    const CAPACITY: usize = 24;
+
+    /// `prefix` (at most [`Short::CAPACITY`]` - 10` bytes, ASCII) followed
+    /// by the digits of `number`.
+    pub(crate) fn numbered(prefix: &str, number: u32) -> Short {
+        assert!(prefix.is_ascii() && prefix.len() <= Short::CAPACITY - 10, "a short prefix");
+        let mut bytes = [0; Short::CAPACITY];
+        bytes[..prefix.len()].copy_from_slice(prefix.as_bytes());
+        let mut len = prefix.len();
+        if number < 100_000_000 {
+            let (digits, count) = register(number);
+            bytes[len..len + 8].copy_from_slice(&digits.to_le_bytes());
+            len += count;
+        } else {
+            let mut buffer = itoa::Buffer::new();
+            let digits = buffer.format(number).as_bytes();
+            bytes[len..len + digits.len()].copy_from_slice(digits);
+            len += digits.len();
+        }
+        bytes[len..].fill(0);
+        Short { bytes, len: len as u8 }
     }
 }
 
@@ -226,7 +353,7 @@ fn joined<T>(out: &mut Doc, items: &[T], separator: &str, mut write: impl FnMut(
 
 /// Appends a clock constraint: `x <= 30` / `x<=30`.
 pub(crate) fn clock_constraint(out: &mut Doc, c: &ClockConstraint, names: &Names, syntax: Syntax) {
-    out.push_str(&names.clocks[c.clock.index()]);
+    out.name(&names.clocks[c.clock.index()]);
     syntax.op(out, c.op);
     out.int(c.bound);
 }
@@ -241,11 +368,11 @@ pub(crate) fn constraint(out: &mut Doc, c: &Constraint, names: &Names, syntax: S
     match *c {
         Constraint::Clock(cc) => clock_constraint(out, &cc, names, syntax),
         Constraint::Int { var, op, rhs } => {
-            out.push_str(&names.vars[var.index()]);
+            out.name(&names.vars[var.index()]);
             syntax.op(out, op);
             match rhs {
                 IntTerm::Const(k) => out.int(k),
-                IntTerm::Var(v) => out.push_str(&names.vars[v.index()]),
+                IntTerm::Var(v) => out.name(&names.vars[v.index()]),
             }
         }
         Constraint::Bool { var, value } => match syntax {
@@ -253,10 +380,10 @@ pub(crate) fn constraint(out: &mut Doc, c: &Constraint, names: &Names, syntax: S
                 if !value {
                     out.push('!');
                 }
-                out.push_str(&names.vars[var.index()]);
+                out.name(&names.vars[var.index()]);
             }
             Syntax::Tchecker => {
-                out.push_str(&names.vars[var.index()]);
+                out.name(&names.vars[var.index()]);
                 out.push_str(if value { "==1" } else { "==0" });
             }
         },
@@ -272,11 +399,11 @@ pub(crate) fn guard(out: &mut Doc, cs: &[Constraint], names: &Names, syntax: Syn
 pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
     match (*u, syntax.uppaal()) {
         (Update::ResetClock(c), _) => {
-            out.push_str(&names.clocks[c.index()]);
+            out.name(&names.clocks[c.index()]);
             out.push_str(if syntax.uppaal() { " = 0" } else { "=0" });
         }
         (Update::Int { var, op, value }, true) => {
-            out.push_str(&names.vars[var.index()]);
+            out.name(&names.vars[var.index()]);
             out.push_str(match op {
                 AssignOp::Set => " = ",
                 AssignOp::Add => " += ",
@@ -286,7 +413,7 @@ pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
         }
         (Update::Int { var, op, value }, false) => {
             let v = &names.vars[var.index()];
-            out.push_str(v);
+            out.name(v);
             out.push('=');
             // TChecker has no `+=`: `m=m+1`, with the sign folded in.
             let adds = match op {
@@ -297,16 +424,16 @@ pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
                 AssignOp::Add => value >= 0,
                 AssignOp::Sub => value < 0,
             };
-            out.push_str(v);
+            out.name(v);
             out.push(if adds { '+' } else { '-' });
             out.count(value.unsigned_abs());
         }
         (Update::Bool { var, value }, true) => {
-            out.push_str(&names.vars[var.index()]);
+            out.name(&names.vars[var.index()]);
             out.push_str(if value { " = true" } else { " = false" });
         }
         (Update::Bool { var, value }, false) => {
-            out.push_str(&names.vars[var.index()]);
+            out.name(&names.vars[var.index()]);
             out.push_str(if value { "=1" } else { "=0" });
         }
     }
@@ -350,6 +477,32 @@ mod tests {
         out.count(u64::MAX);
         out.count(0u32);
         assert_eq!(out.into_string(), format!("{}0", u64::MAX));
+    }
+
+    #[test]
+    fn names_are_written_whole_at_every_length() {
+        for len in 0..40 {
+            let text: String = (0..len).map(|i| char::from(b'a' + (i % 26) as u8)).collect();
+            let name = Name::new(Cow::Owned(text.clone()));
+            let mut out = Doc::default();
+            out.push('[');
+            out.name(&name);
+            out.push(']');
+            assert_eq!(out.into_string(), format!("[{text}]"));
+            assert_eq!(&*name, text.as_str());
+        }
+    }
+
+    #[test]
+    fn numbered_texts_are_the_prefix_and_the_number() {
+        for prefix in ["", "id0_", "id4294967295_"] {
+            for number in [0, 9, 10, 99_999_999, 100_000_000, u32::MAX] {
+                let mut out = Doc::default();
+                out.short(&Short::numbered(prefix, number));
+                out.push('"');
+                assert_eq!(out.into_string(), format!("{prefix}{number}\""));
+            }
+        }
     }
 
     proptest::proptest! {

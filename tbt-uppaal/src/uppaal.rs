@@ -50,7 +50,7 @@ use crate::ExportError;
 use crate::layout::{self, LINE, Point};
 use crate::names::{Names, Rules};
 use crate::output::{self, Spill};
-use crate::text::{self, Doc, Syntax};
+use crate::text::{self, Doc, Short, Syntax};
 
 /// The document type declaration (without `<!DOCTYPE` and `>`).
 pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.6//EN' \
@@ -504,13 +504,11 @@ fn write_template(
     // written as a few literal pieces that carry their indentation, rather
     // than tag by tag through `Xml`.
     //
-    // The ids are `id<template>_<location>`: the `id<template>_` of this
-    // template once, then the location's number, per use.
+    // The ids are `id<template>_<location>`, made once per location: every
+    // transition writes two.
     let prefix = format!("id{template_index}_");
-    let id = |out: &mut Doc, location: usize| {
-        out.push_str(&prefix);
-        out.count(location as u64);
-    };
+    let ids: Vec<Short> = (0..t.locations.len() as u32).map(|l| Short::numbered(&prefix, l)).collect();
+    let id = |out: &mut Doc, location: usize| out.short(&ids[location]);
     let out = &mut w.out;
     for (location_index, loc) in t.locations.iter().enumerate() {
         let p = layout.locations[location_index];
@@ -521,7 +519,7 @@ fn write_template(
         out.push_str(">\n      <name");
         xy(out, Point { x: p.x - 20, y: p.y - 34 });
         out.push('>');
-        out.push_str(&names.locations[template_index][location_index]);
+        out.name(&names.locations[template_index][location_index]);
         out.push_str("</name>");
         if !loc.invariant.is_empty() {
             out.push_str("\n      <label kind=\"invariant\"");
@@ -550,9 +548,7 @@ fn write_template(
         out.push_str("\"/>");
         let mut at = edge_layout.label;
         for kind in Label::of(e) {
-            out.push_str("\n      <label kind=\"");
-            out.push_str(kind.name());
-            out.push('"');
+            kind.start_tag(out);
             xy(out, at);
             out.push('>');
             kind.write(out, e, names, Syntax::UppaalXml);
@@ -601,12 +597,14 @@ impl Label {
             .filter_map(|(l, h)| h.then_some(l))
     }
 
-    /// The `kind` attribute.
-    fn name(self) -> &'static str {
+    /// Appends the label's start tag up to its coordinates, on a line of
+    /// its own in a transition: one literal per kind, so that each is one
+    /// fixed-size copy.
+    fn start_tag(self, out: &mut Doc) {
         match self {
-            Label::Guard => "guard",
-            Label::Synchronisation => "synchronisation",
-            Label::Assignment => "assignment",
+            Label::Guard => out.push_str("\n      <label kind=\"guard\""),
+            Label::Synchronisation => out.push_str("\n      <label kind=\"synchronisation\""),
+            Label::Assignment => out.push_str("\n      <label kind=\"assignment\""),
         }
     }
 
@@ -616,7 +614,7 @@ impl Label {
             Label::Guard => text::guard(out, e.guard.constraints(), names, syntax),
             Label::Synchronisation => {
                 if let Some(s) = e.sync {
-                    out.push_str(&names.channels[s.channel.index()]);
+                    out.name(&names.channels[s.channel.index()]);
                     out.push(match s.dir {
                         SyncDir::Send => '!',
                         SyncDir::Receive => '?',
