@@ -9,8 +9,6 @@
 //! the straight line, alternately left and right, so that no two edges are
 //! drawn on top of each other. Each edge has a point where its labels start.
 
-use std::collections::VecDeque;
-
 use tbt_core::automata::{Edge, Template};
 
 /// Horizontal distance between neighbours in a layer.
@@ -77,7 +75,7 @@ pub(crate) struct Layout {
     /// Per location.
     pub locations: Vec<Point>,
     /// Per location, its layer.
-    depth: Vec<usize>,
+    depth: Vec<u32>,
     /// Per edge, the number of edges before it between the same two
     /// locations.
     parallel: Vec<u32>,
@@ -102,7 +100,7 @@ fn ends(t: &Template) -> Vec<(u32, u32)> {
 /// The breadth-first layer of every location of a template with `n`
 /// locations, `initial` and edges with these `ends` (unreached ones in a
 /// last layer).
-fn layers(n: usize, initial: usize, ends: &[(u32, u32)]) -> Vec<usize> {
+fn layers(n: usize, initial: usize, ends: &[(u32, u32)]) -> Vec<u32> {
     // The targets of every location's edges, in edge order, as one array
     // (`targets[start[l]..start[l + 1]]`).
     let mut start = vec![0u32; n + 1];
@@ -119,80 +117,80 @@ fn layers(n: usize, initial: usize, ends: &[(u32, u32)]) -> Vec<usize> {
         targets[*slot as usize] = g;
         *slot += 1;
     }
-    let mut depth = vec![usize::MAX; n];
-    let mut queue = VecDeque::new();
+    const UNREACHED: u32 = u32::MAX;
+    let mut depth = vec![UNREACHED; n];
+    // The queue of the search: the locations in the order it reaches them.
+    let mut queue = Vec::with_capacity(n);
     if initial < n {
         depth[initial] = 0;
-        queue.push_back(initial);
+        queue.push(initial as u32);
     }
-    while let Some(l) = queue.pop_front() {
+    let mut head = 0;
+    while let Some(&l) = queue.get(head) {
+        head += 1;
+        let l = l as usize;
         for &m in &targets[start[l] as usize..start[l + 1] as usize] {
-            let m = m as usize;
-            if depth[m] == usize::MAX {
-                depth[m] = depth[l] + 1;
-                queue.push_back(m);
+            if depth[m as usize] == UNREACHED {
+                depth[m as usize] = depth[l] + 1;
+                queue.push(m);
             }
         }
     }
-    let last = depth.iter().copied().filter(|&d| d != usize::MAX).max().map_or(0, |d| d + 1);
-    depth.iter().map(|&d| if d == usize::MAX { last } else { d }).collect()
+    let last = depth.iter().copied().filter(|&d| d != UNREACHED).max().map_or(0, |d| d + 1);
+    for d in &mut depth {
+        if *d == UNREACHED {
+            *d = last;
+        }
+    }
+    depth
 }
 
 /// The layout of `t`. Deterministic: it depends only on the template.
 pub(crate) fn layout(t: &Template) -> Layout {
     let ends = ends(t);
     let n = t.locations.len();
-    let depth = layers(n, t.initial.index(), &ends);
-    // Order within a layer: breadth-first discovery order, which is the order
-    // of the first edge reaching each location; ties (unreached) by index.
-    let mut first_seen = vec![u32::MAX; n];
-    if t.initial.index() < n {
-        first_seen[t.initial.index()] = 0;
-    }
-    for (i, &(s, g)) in ends.iter().enumerate() {
-        let m = g as usize;
-        if first_seen[m] == u32::MAX && depth[m] == depth[s as usize] + 1 {
-            first_seen[m] = i as u32 + 1;
-        }
-    }
-    // Sorted by `(depth, first_seen, index)` in two counting passes, linear
-    // in the size of the template: the reached locations by `first_seen`
-    // (distinct for each: it is the edge that reached it, or 0 for the
-    // initial location), the others after them by index; then stably by
-    // depth.
-    let mut by_seen = vec![u32::MAX; t.edges.len() + 1];
-    let mut unreached = Vec::new();
-    for (l, &seen) in first_seen.iter().enumerate() {
-        match by_seen.get_mut(seen as usize) {
-            Some(slot) => *slot = l as u32,
-            None => unreached.push(l as u32),
-        }
-    }
-    let seen_order = by_seen.into_iter().filter(|&l| l != u32::MAX).chain(unreached);
-    // Layers are numbered `0..=n`.
-    let mut width = vec![0i64; n + 1];
+    let initial = t.initial.index();
+    let depth = layers(n, initial, &ends);
+    let mut width = vec![0i64; depth.iter().max().map_or(0, |&d| d as usize + 1)];
     for &d in &depth {
-        width[d] += 1;
+        width[d as usize] += 1;
     }
-    let mut layer_start = vec![0usize; n + 2];
-    for d in 0..=n {
-        layer_start[d + 1] = layer_start[d] + width[d] as usize;
-    }
-    let mut order = vec![0usize; n];
-    for l in seen_order {
-        let slot = &mut layer_start[depth[l as usize]];
-        order[*slot] = l as usize;
-        *slot += 1;
-    }
+    // Within a layer, locations are placed left to right by
+    // `(first_seen, index)`: `first_seen` is 0 for the initial location and
+    // `i + 1` for the one that edge `i` is the first (in edge order) to
+    // reach from the layer above; the locations the search does not reach
+    // have none and come last, by index. So placing the initial location,
+    // then the targets of the edges in edge order as each is first reached
+    // from the layer above, then the rest by index, places every layer in
+    // that order, in one pass over the edges. (Every reached location but
+    // the initial one has such an edge: the one the search reached it by.)
     let mut locations = vec![Point { x: 0, y: 0 }; n];
-    let mut pos_in_layer = vec![0i64; n + 1];
-    for &l in &order {
-        let d = depth[l];
-        let pos = &mut pos_in_layer[d];
+    let mut placed = vec![false; n];
+    let mut next_in_layer = vec![0i64; width.len()];
+    // Places `l` unless it is placed already.
+    let mut place = |l: usize| {
+        if placed[l] {
+            return;
+        }
+        let d = depth[l] as usize;
+        let pos = &mut next_in_layer[d];
         locations[l] = Point { x: (2 * *pos - width[d] + 1) * DX / 2, y: d as i64 * DY };
         *pos += 1;
+        placed[l] = true;
+    };
+    if initial < n {
+        place(initial);
     }
-    Layout { locations, depth, parallel: parallel_ranks(n, &ends) }
+    for &(s, g) in &ends {
+        let (s, g) = (s as usize, g as usize);
+        if depth[g] == depth[s] + 1 {
+            place(g);
+        }
+    }
+    for l in 0..n {
+        place(l);
+    }
+    Layout { locations, parallel: parallel_ranks(n, &ends), depth }
 }
 
 /// For every edge (given by its `ends`, between `n` locations), the number
@@ -296,7 +294,7 @@ mod tests {
     use tbt_core::automata::{Guard, Location, LocationId, LocationKind, LocationRole};
 
     fn depths(t: &Template) -> Vec<usize> {
-        layers(t.locations.len(), t.initial.index(), &ends(t))
+        layers(t.locations.len(), t.initial.index(), &ends(t)).into_iter().map(|d| d as usize).collect()
     }
 
     fn template(n: usize, edges: &[(u32, u32)]) -> Template {

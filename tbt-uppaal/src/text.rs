@@ -41,36 +41,44 @@ impl Syntax {
         self != Syntax::Tchecker
     }
 
-    fn and(self) -> &'static str {
+    /// Appends the conjunction between two conjuncts. Each literal is
+    /// appended in an arm of its own, so that each is a fixed-size copy.
+    fn and(self, out: &mut Doc) {
         match self {
-            Syntax::Uppaal => " && ",
-            Syntax::UppaalXml => " &amp;&amp; ",
-            Syntax::Tchecker => "&&",
+            Syntax::Uppaal => out.push_str(" && "),
+            Syntax::UppaalXml => out.push_str(" &amp;&amp; "),
+            Syntax::Tchecker => out.push_str("&&"),
         }
     }
 
-    fn then(self) -> &'static str {
+    /// Appends the separator between two updates.
+    fn then(self, out: &mut Doc) {
         match self {
-            Syntax::Uppaal | Syntax::UppaalXml => ", ",
-            Syntax::Tchecker => ";",
+            Syntax::Uppaal | Syntax::UppaalXml => out.push_str(", "),
+            Syntax::Tchecker => out.push(';'),
         }
     }
 
     /// A comparison between two operands, with the spaces around it.
     fn op(self, out: &mut Doc, op: CmpOp) {
-        out.push_str(match (self, op) {
-            (Syntax::Uppaal, CmpOp::Lt) => " < ",
-            (Syntax::Uppaal, CmpOp::Le) => " <= ",
-            (Syntax::Uppaal, CmpOp::Gt) => " > ",
-            (Syntax::Uppaal, CmpOp::Ge) => " >= ",
-            (Syntax::UppaalXml, CmpOp::Lt) => " &lt; ",
-            (Syntax::UppaalXml, CmpOp::Le) => " &lt;= ",
-            (Syntax::UppaalXml, CmpOp::Gt) => " &gt; ",
-            (Syntax::UppaalXml, CmpOp::Ge) => " &gt;= ",
-            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Eq) => " == ",
-            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Ne) => " != ",
-            (Syntax::Tchecker, op) => op.symbol(),
-        });
+        match (self, op) {
+            (Syntax::Uppaal, CmpOp::Lt) => out.push_str(" < "),
+            (Syntax::Uppaal, CmpOp::Le) => out.push_str(" <= "),
+            (Syntax::Uppaal, CmpOp::Gt) => out.push_str(" > "),
+            (Syntax::Uppaal, CmpOp::Ge) => out.push_str(" >= "),
+            (Syntax::UppaalXml, CmpOp::Lt) => out.push_str(" &lt; "),
+            (Syntax::UppaalXml, CmpOp::Le) => out.push_str(" &lt;= "),
+            (Syntax::UppaalXml, CmpOp::Gt) => out.push_str(" &gt; "),
+            (Syntax::UppaalXml, CmpOp::Ge) => out.push_str(" &gt;= "),
+            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Eq) => out.push_str(" == "),
+            (Syntax::Uppaal | Syntax::UppaalXml, CmpOp::Ne) => out.push_str(" != "),
+            (Syntax::Tchecker, CmpOp::Lt) => out.push('<'),
+            (Syntax::Tchecker, CmpOp::Le) => out.push_str("<="),
+            (Syntax::Tchecker, CmpOp::Gt) => out.push('>'),
+            (Syntax::Tchecker, CmpOp::Ge) => out.push_str(">="),
+            (Syntax::Tchecker, CmpOp::Eq) => out.push_str("=="),
+            (Syntax::Tchecker, CmpOp::Ne) => out.push_str("!="),
+        }
     }
 }
 
@@ -342,10 +350,11 @@ pub(crate) fn escaped(out: &mut Doc, text: &str) {
 }
 
 /// Appends `items`, each written by `write`, with `separator` between them.
-fn joined<T>(out: &mut Doc, items: &[T], separator: &str, mut write: impl FnMut(&mut Doc, &T)) {
+#[inline]
+fn joined<T>(out: &mut Doc, items: &[T], separator: impl Fn(&mut Doc), mut write: impl FnMut(&mut Doc, &T)) {
     for (i, item) in items.iter().enumerate() {
         if i > 0 {
-            out.push_str(separator);
+            separator(out);
         }
         write(out, item);
     }
@@ -360,7 +369,7 @@ pub(crate) fn clock_constraint(out: &mut Doc, c: &ClockConstraint, names: &Names
 
 /// Appends a conjunction of clock constraints (an invariant).
 pub(crate) fn clock_constraints(out: &mut Doc, cs: &[ClockConstraint], names: &Names, syntax: Syntax) {
-    joined(out, cs, syntax.and(), |out, c| clock_constraint(out, c, names, syntax));
+    joined(out, cs, |out| syntax.and(out), |out, c| clock_constraint(out, c, names, syntax));
 }
 
 /// Appends one conjunct of a guard.
@@ -392,7 +401,7 @@ pub(crate) fn constraint(out: &mut Doc, c: &Constraint, names: &Names, syntax: S
 
 /// Appends a guard (a conjunction; nothing for the empty guard).
 pub(crate) fn guard(out: &mut Doc, cs: &[Constraint], names: &Names, syntax: Syntax) {
-    joined(out, cs, syntax.and(), |out, c| constraint(out, c, names, syntax));
+    joined(out, cs, |out| syntax.and(out), |out, c| constraint(out, c, names, syntax));
 }
 
 /// Appends one update.
@@ -400,15 +409,19 @@ pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
     match (*u, syntax.uppaal()) {
         (Update::ResetClock(c), _) => {
             out.name(&names.clocks[c.index()]);
-            out.push_str(if syntax.uppaal() { " = 0" } else { "=0" });
+            if syntax.uppaal() {
+                out.push_str(" = 0");
+            } else {
+                out.push_str("=0");
+            }
         }
         (Update::Int { var, op, value }, true) => {
             out.name(&names.vars[var.index()]);
-            out.push_str(match op {
-                AssignOp::Set => " = ",
-                AssignOp::Add => " += ",
-                AssignOp::Sub => " -= ",
-            });
+            match op {
+                AssignOp::Set => out.push_str(" = "),
+                AssignOp::Add => out.push_str(" += "),
+                AssignOp::Sub => out.push_str(" -= "),
+            }
             out.int(value);
         }
         (Update::Int { var, op, value }, false) => {
@@ -430,7 +443,11 @@ pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
         }
         (Update::Bool { var, value }, true) => {
             out.name(&names.vars[var.index()]);
-            out.push_str(if value { " = true" } else { " = false" });
+            if value {
+                out.push_str(" = true");
+            } else {
+                out.push_str(" = false");
+            }
         }
         (Update::Bool { var, value }, false) => {
             out.name(&names.vars[var.index()]);
@@ -441,7 +458,7 @@ pub(crate) fn update(out: &mut Doc, u: &Update, names: &Names, syntax: Syntax) {
 
 /// Appends a sequence of updates.
 pub(crate) fn updates(out: &mut Doc, us: &[Update], names: &Names, syntax: Syntax) {
-    joined(out, us, syntax.then(), |out, u| update(out, u, names, syntax));
+    joined(out, us, |out| syntax.then(out), |out, u| update(out, u, names, syntax));
 }
 
 #[cfg(test)]
