@@ -25,8 +25,9 @@ use tbt_core::automata::{LocationKind, Nta, TemplateId};
 use tbt_core::{NodeKind, Tree};
 
 use crate::ExportError;
+use crate::doc::Doc;
 use crate::names::Names;
-use crate::text::{self, Doc, Syntax};
+use crate::text::{self, Syntax};
 use crate::uppaal;
 use crate::uppaal::Label;
 

@@ -12,8 +12,10 @@
 //! * [`names`]: how each printer maps the network's names to names its
 //!   target reads (each target's reserved words are in its printer).
 //!
-//! Every printer writes straight into one growing buffer (the private
-//! `text` module: expressions, integers written in place, XML escaping), with no
+//! Every printer writes straight into one growing buffer (the private `doc`
+//! module: text, integers, names and ids appended in place; each location
+//! and transition written through a cursor over the buffer's free room; the
+//! private `text` module writes expressions and escapes XML), with no
 //! `String` per expression, attribute or line: an export of a large spec is
 //! tens of megabytes, and its time is then proportional to the bytes
 //! written. The UPPAAL and TChecker printers either keep the whole document
@@ -48,6 +50,7 @@
 
 #![warn(missing_docs)]
 
+mod doc;
 pub mod dot;
 mod layout;
 pub mod names;

@@ -18,7 +18,7 @@ use std::borrow::Cow;
 use rustc_hash::{FxHashMap, FxHashSet};
 use tbt_core::automata::Nta;
 
-use crate::text::Name;
+use crate::doc::Name;
 
 /// The resolved names of one network for one target language: borrowed from
 /// the network where they need no change (the usual case), so resolving

@@ -1,7 +1,7 @@
 //! Where a printer's document goes: into one buffer, or a chunk at a time
 //! into an [`io::Write`](std::io::Write).
 //!
-//! A printer appends its text to a buffer, a [`Doc`] ([`crate::text`]) and,
+//! A printer appends its text to a buffer, a [`Doc`] ([`crate::doc`]) and,
 //! after every element it writes (a location, a transition, a line), asks
 //! [`Spill::check`] whether the buffer holds a chunk; when it streams, the
 //! chunk goes to the writer and the buffer is emptied. So `to_xml` and
@@ -14,7 +14,7 @@
 use std::io;
 
 use crate::ExportError;
-use crate::text::Doc;
+use crate::doc::Doc;
 
 /// The size of a chunk handed to the writer.
 pub(crate) const CHUNK: usize = 1 << 16;
@@ -72,6 +72,7 @@ impl<'w> Spill<'w> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::doc::Text;
 
     /// A writer that takes `budget` bytes, then fails.
     struct Full {

@@ -53,12 +53,13 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::io;
 
-use tbt_core::automata::{AssignOp, ChannelKind, Edge, LocationKind, Nta, SyncDir, Update, VarId, VarKind};
+use tbt_core::automata::{AssignOp, ChannelKind, Edge, Location, LocationKind, Nta, SyncDir, Update, VarId, VarKind};
 
 use crate::ExportError;
+use crate::doc::{Doc, Name, Text};
 use crate::names::{Names, Rules};
 use crate::output::{self, Spill};
-use crate::text::{self, Doc, Syntax};
+use crate::text::{self, Syntax};
 
 const FORMAT: &str = "TChecker";
 
@@ -266,36 +267,13 @@ fn print(nta: &Nta, name: &str, out: &mut Doc, spill: &mut Spill, capacity: usiz
         out.push_str(process_name);
         out.push('\n');
         for (location_index, loc) in t.locations.iter().enumerate() {
-            out.push_str("location:");
-            out.push_str(process_name);
-            out.push(':');
-            out.push_str(&location_names[location_index]);
-            out.push('{');
-            let mut attributes = Attributes::new(out);
-            if location_index == t.initial.index() {
-                attributes.next().push_str("initial:");
-            }
-            match loc.kind {
-                LocationKind::Normal => {}
-                LocationKind::Urgent => attributes.next().push_str("urgent:"),
-                LocationKind::Committed => attributes.next().push_str("committed:"),
-            }
-            if !loc.invariant.is_empty() {
-                let out = attributes.next();
-                out.push_str("invariant:");
-                text::clock_constraints(out, &loc.invariant, &names, Syntax::Tchecker);
-            }
-            if template_index == root && location_index == nta.interface.success.index() {
-                let out = attributes.next();
-                out.push_str("labels:");
-                out.push_str(SUCCESS_LABEL);
-            }
-            if template_index == root && location_index == nta.interface.failure.index() {
-                let out = attributes.next();
-                out.push_str("labels:");
-                out.push_str(FAILURE_LABEL);
-            }
-            out.push_str("}\n");
+            let marks = Marks {
+                initial: location_index == t.initial.index(),
+                success: template_index == root && location_index == nta.interface.success.index(),
+                failure: template_index == root && location_index == nta.interface.failure.index(),
+            };
+            let name = &location_names[location_index];
+            out.write_with(ROOM, |out| write_location(out, process_name, name, loc, marks, &names));
             spill.check(out)?;
         }
         for e in &t.edges {
@@ -310,30 +288,8 @@ fn print(nta: &Nta, name: &str, out: &mut Doc, spill: &mut Spill, capacity: usiz
                     (ev.unwrap_or(""), can_fire(c.kind, s.dir, process_index, &parts[s.channel.index()]))
                 }
             };
-            if !fires {
-                out.push_str("# never taken (no process to synchronise with): ");
-            }
-            out.push_str("edge:");
-            out.push_str(process_name);
-            out.push(':');
-            out.push_str(&location_names[e.source.index()]);
-            out.push(':');
-            out.push_str(&location_names[e.target.index()]);
-            out.push(':');
-            out.push_str(event);
-            out.push('{');
-            let mut attributes = Attributes::new(out);
-            if !e.guard.is_true() {
-                let out = attributes.next();
-                out.push_str("provided:");
-                text::guard(out, e.guard.constraints(), &names, Syntax::Tchecker);
-            }
-            if !e.updates.is_empty() {
-                let out = attributes.next();
-                out.push_str("do:");
-                text::updates(out, &e.updates, &names, Syntax::Tchecker);
-            }
-            out.push_str("}\n");
+            let ends = (&location_names[e.source.index()], &location_names[e.target.index()]);
+            out.write_with(ROOM, |out| write_edge(out, process_name, ends, event, fires, e, &names));
             spill.check(out)?;
         }
     }
@@ -382,19 +338,114 @@ fn estimated_size(nta: &Nta) -> usize {
     1024 + 64 * (locations + edges) + 24 * (nta.clocks.len() + nta.vars.len())
 }
 
+/// The room a location or an edge is written into at first: more than
+/// nearly every one needs ([`Doc::write_with`]).
+const ROOM: usize = 512;
+
+/// What a location is besides its kind and invariant.
+#[derive(Clone, Copy)]
+struct Marks {
+    /// The template's initial location.
+    initial: bool,
+    /// The root's success location.
+    success: bool,
+    /// The root's failure location.
+    failure: bool,
+}
+
+/// The line of a location of `process`.
+#[inline]
+fn write_location(
+    out: &mut impl Text,
+    process: &Name<'_>,
+    name: &Name<'_>,
+    loc: &Location,
+    marks: Marks,
+    names: &Names,
+) {
+    out.push_str("location:");
+    out.name(process);
+    out.push(':');
+    out.name(name);
+    out.push('{');
+    let mut attributes = Attributes::new(out);
+    if marks.initial {
+        attributes.next().push_str("initial:");
+    }
+    match loc.kind {
+        LocationKind::Normal => {}
+        LocationKind::Urgent => attributes.next().push_str("urgent:"),
+        LocationKind::Committed => attributes.next().push_str("committed:"),
+    }
+    if !loc.invariant.is_empty() {
+        let out = attributes.next();
+        out.push_str("invariant:");
+        text::clock_constraints(out, &loc.invariant, names, Syntax::Tchecker);
+    }
+    if marks.success {
+        let out = attributes.next();
+        out.push_str("labels:");
+        out.push_str(SUCCESS_LABEL);
+    }
+    if marks.failure {
+        let out = attributes.next();
+        out.push_str("labels:");
+        out.push_str(FAILURE_LABEL);
+    }
+    out.push_str("}\n");
+}
+
+/// The line of an edge of `process` between the locations named `ends`,
+/// on `event`; commented out if it can never fire.
+#[inline]
+fn write_edge(
+    out: &mut impl Text,
+    process: &Name<'_>,
+    ends: (&Name<'_>, &Name<'_>),
+    event: &str,
+    fires: bool,
+    e: &Edge,
+    names: &Names,
+) {
+    if !fires {
+        out.push_str("# never taken (no process to synchronise with): ");
+    }
+    out.push_str("edge:");
+    out.name(process);
+    out.push(':');
+    out.name(ends.0);
+    out.push(':');
+    out.name(ends.1);
+    out.push(':');
+    out.push_str(event);
+    out.push('{');
+    let mut attributes = Attributes::new(out);
+    if !e.guard.is_true() {
+        let out = attributes.next();
+        out.push_str("provided:");
+        text::guard(out, e.guard.constraints(), names, Syntax::Tchecker);
+    }
+    if !e.updates.is_empty() {
+        let out = attributes.next();
+        out.push_str("do:");
+        text::updates(out, &e.updates, names, Syntax::Tchecker);
+    }
+    out.push_str("}\n");
+}
+
 /// The attributes of a location or edge, `a : b : c`, written in place.
-struct Attributes<'o> {
-    out: &'o mut Doc,
+struct Attributes<'o, T> {
+    out: &'o mut T,
     first: bool,
 }
 
-impl<'o> Attributes<'o> {
-    fn new(out: &'o mut Doc) -> Attributes<'o> {
+impl<'o, T: Text> Attributes<'o, T> {
+    fn new(out: &'o mut T) -> Attributes<'o, T> {
         Attributes { out, first: true }
     }
 
     /// The buffer, after the separator if this is not the first attribute.
-    fn next(&mut self) -> &mut Doc {
+    fn next(&mut self) -> &mut T {
         if !std::mem::take(&mut self.first) {
             self.out.push_str(" : ");
         }

@@ -44,13 +44,14 @@ use std::io;
 use std::sync::LazyLock;
 
 use rustc_hash::FxHashSet;
-use tbt_core::automata::{ChannelKind, Edge, LocationKind, Nta, SyncDir, TemplateId, VarKind};
+use tbt_core::automata::{ChannelKind, Edge, Location, LocationKind, Nta, SyncDir, TemplateId, VarKind};
 
 use crate::ExportError;
-use crate::layout::{self, LINE, Point};
+use crate::doc::{Doc, Name, Short, Text};
+use crate::layout::{self, EdgeLayout, LINE, Point};
 use crate::names::{Names, Rules};
 use crate::output::{self, Spill};
-use crate::text::{self, Doc, Short, Syntax};
+use crate::text::{self, Syntax};
 
 /// The document type declaration (without `<!DOCTYPE` and `>`).
 pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.6//EN' \
@@ -508,67 +509,86 @@ fn write_template(
     // transition writes two.
     let prefix = format!("id{template_index}_");
     let ids: Vec<Short> = (0..t.locations.len() as u32).map(|l| Short::numbered(&prefix, l)).collect();
-    let id = |out: &mut Doc, location: usize| out.short(&ids[location]);
     let out = &mut w.out;
-    for (location_index, loc) in t.locations.iter().enumerate() {
-        let p = layout.locations[location_index];
-        out.push_str("\n    <location id=\"");
-        id(out, location_index);
-        out.push('"');
-        xy(out, p);
-        out.push_str(">\n      <name");
-        xy(out, Point { x: p.x - 20, y: p.y - 34 });
-        out.push('>');
-        out.name(&names.locations[template_index][location_index]);
-        out.push_str("</name>");
-        if !loc.invariant.is_empty() {
-            out.push_str("\n      <label kind=\"invariant\"");
-            xy(out, Point { x: p.x - 20, y: p.y + 17 });
-            out.push('>');
-            text::clock_constraints(out, &loc.invariant, names, Syntax::UppaalXml);
-            out.push_str("</label>");
-        }
-        out.push_str(match loc.kind {
-            LocationKind::Normal => "",
-            LocationKind::Urgent => "\n      <urgent/>",
-            LocationKind::Committed => "\n      <committed/>",
-        });
-        out.push_str("\n    </location>");
+    for (location_index, location) in t.locations.iter().enumerate() {
+        let name = &names.locations[template_index][location_index];
+        let at = layout.locations[location_index];
+        out.write_with(ROOM, |out| write_location(out, location, &ids[location_index], name, at, names));
         spill.check(out)?;
     }
     out.push_str("\n    <init ref=\"");
-    id(out, t.initial.index());
+    out.short(&ids[t.initial.index()]);
     out.push_str("\"/>");
-    for (edge_index, e) in t.edges.iter().enumerate() {
-        let edge_layout = layout.edge(edge_index, e);
-        out.push_str("\n    <transition>\n      <source ref=\"");
-        id(out, e.source.index());
-        out.push_str("\"/>\n      <target ref=\"");
-        id(out, e.target.index());
-        out.push_str("\"/>");
-        let mut at = edge_layout.label;
-        for kind in Label::of(e) {
-            kind.start_tag(out);
-            xy(out, at);
-            out.push('>');
-            kind.write(out, e, names, Syntax::UppaalXml);
-            out.push_str("</label>");
-            at.y += LINE;
-        }
-        for &n in edge_layout.nails.iter() {
-            out.push_str("\n      <nail");
-            xy(out, n);
-            out.push_str("/>");
-        }
-        out.push_str("\n    </transition>");
+    for (edge_index, edge) in t.edges.iter().enumerate() {
+        let drawn = layout.edge(edge_index, edge);
+        out.write_with(ROOM, |out| write_transition(out, edge, &drawn, &ids, names));
         spill.check(out)?;
     }
     w.close("template");
     Ok(())
 }
 
+/// The room a location or a transition is written into at first: more than
+/// nearly every one needs ([`Doc::write_with`]).
+const ROOM: usize = 1024;
+
+/// A location of a template, with the id `id` and the name `name`, drawn
+/// at `at`.
+#[inline]
+fn write_location(out: &mut impl Text, location: &Location, id: &Short, name: &Name<'_>, at: Point, names: &Names) {
+    out.push_str("\n    <location id=\"");
+    out.short(id);
+    out.push('"');
+    xy(out, at);
+    out.push_str(">\n      <name");
+    xy(out, Point { x: at.x - 20, y: at.y - 34 });
+    out.push('>');
+    out.name(name);
+    out.push_str("</name>");
+    if !location.invariant.is_empty() {
+        out.push_str("\n      <label kind=\"invariant\"");
+        xy(out, Point { x: at.x - 20, y: at.y + 17 });
+        out.push('>');
+        text::clock_constraints(out, &location.invariant, names, Syntax::UppaalXml);
+        out.push_str("</label>");
+    }
+    match location.kind {
+        LocationKind::Normal => {}
+        LocationKind::Urgent => out.push_str("\n      <urgent/>"),
+        LocationKind::Committed => out.push_str("\n      <committed/>"),
+    }
+    out.push_str("\n    </location>");
+}
+
+/// A transition of a template, drawn as `drawn` says, between the
+/// locations whose ids are in `ids`.
+#[inline]
+fn write_transition(out: &mut impl Text, edge: &Edge, drawn: &EdgeLayout, ids: &[Short], names: &Names) {
+    out.push_str("\n    <transition>\n      <source ref=\"");
+    out.short(&ids[edge.source.index()]);
+    out.push_str("\"/>\n      <target ref=\"");
+    out.short(&ids[edge.target.index()]);
+    out.push_str("\"/>");
+    let mut at = drawn.label;
+    for kind in Label::of(edge) {
+        kind.start_tag(out);
+        xy(out, at);
+        out.push('>');
+        kind.write(out, edge, names, Syntax::UppaalXml);
+        out.push_str("</label>");
+        at.y += LINE;
+    }
+    for &nail in drawn.nails.iter() {
+        out.push_str("\n      <nail");
+        xy(out, nail);
+        out.push_str("/>");
+    }
+    out.push_str("\n    </transition>");
+}
+
 /// ` x="X" y="Y"`: the coordinates of an element.
-fn xy(out: &mut Doc, p: Point) {
+#[inline]
+fn xy(out: &mut impl Text, p: Point) {
     out.push_str(" x=\"");
     out.int(p.x);
     out.push_str("\" y=\"");
@@ -600,7 +620,7 @@ impl Label {
     /// Appends the label's start tag up to its coordinates, on a line of
     /// its own in a transition: one literal per kind, so that each is one
     /// fixed-size copy.
-    fn start_tag(self, out: &mut Doc) {
+    fn start_tag(self, out: &mut impl Text) {
         match self {
             Label::Guard => out.push_str("\n      <label kind=\"guard\""),
             Label::Synchronisation => out.push_str("\n      <label kind=\"synchronisation\""),
@@ -609,7 +629,7 @@ impl Label {
     }
 
     /// Appends the label's text for `e`, in UPPAAL's syntax.
-    pub(crate) fn write(self, out: &mut Doc, e: &Edge, names: &Names, syntax: Syntax) {
+    pub(crate) fn write(self, out: &mut impl Text, e: &Edge, names: &Names, syntax: Syntax) {
         match self {
             Label::Guard => text::guard(out, e.guard.constraints(), names, syntax),
             Label::Synchronisation => {
