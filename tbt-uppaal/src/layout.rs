@@ -67,9 +67,9 @@ impl std::ops::Deref for Nails {
 }
 
 /// Where a template's locations and edges are drawn. An edge's drawing is
-/// made when it is asked for ([`Layout::edge`]): a printer asks once per
-/// edge, and keeping them all would be some 60 bytes per edge of the
-/// largest template.
+/// made when it is asked for ([`Layout::edge`]), from what is kept per
+/// edge: its rank among parallel edges and, if it is bent, its nail (a
+/// whole drawing would be some 60 bytes per edge of the largest template).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Layout {
     /// Per location.
@@ -79,6 +79,8 @@ pub(crate) struct Layout {
     /// Per edge, the number of edges before it between the same two
     /// locations.
     parallel: Vec<u32>,
+    /// Per edge, its nail if it is bent ([`bent_nail`]).
+    bent: Vec<Point>,
 }
 
 impl Layout {
@@ -86,7 +88,7 @@ impl Layout {
     pub(crate) fn edge(&self, i: usize, e: &Edge) -> EdgeLayout {
         let (s, g) = (e.source.index(), e.target.index());
         let (a, b) = (self.locations[s], self.locations[g]);
-        edge_layout(a, b, s == g, self.depth[g] > self.depth[s], self.parallel[i] as usize)
+        edge_layout(a, b, s == g, self.depth[g] > self.depth[s], self.parallel[i] as usize, self.bent[i])
     }
 }
 
@@ -190,7 +192,27 @@ pub(crate) fn layout(t: &Template) -> Layout {
     for l in 0..n {
         place(l);
     }
-    Layout { locations, parallel: parallel_ranks(n, &ends), depth }
+    // The nails of bent edges are made here, in a pass of their own: each
+    // is a chain of floating-point steps (a square root, two divisions)
+    // that takes some hundred cycles from start to end, but the nails of
+    // different edges do not wait for each other, so a loop of nothing
+    // else makes them one after the other in a few cycles each. Made while
+    // printing, each would be waited for.
+    let parallel = parallel_ranks(n, &ends);
+    let bent = ends
+        .iter()
+        .zip(&parallel)
+        .map(|(&(s, g), &k)| {
+            let (s, g, k) = (s as usize, g as usize, k as usize);
+            let downwards = depth[g] > depth[s];
+            if is_bent(s == g, downwards, k) {
+                bent_nail(locations[s], locations[g], downwards, k)
+            } else {
+                Point { x: 0, y: 0 }
+            }
+        })
+        .collect();
+    Layout { locations, depth, parallel, bent }
 }
 
 /// For every edge (given by its `ends`, between `n` locations), the number
@@ -259,8 +281,10 @@ fn rounded(x: f64) -> i64 {
     }
 }
 
-/// The layout of the `k`-th edge between two locations at `a` and `b`.
-fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -> EdgeLayout {
+/// The layout of the `k`-th edge between two locations at `a` and `b`;
+/// `nail` is [`bent_nail`]`(a, b, downwards, k)` where [`is_bent`] says
+/// the edge is bent (and is not read otherwise).
+fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize, nail: Point) -> EdgeLayout {
     if self_loop {
         let lift = 55 + 30 * k as i64;
         let spread = 30 + 10 * k as i64;
@@ -275,17 +299,28 @@ fn edge_layout(a: Point, b: Point, self_loop: bool, downwards: bool, k: usize) -
             nails: Nails::NONE,
         };
     }
+    EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: Nails::one(nail) }
+}
+
+/// Whether the `k`-th edge between two locations is drawn with one nail
+/// pushed aside ([`bent_nail`]): unless it is a self-loop, or the first
+/// edge going down.
+fn is_bent(self_loop: bool, downwards: bool, k: usize) -> bool {
+    !(self_loop || downwards && k == 0)
+}
+
+/// The nail of the `k`-th bent edge between two locations at `a` and `b`:
+/// pushed aside from the middle of the straight line, perpendicular to it,
+/// by 1, -1, 2, -2, … times [`BEND`].
+fn bent_nail(a: Point, b: Point, downwards: bool, k: usize) -> Point {
     let mid = ((a.x + b.x) as f64 / 2.0, (a.y + b.y) as f64 / 2.0);
-    // The k-th bent edge: offsets 1, -1, 2, -2, … times BEND, perpendicular
-    // to the straight line.
     let step = if downwards { k } else { k + 1 };
     let magnitude = step.div_ceil(2).max(1) as f64 * BEND;
     let sign = if step % 2 == 1 { 1.0 } else { -1.0 };
     let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
     let len = (dx * dx + dy * dy).sqrt().max(1.0);
     let (px, py) = (-dy / len * magnitude * sign, dx / len * magnitude * sign);
-    let nail = Point { x: rounded(mid.0 + px), y: rounded(mid.1 + py) };
-    EdgeLayout { label: Point { x: nail.x + 8, y: nail.y - LINE }, nails: Nails::one(nail) }
+    Point { x: rounded(mid.0 + px), y: rounded(mid.1 + py) }
 }
 
 #[cfg(test)]
