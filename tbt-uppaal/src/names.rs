@@ -47,22 +47,67 @@ pub(crate) struct Names<'a> {
 /// whether a name is free. Hashed with `rustc-hash`'s Fx hash: the names are
 /// the program's own, not an adversary's, and hashing them is most of the
 /// work of resolving.
+///
+/// Before the hash set, a lookup asks a small filter ([`Shapes`]): most
+/// names a scope is asked about (a template's location names, checked
+/// against every global name) share no first letter and length with any
+/// name in it, and are then known to be free without reading the set.
 #[derive(Clone, Debug, Default)]
 struct Scope<'a> {
     used: FxHashSet<Cow<'a, str>>,
+    shapes: Shapes,
     next_suffix: FxHashMap<String, u64>,
 }
 
-impl Scope<'_> {
+impl<'a> Scope<'a> {
     /// A scope that holds only `reserved`, with room for `n` more names.
     fn reserved(reserved: &'static [&'static str], n: usize) -> Self {
-        let mut used = FxHashSet::with_capacity_and_hasher(reserved.len() + n, Default::default());
-        used.extend(reserved.iter().map(|&w| Cow::Borrowed(w)));
-        Scope { used, next_suffix: FxHashMap::default() }
+        let mut scope = Scope {
+            used: FxHashSet::with_capacity_and_hasher(reserved.len() + n, Default::default()),
+            ..Scope::default()
+        };
+        for &word in reserved {
+            scope.insert(Cow::Borrowed(word));
+        }
+        scope
     }
 
     fn contains(&self, name: &str) -> bool {
-        self.used.contains(name)
+        self.shapes.may_hold(name) && self.used.contains(name)
+    }
+
+    /// Adds `name`; `false` if the scope holds it already.
+    fn insert(&mut self, name: Cow<'a, str>) -> bool {
+        self.shapes.add(&name);
+        self.used.insert(name)
+    }
+}
+
+/// The shapes of a set of names, a first byte and a length modulo 64 each,
+/// as one bit per shape: a name whose shape is not there is not in the set.
+#[derive(Clone, Debug)]
+struct Shapes(Box<[u64; 256]>);
+
+impl Default for Shapes {
+    fn default() -> Self {
+        Shapes(Box::new([0; 256]))
+    }
+}
+
+impl Shapes {
+    fn add(&mut self, name: &str) {
+        let (word, bit) = Shapes::shape(name);
+        self.0[word] |= bit;
+    }
+
+    fn may_hold(&self, name: &str) -> bool {
+        let (word, bit) = Shapes::shape(name);
+        self.0[word] & bit != 0
+    }
+
+    fn shape(name: &str) -> (usize, u64) {
+        let first = name.as_bytes().first().copied().unwrap_or(0);
+        (usize::from(first), 1 << (name.len() % 64))
     }
 }
 
@@ -167,7 +212,7 @@ fn fresh<'a>(base: Cow<'a, str>, taken: &mut Scope<'a>, also: Option<&Scope<'_>>
     let free = |name: &str, taken: &Scope<'_>| !taken.contains(name) && also.is_none_or(|a| !a.contains(name));
     // The usual case, a name that is free as it is, is hashed once and not
     // copied.
-    if also.is_none_or(|a| !a.contains(&ident)) && taken.used.insert(ident.clone()) {
+    if also.is_none_or(|a| !a.contains(&ident)) && taken.insert(ident.clone()) {
         return ident;
     }
     let ident = ident.into_owned();
@@ -176,7 +221,7 @@ fn fresh<'a>(base: Cow<'a, str>, taken: &mut Scope<'a>, also: Option<&Scope<'_>>
         let name = format!("{ident}_{suffix}");
         suffix += 1;
         if free(&name, taken) {
-            taken.used.insert(Cow::Owned(name.clone()));
+            taken.insert(Cow::Owned(name.clone()));
             taken.next_suffix.insert(ident, suffix);
             return Cow::Owned(name);
         }
@@ -188,6 +233,23 @@ mod tests {
     use super::*;
 
     const RESERVED: &[&str] = &["int"];
+
+    #[test]
+    fn a_scope_holds_what_it_was_given_whatever_the_filter_says() {
+        let mut scope = Scope::reserved(RESERVED, 0);
+        let held: Vec<String> = (0..300).map(|i| format!("n{i}")).chain(["".into(), "é".into()]).collect();
+        for name in &held {
+            assert!(scope.insert(Cow::Owned(name.clone())));
+            assert!(!scope.insert(Cow::Owned(name.clone())));
+        }
+        for name in held.iter().map(String::as_str).chain(RESERVED.iter().copied()) {
+            assert!(scope.contains(name), "{name}");
+        }
+        // The same shapes (first byte, length) and others, not held.
+        for name in ["nx", "n30x", "m1", "int_", "x".repeat(70).as_str()] {
+            assert!(!scope.contains(name), "{name}");
+        }
+    }
 
     #[test]
     fn fresh_names() {
