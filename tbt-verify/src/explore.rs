@@ -93,7 +93,7 @@ pub(crate) fn explore(
     let mut explored = 0usize;
     let report = |states: usize, seconds: f64| {
         if let Some(p) = &options.progress {
-            p(Progress { states, seconds });
+            p.call(Progress { states, seconds });
         }
     };
     let finish = |stored: Vec<Stored>, limit, stopped| {

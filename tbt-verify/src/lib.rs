@@ -216,11 +216,42 @@ pub struct Progress {
     pub seconds: f64,
 }
 
-/// A progress callback (called every few thousand states, and at the end).
-pub type ProgressHook = Arc<dyn Fn(Progress) + Send + Sync>;
+/// A progress callback (called every few thousand states, and at the end),
+/// shared by the clones of the options that hold it.
+///
+/// ```
+/// use std::sync::atomic::{AtomicUsize, Ordering};
+/// use std::sync::Arc;
+/// let seen = Arc::new(AtomicUsize::new(0));
+/// let counter = Arc::clone(&seen);
+/// let hook = tbt_verify::ProgressHook::new(move |p| counter.store(p.states, Ordering::Relaxed));
+/// hook.call(tbt_verify::Progress { states: 42, seconds: 0.5 });
+/// assert_eq!(seen.load(Ordering::Relaxed), 42);
+/// assert_eq!(format!("{hook:?}"), "ProgressHook(..)");
+/// ```
+#[derive(Clone)]
+pub struct ProgressHook(Arc<dyn Fn(Progress) + Send + Sync>);
+
+impl ProgressHook {
+    /// A hook that calls `f`.
+    pub fn new(f: impl Fn(Progress) + Send + Sync + 'static) -> ProgressHook {
+        ProgressHook(Arc::new(f))
+    }
+
+    /// Reports `progress`.
+    pub fn call(&self, progress: Progress) {
+        (self.0)(progress);
+    }
+}
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook(..)")
+    }
+}
 
 /// How a check runs.
-#[derive(Clone)]
+#[derive(Clone, Debug)]
 pub struct Options {
     /// The most symbolic states to store; past it the open answers are
     /// "unknown" with the reason.
@@ -261,22 +292,6 @@ impl Default for Options {
             stop_early: true,
             node_witnesses: false,
         }
-    }
-}
-
-impl std::fmt::Debug for Options {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Options")
-            .field("max_states", &self.max_states)
-            .field("time_limit", &self.time_limit)
-            .field("order", &self.order)
-            .field("deadlock", &self.deadlock)
-            .field("progress", &self.progress.is_some())
-            .field("search", &self.search)
-            .field("extrapolation", &self.extrapolation)
-            .field("stop_early", &self.stop_early)
-            .field("node_witnesses", &self.node_witnesses)
-            .finish()
     }
 }
 

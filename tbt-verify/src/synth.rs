@@ -480,7 +480,7 @@ pub fn synthesize<W: World>(
     let goal = options.goal.value();
     let report = |states: usize| {
         if let Some(p) = &options.progress {
-            p(Progress { states, seconds: start.elapsed().as_secs_f64() });
+            p.call(Progress { states, seconds: start.elapsed().as_secs_f64() });
         }
     };
     let mut stored: FastMap<Key<W::State>, Entry> = IndexMap::default();

@@ -227,7 +227,7 @@ fn progress_is_reported() {
     let (c, l) = (Arc::clone(&calls), Arc::clone(&last));
     let opts = Options {
         deadlock: true,
-        progress: Some(Arc::new(move |p: tbt_verify::Progress| {
+        progress: Some(tbt_verify::ProgressHook::new(move |p: tbt_verify::Progress| {
             c.fetch_add(1, Ordering::Relaxed);
             *l.lock().unwrap() = p.states;
         })),

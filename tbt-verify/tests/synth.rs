@@ -132,7 +132,7 @@ fn limits_stop_the_search_with_an_error_and_progress_is_reported() {
     let seen = Arc::clone(&calls);
     let options = SynthOptions {
         max_states: Some(50),
-        progress: Some(Arc::new(move |_| {
+        progress: Some(tbt_verify::ProgressHook::new(move |_| {
             seen.fetch_add(1, Ordering::Relaxed);
         })),
         ..SynthOptions::default()

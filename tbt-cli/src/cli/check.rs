@@ -115,7 +115,7 @@ fn options(args: &Args, progress: &Arc<Mutex<Option<Progress>>>) -> Options {
     options.deadlock = args.deadlock;
     options.node_witnesses = args.node_witnesses;
     let progress = Arc::clone(progress);
-    options.progress = Some(Arc::new(move |p: tbt_verify::Progress| {
+    options.progress = Some(tbt_verify::ProgressHook::new(move |p: tbt_verify::Progress| {
         if let Ok(mut guard) = progress.lock()
             && let Some(bar) = guard.as_mut()
         {

@@ -99,7 +99,7 @@ fn options(args: &Args, progress: &Arc<Mutex<Option<Progress>>>) -> SynthOptions
         },
         max_states: args.max_states.map(|n| usize::try_from(n).unwrap_or(usize::MAX)),
         time_limit: args.time_limit,
-        progress: Some(Arc::new(move |p: tbt_verify::Progress| {
+        progress: Some(tbt_verify::ProgressHook::new(move |p: tbt_verify::Progress| {
             if let Ok(mut guard) = progress.lock()
                 && let Some(bar) = guard.as_mut()
             {

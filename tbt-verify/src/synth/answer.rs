@@ -41,7 +41,7 @@ impl std::fmt::Display for Goal {
 }
 
 /// How a synthesis runs.
-#[derive(Clone, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct SynthOptions {
     /// What the root must decide.
     pub goal: Goal,
@@ -53,17 +53,6 @@ pub struct SynthOptions {
     /// Called with the number of product states stored so far (every few
     /// thousand states, and at the end), as [`crate::Options::progress`].
     pub progress: Option<ProgressHook>,
-}
-
-impl std::fmt::Debug for SynthOptions {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SynthOptions")
-            .field("goal", &self.goal)
-            .field("max_states", &self.max_states)
-            .field("time_limit", &self.time_limit)
-            .field("progress", &self.progress.is_some())
-            .finish()
-    }
 }
 
 /// `yes` (a run, [`Synthesis::run`]) or `no` (a proof: the product was
