@@ -317,18 +317,6 @@ impl fmt::Display for Name<'_> {
     }
 }
 
-impl PartialEq<str> for Name<'_> {
-    fn eq(&self, other: &str) -> bool {
-        self.text == other
-    }
-}
-
-impl PartialEq<&str> for Name<'_> {
-    fn eq(&self, other: &&str) -> bool {
-        self.text == *other
-    }
-}
-
 /// An ASCII text of at most [`Short::CAPACITY`] bytes, kept in a block of
 /// that size, so that [`Text::short`] appends it as one fixed-size copy: the
 /// UPPAAL printer's location ids (`id<template>_<location>`, at most 23
